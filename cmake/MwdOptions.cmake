@@ -1,0 +1,7 @@
+# Every build option of the project, in one place.
+option(MWD_BUILD_TOOLS "Build the command-line tools (mwd-solve, mwd-turntable, ...)" ON)
+option(MWD_BUILD_TESTS "Build the unit and integration tests" ON)
+option(MWD_BUILD_BENCHMARKS "Build the Google Benchmark suites" ON)
+option(MWD_BUILD_FUZZERS "Build libFuzzer targets (needs clang)" OFF)
+option(MWD_WERROR "Treat compiler warnings as errors" OFF)
+option(MWD_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)

@@ -1,0 +1,16 @@
+# The attitude core: pure math on plain structs. Depends on Eigen (and nlohmann-json for the
+# calibration text form) only; knows nothing of DDS, CAN, serial, files or logging.
+find_package(nlohmann_json 3 REQUIRED)
+
+add_library(mwd_core
+  source/axis_mounting.cpp
+  source/attitude_solver.cpp
+  source/qc_flags.cpp
+  source/mag_calibration.cpp
+  source/legacy_frame.cpp
+  source/survey_detector.cpp
+  source/sensor_simulator.cpp
+)
+add_library(mwd::core ALIAS mwd_core)
+target_include_directories(mwd_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(mwd_core PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json mwd_warnings)

@@ -1,0 +1,5 @@
+mwd_add_unit_test(test_common
+  SOURCES
+    test_csv.cpp
+    test_calibration_file.cpp
+  LIBS mwd::common)

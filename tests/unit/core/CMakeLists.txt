@@ -1,0 +1,13 @@
+mwd_add_unit_test(test_core
+  SOURCES
+    test_angles.cpp
+    test_axis_mounting.cpp
+    test_attitude_exact.cpp
+    test_attitude_paper_models.cpp
+    test_toolface.cpp
+    test_qc.cpp
+    test_sensor_simulator.cpp
+    test_mag_calibration.cpp
+    test_legacy_frame.cpp
+    test_survey_detector.cpp
+  LIBS mwd::core)
