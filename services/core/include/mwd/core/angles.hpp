@@ -11,8 +11,12 @@ inline constexpr double kRadPerDeg = kPi / 180.0;
 inline constexpr double kDegPerRad = 180.0 / kPi;
 inline constexpr double kNanoteslaPerGauss = 1.0e5;
 
-constexpr double deg_to_rad(double deg) { return deg * kRadPerDeg; }
-constexpr double rad_to_deg(double rad) { return rad * kDegPerRad; }
+constexpr double deg_to_rad(double deg) {
+  return deg * kRadPerDeg;
+}
+constexpr double rad_to_deg(double rad) {
+  return rad * kDegPerRad;
+}
 
 // Wraps into [0, 360). -0.0 and values that round up to 360 come back as 0.
 inline double wrap_360_deg(double deg) {

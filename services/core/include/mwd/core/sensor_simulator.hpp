@@ -41,18 +41,18 @@ struct SensorErrorModel {
   bool quantize_magnetometer = false;
   double mag_noise_nT = 0.0;  // 1 sigma, per axis
   Eigen::Vector3d hard_iron_nT = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d soft_iron = Eigen::Matrix3d::Identity();  // applied to the true field
+  Eigen::Matrix3d soft_iron = Eigen::Matrix3d::Identity();         // applied to the true field
   Eigen::Vector3d mag_misalignment_deg = Eigen::Vector3d::Zero();  // small rotation x, y, z
   std::uint64_t seed = 1;
 };
 
 struct SimulatedSample {
-  InclinometerAngles inclinometer;         // what the inclinometer reports, deg
-  Eigen::Vector3d gravity_g;               // an ideal-axis accelerometer with the same noise
-  Eigen::Vector3d mag_counts;              // raw magnetometer output (integers when quantised)
-  bool mag_overflow = false;               // a raw count left the sensor's range
-  Eigen::Vector3d field_nT;                // mag_counts converted with the nominal gain
-  SensorReading reading() const;           // inclinometer + field_nT, for the solver
+  InclinometerAngles inclinometer;  // what the inclinometer reports, deg
+  Eigen::Vector3d gravity_g;        // an ideal-axis accelerometer with the same noise
+  Eigen::Vector3d mag_counts;       // raw magnetometer output (integers when quantised)
+  bool mag_overflow = false;        // a raw count left the sensor's range
+  Eigen::Vector3d field_nT;         // mag_counts converted with the nominal gain
+  SensorReading reading() const;    // inclinometer + field_nT, for the solver
 };
 
 class SensorSimulator {
