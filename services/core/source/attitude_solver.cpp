@@ -74,9 +74,10 @@ GravityEstimate gravity_from_reading(const SensorReading& reading, const SolverC
         const double miss_lower =
             std::abs(dip_of(g_lower, reading.field_nT) - *config.reference.dip_deg);
         lower = miss_lower < miss_upper;
-        // Both candidates fit (or neither does): the field cannot tell the two apart.
+        // Neither candidate fits, or they are too close to call: the field cannot tell the
+        // two apart by more than the dip tolerance.
         if (std::min(miss_upper, miss_lower) > config.limits.dip_tolerance_deg ||
-            std::max(miss_upper, miss_lower) <= config.limits.dip_tolerance_deg) {
+            std::abs(miss_upper - miss_lower) < config.limits.dip_tolerance_deg) {
           qc |= kQcHemisphereAmbiguous;
         }
       } else if (gz > 0.0) {

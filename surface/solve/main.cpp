@@ -1,0 +1,90 @@
+// mwd-solve: attitude from CSV sensor readings, one row at a time (stdin to stdout).
+#include <CLI/CLI.hpp>
+#include <iostream>
+#include <optional>
+#include <string>
+
+#include "mwd/common/calibration_file.hpp"
+#include "solve_csv.hpp"
+
+namespace {
+
+constexpr const char* kDescription = R"(Solves tool attitude from CSV sensor readings on stdin.
+
+Input columns (header required): ax_deg,ay_deg (dual-axis inclinometer, elevations in deg)
+or gx,gy,gz (accelerometer, g), and hx,hy,hz (field in nT, or raw counts with --calibration).
+Every input column passes through; appended: inc_deg,azi_mag_deg,azi_true_deg,azi_grid_deg,
+tf_deg,tf_kind,gtf_deg,mtf_deg,btotal,dip_deg,qc. An undefined value is an empty cell.
+Exit status 2 when the input is unusable (no header, missing columns).)";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace mwd;
+  CLI::App app{kDescription, "mwd-solve"};
+  app.set_version_flag("--version", std::string("mwd-solve ") + MWD_VERSION);
+
+  std::string model_name = "exact";
+  std::string hemisphere_name = "upper";
+  std::string incl_mounting = "+x,+y,+z";
+  std::string mag_mounting = "+x,+y,+z";
+  std::string calibration_path;
+  std::optional<double> ref_field_nT, ref_dip_deg;
+  solve::SolveCsvOptions options;
+  auto& reference = options.solver.reference;
+
+  app.add_option("--model", model_name, "exact | paper | paper-corrected | eq3")
+      ->capture_default_str();
+  app.add_option("--tf-switch-deg", options.solver.toolface_switch_deg,
+                 "magnetic toolface below this inclination")
+      ->capture_default_str();
+  app.add_option("--declination-deg", reference.declination_deg,
+                 "true = magnetic + declination (east positive)")
+      ->capture_default_str();
+  app.add_option("--convergence-deg", reference.grid_convergence_deg, "grid = true - convergence")
+      ->capture_default_str();
+  app.add_option("--ref-field-nt", ref_field_nT, "reference total field for QC, nT");
+  app.add_option("--ref-dip-deg", ref_dip_deg, "reference dip for QC and --hemisphere from-dip");
+  app.add_option("--field-tolerance-nt", options.solver.limits.total_field_tolerance_nT)
+      ->capture_default_str();
+  app.add_option("--dip-tolerance-deg", options.solver.limits.dip_tolerance_deg)
+      ->capture_default_str();
+  app.add_option("--hemisphere", hemisphere_name,
+                 "two-axis inclinometer: upper (I<=90), lower, or from-dip")
+      ->capture_default_str();
+  app.add_option("--incl-mounting", incl_mounting, "sensor-to-tool axes, e.g. +x,+y,+z")
+      ->capture_default_str();
+  app.add_option("--mag-mounting", mag_mounting, "sensor-to-tool axes, e.g. +x,+y,+z")
+      ->capture_default_str();
+  app.add_option("--calibration", calibration_path,
+                 "magnetometer calibration file: hx,hy,hz are raw counts");
+  CLI11_PARSE(app, argc, argv);
+
+  auto model = core::parse_attitude_model(model_name);
+  auto hemisphere = core::parse_hemisphere(hemisphere_name);
+  auto incl = core::AxisMounting::parse(incl_mounting);
+  auto mag = core::AxisMounting::parse(mag_mounting);
+  for (const core::Status& status :
+       {model.status(), hemisphere.status(), incl.status(), mag.status()}) {
+    if (!status.ok()) {
+      std::cerr << "mwd-solve: " << status.message() << "\n";
+      return 2;
+    }
+  }
+  options.solver.model = *model;
+  options.solver.hemisphere = *hemisphere;
+  options.inclinometer_mounting = *incl;
+  options.magnetometer_mounting = *mag;
+  reference.total_field_nT = ref_field_nT;
+  reference.dip_deg = ref_dip_deg;
+  if (!calibration_path.empty()) {
+    auto calibration = common::load_calibration_file(calibration_path);
+    if (!calibration.ok()) {
+      std::cerr << "mwd-solve: " << calibration.status().message() << "\n";
+      return 2;
+    }
+    options.calibration = *calibration;
+  }
+  std::ios::sync_with_stdio(false);
+  return solve::solve_csv(std::cin, std::cout, std::cerr, options);
+}
