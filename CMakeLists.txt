@@ -18,6 +18,10 @@ include(MwdWarnings)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
+# The project version, for every executable's --version.
+add_library(mwd_version INTERFACE)
+target_compile_definitions(mwd_version INTERFACE MWD_VERSION="${PROJECT_VERSION}")
+
 add_subdirectory(services/core)
 if(MWD_BUILD_TOOLS)
   find_package(CLI11 REQUIRED)
@@ -30,6 +34,10 @@ if(MWD_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
+endif()
+
+if(MWD_BUILD_FUZZERS)
+  add_subdirectory(tests/fuzz)
 endif()
 
 if(MWD_BUILD_BENCHMARKS)
