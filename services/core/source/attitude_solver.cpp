@@ -108,16 +108,14 @@ GravityEstimate gravity_from_reading(const SensorReading& reading, const SolverC
 
 // Magnetic toolface (GTF + Az) computed from the rotation itself, so it stays well
 // conditioned at and near vertical where GTF and Az are not. With N, E the earth's north and
-// east unit vectors in the tool frame: MTF = atan2(Nx + Ey, Ny - Ex); the two sums carry a
+// east unit vectors in the tool frame: MTF = atan2(Nx + Ey, Ny - Ex); both sums carry a
 // factor (1 + cos I), so above 90 deg the sum of the two angles is used instead.
-std::optional<double> magnetic_toolface_deg(const Eigen::Vector3d& g, const Eigen::Vector3d& b,
-                                            double min_horizontal_fraction) {
-  const Eigen::Vector3d down = g.normalized();
-  Eigen::Vector3d east = down.cross(b);
-  const double east_norm = east.norm();
-  if (!(east_norm > min_horizontal_fraction * b.norm())) return std::nullopt;
-  east /= east_norm;
-  const Eigen::Vector3d north = east.cross(down);
+// E = (G x B)/|G x B| and N = E x G/|G|; atan2 is scale-free, so both are scaled by
+// |G x B|·|G| and no root is taken.
+double magnetic_toolface_deg(const Eigen::Vector3d& g, double gt,
+                             const Eigen::Vector3d& g_cross_b) {
+  const Eigen::Vector3d north = g_cross_b.cross(g);  // N·|G x B|·|G|
+  const Eigen::Vector3d east = g_cross_b * gt;       // E·|G x B|·|G|
   return wrap_360_deg(rad_to_deg(std::atan2(north.x() + east.y(), north.y() - east.x())));
 }
 
@@ -211,7 +209,7 @@ AttitudeSolution solve_attitude(const SensorReading& reading, const SolverConfig
   }
   const Eigen::Vector3d& g = est.g;
   const double gt = g.norm();
-  const double g_xy = std::hypot(g.x(), g.y());
+  const double g_xy = std::sqrt(g.x() * g.x() + g.y() * g.y());
   const bool vertical = g_xy <= kVerticalEpsilon * gt;
   const double inc_exact_rad = std::atan2(g_xy, g.z());
   s.total_gravity_g = gt;
@@ -219,10 +217,12 @@ AttitudeSolution solve_attitude(const SensorReading& reading, const SolverConfig
   // Geometry shared by all models: dip, total field and magnetic toolface come from the
   // vectors, whatever model is chosen for the angles.
   std::optional<double> azimuth_deg;
+  const Eigen::Vector3d g_cross_b = g.cross(b);
   if (magnetic_ok) {
     s.total_field_nT = bt;
-    s.dip_deg = dip_of(g, b);
-    const double horizontal_field = (b - b.dot(g) / (gt * gt) * g).norm();
+    s.dip_deg = rad_to_deg(std::asin(std::clamp(g.dot(b) / (gt * bt), -1.0, 1.0)));
+    // |B_horizontal| = |G x B| / |G|
+    const double horizontal_field = g_cross_b.norm() / gt;
     if (horizontal_field <= config.limits.min_horizontal_field_fraction * bt) magnetic_ok = false;
   }
   const bool azimuth_defined = magnetic_ok && !vertical;
@@ -255,7 +255,7 @@ AttitudeSolution solve_attitude(const SensorReading& reading, const SolverConfig
     case AttitudeModel::kPaper:
     case AttitudeModel::kEq3: {
       // eq. 4: I = sqrt(ax^2 + ay^2), the paper's angles in degrees.
-      const double inc_paper_deg = rad_to_deg(std::hypot(ax, ay));
+      const double inc_paper_deg = rad_to_deg(std::sqrt(ax * ax + ay * ay));
       s.inclination_deg = g.z() < 0.0 ? 180.0 - inc_paper_deg : inc_paper_deg;
       // eq. 15: gamma = atan(ax / ay), quadrant-resolved.
       if (!vertical) s.gravity_toolface_deg = wrap_360_deg(rad_to_deg(std::atan2(ax, ay)));
@@ -271,12 +271,11 @@ AttitudeSolution solve_attitude(const SensorReading& reading, const SolverConfig
   if (magnetic_ok) {
     if (config.model == AttitudeModel::kPaper || config.model == AttitudeModel::kEq3) {
       // eq. 16: gamma = atan(Hx / Hy), quadrant-resolved.
-      if (std::hypot(b.x(), b.y()) > 0.0) {
+      if (b.x() != 0.0 || b.y() != 0.0) {
         s.magnetic_toolface_deg = wrap_360_deg(rad_to_deg(std::atan2(b.x(), b.y())));
       }
     } else if (inc_exact_rad <= kPi / 2) {
-      s.magnetic_toolface_deg =
-          magnetic_toolface_deg(g, b, config.limits.min_horizontal_field_fraction);
+      s.magnetic_toolface_deg = magnetic_toolface_deg(g, gt, g_cross_b);
     } else if (azimuth_deg && s.gravity_toolface_deg) {
       s.magnetic_toolface_deg = wrap_360_deg(*s.gravity_toolface_deg + *azimuth_deg);
     }

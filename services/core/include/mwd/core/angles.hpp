@@ -20,6 +20,12 @@ constexpr double rad_to_deg(double rad) {
 
 // Wraps into [0, 360). -0.0 and values that round up to 360 come back as 0.
 inline double wrap_360_deg(double deg) {
+  // Fast path for what atan2 and one added offset produce; fmod for the rest.
+  if (deg >= 0.0 && deg < 360.0) return deg == 0.0 ? 0.0 : deg;
+  if (deg < 0.0 && deg >= -360.0) {
+    const double wrapped = deg + 360.0;
+    return wrapped >= 360.0 ? 0.0 : wrapped;
+  }
   double wrapped = std::fmod(deg, 360.0);
   if (wrapped < 0.0) wrapped += 360.0;
   if (wrapped >= 360.0 || wrapped == 0.0) wrapped = 0.0;

@@ -8,7 +8,8 @@
 //      offset and the half-range gives the scale (the axes are normalised to each other and,
 //      when the horizontal field is known, to nT).
 //  (b) a full hard- and soft-iron ellipsoid fit on samples taken in arbitrary orientations.
-// Both fail with kInsufficientData (and the reason) instead of returning a poor calibration.
+// Both fail with kInsufficientData (and the reason) instead of returning a poor calibration,
+// and with kInvalidArgument on non-finite or out-of-domain inputs.
 
 #include <Eigen/Core>
 #include <cstddef>
@@ -23,7 +24,7 @@ namespace mwd::core {
 struct MagCalibration {
   Eigen::Vector3d offset_counts = Eigen::Vector3d::Zero();
   Eigen::Matrix3d matrix = Eigen::Matrix3d::Identity();  // counts -> nT, soft iron included
-  std::string method = "identity";                        // "identity", "turntable", "ellipsoid"
+  std::string method = "identity";  // "identity", "gain", "turntable", "ellipsoid"
 
   Eigen::Vector3d apply(const Eigen::Vector3d& raw_counts) const {
     return matrix * (raw_counts - offset_counts);
@@ -40,6 +41,9 @@ struct TurntableExtremes {
 
 // horizontal_field_nT: the site's horizontal field (total * cos(dip)); when absent the axes
 // are normalised to x and scaled with counts_per_gauss.
+// Fails with kInvalidArgument on a non-finite reading, gain or field; with kInsufficientData
+// when an axis has max <= min or the axes' half-ranges differ by more than kMaxTurntableAxisRatio.
+inline constexpr double kMaxTurntableAxisRatio = 2.0;
 Result<MagCalibration> calibrate_turntable(const TurntableExtremes& extremes,
                                            std::optional<double> horizontal_field_nT,
                                            double counts_per_gauss);
@@ -48,6 +52,9 @@ struct EllipsoidFitOptions {
   std::size_t min_samples = 30;
   double min_coverage = 0.5;  // fraction of the orientation sectors (26) that hold a sample
   std::optional<double> reference_field_nT;  // scale to this total field; else the fit's mean
+  // Without a reference the ellipsoid's geometric mean radius (counts) is converted to nT with
+  // this nominal gain (HMC5843 default: 1300 counts/gauss).
+  double counts_per_gauss = 1300.0;
 };
 
 struct EllipsoidFitReport {
@@ -58,10 +65,29 @@ struct EllipsoidFitReport {
   std::size_t sample_count = 0;
 };
 
+// Fits the quadric (x - c)^T Q (x - c) = 1 to the samples (centred and scaled first for
+// conditioning), takes c as the offset and R * sqrtm(Q) as the matrix, so corrected vectors
+// lie on a sphere of radius R: the reference field, or the ellipsoid's geometric mean radius
+// converted to nT with counts_per_gauss. Fails with kInvalidArgument on non-finite samples or
+// options; kInsufficientData when there are fewer than min_samples, the coverage is below
+// min_coverage (measured from the fitted centre, or the data mean when the fit failed), the samples
+// do not determine a quadric, or the quadric is not an ellipsoid.
 Result<EllipsoidFitReport> fit_ellipsoid(const std::vector<Eigen::Vector3d>& raw_counts,
                                          const EllipsoidFitOptions& options);
 
-// Text form (JSON) of a calibration; parse fails with kParseError and says what is wrong.
+// Share of the 26 orientation sectors (the directions of a 3x3x3 cube but its centre) that
+// hold a sample; a sample belongs to the sector direction nearest to (sample - centre).
+// Samples at the centre or non-finite belong to none.
+double orientation_coverage(const std::vector<Eigen::Vector3d>& raw_counts,
+                            const Eigen::Vector3d& centre_counts);
+
+// Text form (JSON) of a calibration; parse fails with kParseError and says what is wrong:
+//   {"format":"mwd-mag-calibration","version":1,"method":"ellipsoid",
+//    "offset_counts":[x,y,z],"matrix":[[m00,m01,m02],[m10,m11,m12],[m20,m21,m22]]}  (rows)
+// Numbers are written in their shortest round-trip form, so a calibration survives exactly.
+// Unknown keys are ignored (a later version may add some).
+inline constexpr const char* kMagCalibrationFormat = "mwd-mag-calibration";
+inline constexpr int kMagCalibrationVersion = 1;
 std::string to_json(const MagCalibration& calibration);
 Result<MagCalibration> mag_calibration_from_json(const std::string& text);
 
