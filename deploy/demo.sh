@@ -60,8 +60,17 @@ MAIN_JOB_TARGETS=(mwd-turntable)
 run_main_job() {
   local turntable="$BUILD_DIR/bin/mwd-turntable"
   [[ -x "$turntable" ]] || die "$turntable was not built"
-  log "main job: ${turntable#"$ROOT"/} $*"
-  "$turntable" "$@"
+  # The turntable report is finite: --seconds N (the services' run time) does not apply to it.
+  local job_args=() i
+  for ((i = 1; i <= $#; i++)); do
+    case "${!i}" in
+      --seconds) i=$((i + 1)) ;;
+      --seconds=*) ;;
+      *) job_args+=("${!i}") ;;
+    esac
+  done
+  log "main job: ${turntable#"$ROOT"/} ${job_args[*]:-}"
+  "$turntable" "${job_args[@]}"
 }
 
 # ---------------------------------------------------------------------------------------------

@@ -2,6 +2,7 @@
 # Runs every libFuzzer target of a fuzz build for a bounded time.
 #
 # Usage: tests/fuzz/run_fuzzers.sh <build-dir> <seconds-per-target>
+#        (0 seconds: run the seed inputs once only, a smoke test)
 #
 # Targets are the directories under tests/fuzz/corpus/; each target starts from a temporary copy
 # of its seed corpus, so the committed corpus never grows. Crash inputs and full logs are kept in
@@ -14,7 +15,13 @@ usage() { echo "usage: $0 <build-dir> <seconds-per-target>" >&2; exit 2; }
 BUILD_DIR="$1"
 SECONDS_PER_TARGET="$2"
 [[ -d "$BUILD_DIR" ]] || { echo "run_fuzzers.sh: no build directory '$BUILD_DIR'" >&2; exit 2; }
-[[ "$SECONDS_PER_TARGET" =~ ^[1-9][0-9]*$ ]] || usage
+[[ "$SECONDS_PER_TARGET" =~ ^[0-9]+$ ]] || usage
+# libFuzzer reads -max_total_time=0 as "no limit".
+if [[ "$SECONDS_PER_TARGET" -eq 0 ]]; then
+  LIMIT=(-runs=0)
+else
+  LIMIT=(-max_total_time="$SECONDS_PER_TARGET")
+fi
 
 HERE="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 ARTIFACTS="$BUILD_DIR/fuzz-artifacts"
@@ -50,7 +57,7 @@ for seeds in "$HERE"/corpus/*/; do
   cp -R "$seeds". "$corpus/"
   log="$LOGS/$name.log"
   # -timeout: one input running for 10 s is a hang; leak detection stays on (ASan's default).
-  "$binary" "$corpus" -max_total_time="$SECONDS_PER_TARGET" -timeout=10 -rss_limit_mb=2048 \
+  "$binary" "$corpus" "${LIMIT[@]}" -timeout=10 -rss_limit_mb=2048 \
     -print_final_stats=1 -artifact_prefix="$ARTIFACTS/$name-" >"$log" 2>&1
   rc=$?
   runs="$(stat_of "$log" number_of_executed_units)"
@@ -66,7 +73,7 @@ for seeds in "$HERE"/corpus/*/; do
     verdict="FAILED"
     failed=1
   fi
-  printf '%-28s %-7s %ss runs=%s exec/s=%s cov=%s ft=%s corpus=%s rss=%sMB%s\n' \
+  printf '%-28s %-7s budget=%ss runs=%s exec/s=%s cov=%s ft=%s corpus=%s rss=%sMB%s\n' \
     "$name" "$verdict" "$SECONDS_PER_TARGET" "${runs:-?}" "${speed:-?}" "${cov:-?}" "${ft:-?}" \
     "${corp:-?}" "${rss:-?}" "$([[ $rc -ne 0 ]] && echo " exit=$rc log=$log")"
   if [[ $rc -ne 0 ]]; then

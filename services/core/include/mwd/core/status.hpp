@@ -45,7 +45,10 @@ class [[nodiscard]] Result {
   const T* operator->() const { return &value(); }
 
   // The failure; an ok Status when a value is held.
-  Status status() const { return ok() ? Status{} : std::get<Status>(storage_); }
+  const Status& status() const {
+    static const Status kOkStatus;
+    return ok() ? kOkStatus : std::get<Status>(storage_);
+  }
 
  private:
   std::variant<T, Status> storage_;
