@@ -67,8 +67,7 @@ class TopicWriter final : public Writer<Msg> {
 template <typename Msg>
 class TopicSubscription final : public Subscription {
  public:
-  TopicSubscription(std::shared_ptr<InProcessBus::State> state, Topic<Msg>& topic,
-                    std::uint64_t id)
+  TopicSubscription(std::shared_ptr<InProcessBus::State> state, Topic<Msg>& topic, std::uint64_t id)
       : state_(std::move(state)), topic_(topic), id_(id) {}
   ~TopicSubscription() override {
     const std::lock_guard<std::recursive_mutex> lock(topic_.mutex);

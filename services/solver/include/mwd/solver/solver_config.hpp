@@ -1,0 +1,31 @@
+#pragma once
+// The solver's YAML config (everything but `log_level` and `bus`, which every service shares):
+//
+//   solver:      {model, hemisphere, toolface_switch_deg, toolface_hysteresis_deg, tools,
+//                 health_interval_ms, instance_name}
+//   reference:   {total_field_nT, dip_deg, declination_deg, grid_convergence_deg}
+//   qc:          {total_field_tolerance_nT, dip_tolerance_deg, inclinometer_excess_tolerance,
+//                 gravity_tolerance_g}
+//   mounting:    {inclinometer: "+x,+y,+z", magnetometer: "+x,+y,+z"}
+//   calibrations: {<tool id>: <calibration file>, ...}   (relative to the config file)
+//   survey:      {enabled, window_samples, max_gravity_spread_g, max_field_spread_nT}
+//
+// Fails (kInvalidArgument / kParseError / kIoError) naming the key and file: an unknown key, a
+// wrong type, a value out of its domain, a calibration file that cannot be read.
+
+#include <string>
+
+#include <yaml-cpp/yaml.h>
+
+#include "mwd/solver/solver_service.hpp"
+
+namespace mwd::solver {
+
+// `base_dir` resolves relative calibration paths; `where` names the file in messages.
+core::Status read_solver_config(const YAML::Node& root, SolverServiceConfig& config,
+                                const std::string& base_dir, const std::string& where);
+
+// Checks what no single key can: ranges and combinations. Also for values set by flags.
+core::Status validate_solver_config(const SolverServiceConfig& config);
+
+}  // namespace mwd::solver

@@ -1,0 +1,119 @@
+#pragma once
+// The solver service: raw samples in, attitude and survey stations out, for any number of
+// tools at once. It applies each tool's magnetometer calibration (from the bus, whose topic is
+// durable, or from a file at start; else the sample's gain), solves with the configured model
+// and reference field, keeps a toolface selector (hysteresis) and a static-survey detector per
+// tool, and publishes its counters on the health topic.
+//
+// Every sample of a served tool gives exactly one attitude message, flagged when the reading
+// was invalid (its angles then undefined), so downstream logs hold every sample. Samples of a
+// tool that is not served are counted and dropped with a log line, and give no attitude.
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <set>
+#include <string>
+#include <thread>
+
+#include <spdlog/logger.h>
+
+#include "mwd/core/attitude_solver.hpp"
+#include "mwd/core/mag_calibration.hpp"
+#include "mwd/core/survey_detector.hpp"
+#include "mwd/solver/message_conversion.hpp"
+#include "mwd/transport/message_bus.hpp"
+
+namespace mwd::solver {
+
+struct SolverServiceConfig {
+  core::SolverConfig solver;
+  double toolface_hysteresis_deg = 0.25;
+  SensorMounting mounting;
+  // The tools served; empty: every tool that appears.
+  std::set<std::string> tools;
+  // Calibrations known at start (from files), per tool; a calibration from the bus replaces one.
+  std::map<std::string, core::MagCalibration> calibrations;
+  bool survey_enabled = true;
+  core::StillnessConfig stillness;
+  std::chrono::milliseconds health_interval{1000};
+  std::string instance_name = "mwd-solver";
+};
+
+struct SolverCounters {
+  std::uint64_t samples_received = 0;
+  std::uint64_t samples_rejected = 0;  // invalid readings: attitude published, angles undefined
+  std::uint64_t solutions_published = 0;
+  std::uint64_t qc_flagged = 0;     // solutions with a field, dip or hemisphere flag
+  std::uint64_t unknown_tools = 0;  // samples of tools not served
+  std::uint64_t sequence_gaps = 0;  // samples missing between consecutive sequence numbers
+  std::uint64_t out_of_order = 0;   // a sequence number not above the tool's last one
+  std::uint64_t survey_stations = 0;
+  std::uint64_t calibrations_applied = 0;
+  std::uint64_t calibrations_refused = 0;
+  std::uint64_t publish_errors = 0;
+};
+
+class SolverService {
+ public:
+  SolverService(transport::MessageBus& bus, SolverServiceConfig config,
+                std::shared_ptr<spdlog::logger> logger);
+  ~SolverService();
+  SolverService(const SolverService&) = delete;
+  SolverService& operator=(const SolverService&) = delete;
+
+  // Creates the writers and subscriptions and starts the health reports. Fails when the bus
+  // cannot create an endpoint.
+  core::Status start();
+  // Stops deliveries, publishes a last health report. Idempotent; the destructor calls it.
+  void stop();
+
+  SolverCounters counters() const;
+  std::string health_detail() const;
+
+  // One sample, as a subscription delivers it (public for tests that bypass the bus).
+  void on_raw_sample(const transport::RawSampleMsg& sample);
+  void on_calibration(const transport::MagCalibrationMsg& calibration);
+
+ private:
+  struct ToolState {
+    explicit ToolState(const SolverServiceConfig& config)
+        : selector(config.solver.toolface_switch_deg, config.toolface_hysteresis_deg),
+          detector(config.stillness) {}
+    core::ToolfaceSelector selector;
+    core::StaticSurveyDetector detector;
+    std::optional<core::MagCalibration> calibration;
+    std::optional<std::uint64_t> last_sequence;
+  };
+
+  ToolState& tool_state(const std::string& tool_id);
+  void publish_health();
+  void health_loop();
+
+  transport::MessageBus& bus_;
+  const SolverServiceConfig config_;
+  std::shared_ptr<spdlog::logger> logger_;
+
+  std::unique_ptr<transport::Writer<transport::AttitudeMsg>> attitude_writer_;
+  std::unique_ptr<transport::Writer<transport::SurveyStationMsg>> survey_writer_;
+  std::unique_ptr<transport::Writer<transport::ServiceHealthMsg>> health_writer_;
+  std::unique_ptr<transport::Subscription> calibration_subscription_;
+  std::unique_ptr<transport::Subscription> sample_subscription_;
+
+  mutable std::mutex mutex_;  // guards tools_, counters_, unknown_logged_
+  std::map<std::string, ToolState> tools_;
+  std::set<std::string> unknown_logged_;
+  SolverCounters counters_;
+
+  std::mutex health_mutex_;
+  std::condition_variable health_wakeup_;
+  bool stopping_ = false;
+  std::thread health_thread_;
+};
+
+}  // namespace mwd::solver

@@ -1,0 +1,242 @@
+#include "mwd/solver/solver_service.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <utility>
+
+#include "mwd/core/qc_flags.hpp"
+#include "mwd/core/survey_station.hpp"
+#include "mwd/runtime/clock.hpp"
+
+namespace mwd::solver {
+namespace {
+
+constexpr std::uint32_t kSuspectMask =
+    core::kQcTotalFieldOutOfTolerance | core::kQcDipOutOfTolerance | core::kQcHemisphereAmbiguous;
+constexpr double kNanoteslaPerGauss = 100000.0;
+
+bool usable_gain(double counts_per_gauss) {
+  return std::isfinite(counts_per_gauss) && counts_per_gauss > 0.0;
+}
+
+}  // namespace
+
+SolverService::SolverService(transport::MessageBus& bus, SolverServiceConfig config,
+                             std::shared_ptr<spdlog::logger> logger)
+    : bus_(bus), config_(std::move(config)), logger_(std::move(logger)) {}
+
+SolverService::~SolverService() {
+  stop();
+}
+
+core::Status SolverService::start() {
+  auto attitude = bus_.attitude_writer();
+  if (!attitude.ok()) return attitude.status();
+  attitude_writer_ = std::move(attitude).value();
+  auto survey = bus_.survey_station_writer();
+  if (!survey.ok()) return survey.status();
+  survey_writer_ = std::move(survey).value();
+  auto health = bus_.health_writer();
+  if (!health.ok()) return health.status();
+  health_writer_ = std::move(health).value();
+
+  // Calibrations first, so that a durable calibration is in place before the first sample.
+  auto calibrations =
+      bus_.subscribe_calibrations([this](const transport::MagCalibrationMsg& msg,
+                                         const transport::ReceiveInfo&) { on_calibration(msg); });
+  if (!calibrations.ok()) return calibrations.status();
+  calibration_subscription_ = std::move(calibrations).value();
+  auto samples =
+      bus_.subscribe_raw_samples([this](const transport::RawSampleMsg& msg,
+                                        const transport::ReceiveInfo&) { on_raw_sample(msg); });
+  if (!samples.ok()) return samples.status();
+  sample_subscription_ = std::move(samples).value();
+
+  health_thread_ = std::thread([this] { health_loop(); });
+  logger_->info("serving {} with model {}",
+                config_.tools.empty() ? "every tool" : "the configured tools",
+                core::to_string(config_.solver.model));
+  return {};
+}
+
+void SolverService::stop() {
+  {
+    const std::lock_guard<std::mutex> lock(health_mutex_);
+    if (stopping_) return;
+    stopping_ = true;
+  }
+  health_wakeup_.notify_all();
+  // Subscriptions first: their destructors wait for a running handler.
+  sample_subscription_.reset();
+  calibration_subscription_.reset();
+  if (health_thread_.joinable()) health_thread_.join();
+  if (health_writer_) publish_health();
+  const SolverCounters c = counters();
+  logger_->info("stopped: {} samples received, {} solutions, {} rejected, {} unknown-tool samples",
+                c.samples_received, c.solutions_published, c.samples_rejected, c.unknown_tools);
+}
+
+SolverCounters SolverService::counters() const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  return counters_;
+}
+
+std::string SolverService::health_detail() const {
+  const SolverCounters c = counters();
+  std::ostringstream out;
+  out << "tools=" <<
+      [&] {
+        const std::lock_guard<std::mutex> lock(mutex_);
+        return tools_.size();
+      }()
+      << " sequence_gaps=" << c.sequence_gaps << " out_of_order=" << c.out_of_order
+      << " survey_stations=" << c.survey_stations
+      << " calibrations_applied=" << c.calibrations_applied
+      << " calibrations_refused=" << c.calibrations_refused
+      << " publish_errors=" << c.publish_errors;
+  return out.str();
+}
+
+SolverService::ToolState& SolverService::tool_state(const std::string& tool_id) {
+  auto it = tools_.find(tool_id);
+  if (it == tools_.end()) {
+    it = tools_.emplace(tool_id, ToolState(config_)).first;
+    const auto known = config_.calibrations.find(tool_id);
+    if (known != config_.calibrations.end()) it->second.calibration = known->second;
+    logger_->info("tool '{}': first sample", tool_id);
+  }
+  return it->second;
+}
+
+void SolverService::on_calibration(const transport::MagCalibrationMsg& msg) {
+  auto calibration = to_mag_calibration(msg);
+  const std::lock_guard<std::mutex> lock(mutex_);
+  if (!calibration.ok()) {
+    ++counters_.calibrations_refused;
+    logger_->error("refused a calibration: {}", calibration.status().message());
+    return;
+  }
+  if (!config_.tools.empty() && config_.tools.count(msg.tool_id) == 0) {
+    logger_->debug("calibration of '{}' ignored: tool not served", msg.tool_id);
+    return;
+  }
+  tool_state(msg.tool_id).calibration = std::move(calibration).value();
+  ++counters_.calibrations_applied;
+  logger_->info("tool '{}': calibration '{}' applied", msg.tool_id, msg.method);
+}
+
+void SolverService::on_raw_sample(const transport::RawSampleMsg& sample) {
+  std::optional<transport::AttitudeMsg> attitude;
+  std::optional<transport::SurveyStationMsg> station;
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    ++counters_.samples_received;
+    if (!config_.tools.empty() && config_.tools.count(sample.tool_id) == 0) {
+      ++counters_.unknown_tools;
+      if (unknown_logged_.insert(sample.tool_id).second) {
+        logger_->warn("samples of unknown tool '{}' dropped (not in the served tools)",
+                      sample.tool_id);
+      }
+      return;
+    }
+    ToolState& tool = tool_state(sample.tool_id);
+    if (tool.last_sequence) {
+      if (sample.sequence <= *tool.last_sequence) {
+        ++counters_.out_of_order;
+        logger_->warn("tool '{}': sequence {} after {} (tool restarted or duplicate)",
+                      sample.tool_id, sample.sequence, *tool.last_sequence);
+      } else {
+        counters_.sequence_gaps += sample.sequence - *tool.last_sequence - 1;
+      }
+    }
+    tool.last_sequence = sample.sequence;
+
+    // The sample's own gain converts counts when the tool has no calibration; a gain that is
+    // unusable makes the field non-finite, which the core flags.
+    const core::MagCalibration calibration =
+        tool.calibration ? *tool.calibration
+        : usable_gain(sample.mag_counts_per_gauss)
+            ? core::MagCalibration::from_gain(sample.mag_counts_per_gauss)
+            : core::MagCalibration::from_gain(std::numeric_limits<double>::quiet_NaN());
+    const core::SensorReading reading = to_sensor_reading(sample, calibration, config_.mounting);
+    core::AttitudeSolution solution = core::solve_attitude(reading, config_.solver);
+    if (solution.inclination_deg) tool.selector.apply(solution);
+
+    const bool invalid =
+        (solution.qc & (core::kQcInvalidatingMask | core::kQcMagneticInvalidatingMask)) != 0;
+    if (invalid) {
+      ++counters_.samples_rejected;
+      logger_->debug("tool '{}' sequence {}: rejected ({})", sample.tool_id, sample.sequence,
+                     core::qc_to_string(solution.qc));
+    }
+    if ((solution.qc & kSuspectMask) != 0) ++counters_.qc_flagged;
+    attitude = to_attitude_msg(solution, sample);
+
+    if (config_.survey_enabled) {
+      const auto gravity = gravity_vector(reading, solution);
+      const Eigen::Vector3d nan3 = Eigen::Vector3d::Constant(transport::kUndefined);
+      const bool usable = gravity && !invalid;
+      const auto window = tool.detector.push(sample.t_sample_ns, usable ? *gravity : nan3,
+                                             usable ? reading.field_nT : nan3);
+      if (window) {
+        station = to_survey_station_msg(core::make_survey_station(*window, config_.solver),
+                                        sample.tool_id);
+        ++counters_.survey_stations;
+      }
+    }
+  }
+  // Publishing outside the lock: a slow writer must not hold up calibrations or health.
+  if (const core::Status status = attitude_writer_->write(*attitude); status.ok()) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    ++counters_.solutions_published;
+  } else {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    ++counters_.publish_errors;
+    logger_->error("tool '{}' sequence {}: attitude not published: {}", sample.tool_id,
+                   sample.sequence, status.message());
+  }
+  if (station) {
+    if (const core::Status status = survey_writer_->write(*station); !status.ok()) {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      ++counters_.publish_errors;
+      logger_->error("tool '{}': survey station not published: {}", sample.tool_id,
+                     status.message());
+    } else {
+      logger_->info("tool '{}': survey station of {} samples, inc {:.2f} az {:.2f}", sample.tool_id,
+                    station->sample_count, station->attitude.inclination_deg,
+                    station->attitude.azimuth_magnetic_deg);
+    }
+  }
+}
+
+void SolverService::publish_health() {
+  const SolverCounters c = counters();
+  transport::ServiceHealthMsg msg;
+  msg.service = config_.instance_name;
+  msg.t_report_ns = runtime::wall_clock_ns();
+  msg.samples_received = c.samples_received;
+  msg.samples_rejected = c.samples_rejected;
+  msg.solutions_published = c.solutions_published;
+  msg.qc_flagged = c.qc_flagged;
+  msg.unknown_tools = c.unknown_tools;
+  msg.detail = health_detail();
+  if (const core::Status status = health_writer_->write(msg); !status.ok()) {
+    logger_->warn("health report not published: {}", status.message());
+  }
+}
+
+void SolverService::health_loop() {
+  std::unique_lock<std::mutex> lock(health_mutex_);
+  while (!stopping_) {
+    if (health_wakeup_.wait_for(lock, config_.health_interval, [this] { return stopping_; })) {
+      break;
+    }
+    lock.unlock();
+    publish_health();
+    lock.lock();
+  }
+}
+
+}  // namespace mwd::solver

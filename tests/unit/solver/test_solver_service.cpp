@@ -1,0 +1,268 @@
+// SolverService over the in-process bus: what it publishes for good, bad and unknown samples.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <mutex>
+#include <vector>
+
+#include <spdlog/sinks/null_sink.h>
+#include <spdlog/spdlog.h>
+
+#include "mwd/core/angles.hpp"
+#include "mwd/core/qc_flags.hpp"
+#include "mwd/core/sensor_simulator.hpp"
+#include "mwd/solver/solver_service.hpp"
+#include "mwd/transport/in_process_bus.hpp"
+
+namespace {
+
+using mwd::core::TrueAttitude;
+using mwd::transport::AttitudeMsg;
+using mwd::transport::RawSampleMsg;
+
+double angle_error_deg(double a, double b) {
+  return std::abs(std::remainder(a - b, 360.0));
+}
+
+template <typename Msg>
+struct Collector {
+  std::mutex mutex;
+  std::vector<Msg> messages;
+  mwd::transport::Handler<Msg> handler() {
+    return [this](const Msg& m, const mwd::transport::ReceiveInfo&) {
+      const std::lock_guard<std::mutex> lock(mutex);
+      messages.push_back(m);
+    };
+  }
+};
+
+RawSampleMsg make_sample(const std::string& tool, std::uint64_t sequence,
+                         const mwd::core::SimulatedSample& sim, double counts_per_gauss) {
+  RawSampleMsg msg;
+  msg.tool_id = tool;
+  msg.sequence = sequence;
+  msg.t_sample_ns = static_cast<std::int64_t>(sequence) * 10'000'000;
+  msg.alpha_x_deg = sim.inclinometer.alpha_x_deg;
+  msg.alpha_y_deg = sim.inclinometer.alpha_y_deg;
+  msg.mag_counts = {sim.mag_counts.x(), sim.mag_counts.y(), sim.mag_counts.z()};
+  msg.mag_counts_per_gauss = counts_per_gauss;
+  msg.magnetometer_status = sim.mag_overflow ? mwd::core::kMagnetometerOverflow : 0u;
+  return msg;
+}
+
+class SolverServiceTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    config_.solver.reference.total_field_nT = 50000.0;
+    config_.solver.reference.dip_deg = 60.0;
+    config_.health_interval = std::chrono::milliseconds(50);
+    attitude_subscription_ = std::move(bus_.subscribe_attitude(attitudes_.handler())).value();
+    survey_subscription_ = std::move(bus_.subscribe_survey_stations(surveys_.handler())).value();
+    health_subscription_ = std::move(bus_.subscribe_health(health_.handler())).value();
+    auto writer = bus_.raw_sample_writer();
+    ASSERT_TRUE(writer.ok());
+    samples_ = std::move(writer).value();
+  }
+
+  std::unique_ptr<mwd::solver::SolverService> start_service() {
+    auto service = std::make_unique<mwd::solver::SolverService>(
+        bus_, config_,
+        std::make_shared<spdlog::logger>("test", std::make_shared<spdlog::sinks::null_sink_mt>()));
+    EXPECT_TRUE(service->start().ok());
+    return service;
+  }
+
+  void publish(const RawSampleMsg& msg) { ASSERT_TRUE(samples_->write(msg).ok()); }
+
+  mwd::solver::SolverServiceConfig config_;
+  mwd::transport::InProcessBus bus_;
+  Collector<AttitudeMsg> attitudes_;
+  Collector<mwd::transport::SurveyStationMsg> surveys_;
+  Collector<mwd::transport::ServiceHealthMsg> health_;
+  std::unique_ptr<mwd::transport::Subscription> attitude_subscription_, survey_subscription_,
+      health_subscription_;
+  std::unique_ptr<mwd::transport::Writer<RawSampleMsg>> samples_;
+};
+
+TEST_F(SolverServiceTest, solves_every_sample_of_a_grid_to_the_true_attitude) {
+  // GIVEN a solver and a noise-free tool visiting a grid of attitudes (no gravity toolface
+  // switch involved: inclination from 5 deg)
+  auto service = start_service();
+  mwd::core::SensorSimulator sim({}, {});
+  std::vector<TrueAttitude> truth;
+  for (double inc = 5.0; inc <= 85.0; inc += 20.0) {
+    for (double az = 0.0; az < 360.0; az += 45.0) {
+      for (double tf = 0.0; tf < 360.0; tf += 90.0) truth.push_back({inc, az, tf});
+    }
+  }
+  // WHEN every attitude is published as one raw sample
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    publish(make_sample("tool-1", i, sim.sample(truth[i]), 1300.0));
+  }
+  // THEN one attitude per sample, in order, matches its truth
+  ASSERT_EQ(attitudes_.messages.size(), truth.size());
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    const AttitudeMsg& a = attitudes_.messages[i];
+    EXPECT_EQ(a.sequence, i);
+    EXPECT_EQ(a.tool_id, "tool-1");
+    EXPECT_EQ(a.qc & mwd::core::kQcInvalidatingMask, 0u);
+    EXPECT_NEAR(a.inclination_deg, truth[i].inclination_deg, 1e-6);
+    EXPECT_LT(angle_error_deg(a.azimuth_magnetic_deg, truth[i].azimuth_magnetic_deg), 1e-6);
+    EXPECT_LT(angle_error_deg(a.toolface_deg, truth[i].toolface_deg), 1e-6);
+    EXPECT_EQ(a.toolface_kind, 0);
+    EXPECT_NEAR(a.total_field_nT, 50000.0, 1e-6);
+    EXPECT_NEAR(a.dip_deg, 60.0, 1e-6);
+    EXPECT_EQ(a.model, "exact");
+  }
+  EXPECT_EQ(service->counters().solutions_published, truth.size());
+  EXPECT_EQ(service->counters().samples_rejected, 0u);
+}
+
+TEST_F(SolverServiceTest, switches_to_magnetic_toolface_below_two_degrees_per_tool) {
+  // GIVEN two tools, one near vertical and one at 30 deg, interleaved
+  auto service = start_service();
+  mwd::core::SensorSimulator sim({}, {});
+  for (std::uint64_t i = 0; i < 10; ++i) {
+    publish(make_sample("near-vertical", i, sim.sample({1.0, 120.0, 40.0}), 1300.0));
+    publish(make_sample("inclined", i, sim.sample({30.0, 120.0, 40.0}), 1300.0));
+  }
+  // THEN each tool keeps its own toolface kind: magnetic (GTF + Az) and gravity
+  ASSERT_EQ(attitudes_.messages.size(), 20u);
+  for (const AttitudeMsg& a : attitudes_.messages) {
+    if (a.tool_id == "near-vertical") {
+      EXPECT_EQ(a.toolface_kind, 1);
+      EXPECT_LT(angle_error_deg(a.toolface_deg, 160.0), 1e-6);
+    } else {
+      EXPECT_EQ(a.toolface_kind, 0);
+      EXPECT_LT(angle_error_deg(a.toolface_deg, 40.0), 1e-6);
+    }
+  }
+}
+
+TEST_F(SolverServiceTest, flags_and_counts_a_sample_with_nan_without_any_angle) {
+  // GIVEN a sample whose inclinometer reading is NaN
+  auto service = start_service();
+  mwd::core::SensorSimulator sim({}, {});
+  RawSampleMsg bad = make_sample("tool-1", 0, sim.sample({30.0, 10.0, 0.0}), 1300.0);
+  bad.alpha_x_deg = std::nan("");
+  // WHEN it is published
+  publish(bad);
+  // THEN an attitude is published (the log keeps it), flagged, with every angle undefined
+  ASSERT_EQ(attitudes_.messages.size(), 1u);
+  const AttitudeMsg& a = attitudes_.messages[0];
+  EXPECT_NE(a.qc & mwd::core::kQcNonFinite, 0u);
+  EXPECT_TRUE(std::isnan(a.inclination_deg));
+  EXPECT_TRUE(std::isnan(a.azimuth_magnetic_deg));
+  EXPECT_TRUE(std::isnan(a.toolface_deg));
+  EXPECT_EQ(service->counters().samples_rejected, 1u);
+}
+
+TEST_F(SolverServiceTest, saturated_magnetometer_gives_inclination_but_no_azimuth) {
+  // GIVEN a sample whose magnetometer reported overflow
+  auto service = start_service();
+  mwd::core::SensorSimulator sim({}, {});
+  RawSampleMsg saturated = make_sample("tool-1", 0, sim.sample({30.0, 10.0, 50.0}), 1300.0);
+  saturated.mag_counts[2] = mwd::core::kHmc5843OverflowCount;
+  saturated.magnetometer_status = mwd::core::kMagnetometerOverflow;
+  // WHEN it is published
+  publish(saturated);
+  // THEN the inclination stands, the magnetic angles are undefined and it counts as rejected
+  ASSERT_EQ(attitudes_.messages.size(), 1u);
+  const AttitudeMsg& a = attitudes_.messages[0];
+  EXPECT_NE(a.qc & mwd::core::kQcMagnetometerSaturated, 0u);
+  EXPECT_NEAR(a.inclination_deg, 30.0, 1e-6);
+  EXPECT_TRUE(std::isnan(a.azimuth_magnetic_deg));
+  EXPECT_EQ(service->counters().samples_rejected, 1u);
+}
+
+TEST_F(SolverServiceTest, drops_and_counts_samples_of_a_tool_not_served) {
+  // GIVEN a solver that serves tool-1 only
+  config_.tools = {"tool-1"};
+  auto service = start_service();
+  mwd::core::SensorSimulator sim({}, {});
+  // WHEN tool-1 and an unknown tool publish
+  publish(make_sample("tool-1", 0, sim.sample({30.0, 10.0, 0.0}), 1300.0));
+  publish(make_sample("stranger", 0, sim.sample({30.0, 10.0, 0.0}), 1300.0));
+  publish(make_sample("stranger", 1, sim.sample({30.0, 10.0, 0.0}), 1300.0));
+  // THEN only tool-1 is solved; the stranger's samples are counted
+  ASSERT_EQ(attitudes_.messages.size(), 1u);
+  EXPECT_EQ(attitudes_.messages[0].tool_id, "tool-1");
+  EXPECT_EQ(service->counters().unknown_tools, 2u);
+  EXPECT_EQ(service->counters().samples_received, 3u);
+}
+
+TEST_F(SolverServiceTest, applies_a_durable_calibration_published_before_it_started) {
+  // GIVEN a tool with hard iron, and its calibration published before the solver starts
+  mwd::core::SensorErrorModel errors;
+  errors.hard_iron_nT = {3000.0, -2000.0, 1500.0};
+  mwd::core::SensorSimulator sim({}, errors);
+  mwd::core::MagCalibration calibration = mwd::core::MagCalibration::from_gain(1300.0);
+  calibration.offset_counts = errors.hard_iron_nT * 1300.0 / 100000.0;
+  calibration.method = "test";
+  auto writer = std::move(bus_.calibration_writer()).value();
+  ASSERT_TRUE(writer->write(mwd::solver::to_mag_calibration_msg(calibration, "tool-1", 1)).ok());
+  auto service = start_service();
+  // WHEN a sample arrives
+  publish(make_sample("tool-1", 0, sim.sample({45.0, 200.0, 300.0}), 1300.0));
+  publish(make_sample("tool-2", 0, sim.sample({45.0, 200.0, 300.0}), 1300.0));
+  // THEN tool-1's field is corrected; tool-2 (no calibration) keeps the hard iron
+  ASSERT_EQ(attitudes_.messages.size(), 2u);
+  EXPECT_LT(angle_error_deg(attitudes_.messages[0].azimuth_magnetic_deg, 200.0), 1e-6);
+  EXPECT_NEAR(attitudes_.messages[0].total_field_nT, 50000.0, 1e-6);
+  EXPECT_GT(std::abs(attitudes_.messages[1].total_field_nT - 50000.0), 500.0);
+  EXPECT_EQ(service->counters().calibrations_applied, 1u);
+}
+
+TEST_F(SolverServiceTest, refuses_a_calibration_with_a_singular_matrix) {
+  auto service = start_service();
+  mwd::transport::MagCalibrationMsg bad;
+  bad.tool_id = "tool-1";
+  bad.matrix = {1, 0, 0, 0, 0, 0, 0, 0, 1};
+  service->on_calibration(bad);
+  EXPECT_EQ(service->counters().calibrations_refused, 1u);
+  EXPECT_EQ(service->counters().calibrations_applied, 0u);
+}
+
+TEST_F(SolverServiceTest, publishes_one_survey_station_per_still_period) {
+  // GIVEN a short stillness window
+  config_.stillness.window_samples = 10;
+  auto service = start_service();
+  mwd::core::SensorErrorModel errors;
+  errors.inclinometer_noise_deg = 0.005;
+  errors.mag_noise_nT = 20.0;
+  mwd::core::SensorSimulator sim({}, errors);
+  std::uint64_t seq = 0;
+  // WHEN the tool holds still for 25 samples, moves, and holds still again for 12
+  for (int i = 0; i < 25; ++i)
+    publish(make_sample("tool-1", seq++, sim.sample({20.0, 75.0, 10.0}), 1300.0));
+  publish(make_sample("tool-1", seq++, sim.sample({25.0, 80.0, 60.0}), 1300.0));
+  for (int i = 0; i < 12; ++i)
+    publish(make_sample("tool-1", seq++, sim.sample({30.0, 85.0, 100.0}), 1300.0));
+  // THEN two stations, at the two held attitudes
+  ASSERT_EQ(surveys_.messages.size(), 2u);
+  EXPECT_NEAR(surveys_.messages[0].attitude.inclination_deg, 20.0, 0.05);
+  EXPECT_LT(angle_error_deg(surveys_.messages[0].attitude.azimuth_magnetic_deg, 75.0), 0.3);
+  EXPECT_EQ(surveys_.messages[0].sample_count, 10u);
+  EXPECT_NEAR(surveys_.messages[1].attitude.inclination_deg, 30.0, 0.05);
+  EXPECT_EQ(surveys_.messages[1].tool_id, "tool-1");
+}
+
+TEST_F(SolverServiceTest, counts_sequence_gaps_and_reports_health_on_stop) {
+  auto service = start_service();
+  mwd::core::SensorSimulator sim({}, {});
+  for (std::uint64_t seq : {0u, 1u, 5u, 6u, 2u}) {
+    publish(make_sample("tool-1", seq, sim.sample({30.0, 10.0, 0.0}), 1300.0));
+  }
+  service->stop();
+  const auto counters = service->counters();
+  EXPECT_EQ(counters.sequence_gaps, 3u);
+  EXPECT_EQ(counters.out_of_order, 1u);
+  ASSERT_FALSE(health_.messages.empty());
+  const auto& last = health_.messages.back();
+  EXPECT_EQ(last.service, "mwd-solver");
+  EXPECT_EQ(last.samples_received, 5u);
+  EXPECT_EQ(last.solutions_published, 5u);
+  EXPECT_NE(last.detail.find("sequence_gaps=3"), std::string::npos);
+}
+
+}  // namespace
