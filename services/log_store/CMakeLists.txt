@@ -1,0 +1,11 @@
+# The attitude log store (SQLite, WAL) and its background writer.
+add_library(mwd_log_store
+  source/log_store.cpp
+  source/log_writer.cpp
+  source/sqlite_util.cpp
+)
+add_library(mwd::log_store ALIAS mwd_log_store)
+target_include_directories(mwd_log_store PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(mwd_log_store
+  PUBLIC mwd::transport spdlog::spdlog Threads::Threads
+  PRIVATE SQLite::SQLite3 mwd_warnings)

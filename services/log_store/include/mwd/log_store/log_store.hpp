@@ -1,0 +1,118 @@
+#pragma once
+// The attitude log: an SQLite file in WAL mode, one row per attitude solution, and the survey
+// stations detected from them. Its schema is versioned (PRAGMA user_version) and migrated forward
+// on open, one transaction per migration.
+//
+// What can fail, always as a Status (never an exception):
+//   open  kIoError          the file cannot be opened or created (missing or unwritable
+//                           directory; missing file when read-only), or SQLite fails
+//         kParseError       the file is not an SQLite database, or is one that is not a log store
+//         kInvalidArgument  its schema version is newer than this build knows, or the path is empty
+//   append, query, ...      kIoError with SQLite's message and result code name (e.g.
+//                           "database is locked (SQLITE_BUSY)", "database or disk is full
+//                           (SQLITE_FULL)"): the caller may retry the same call.
+// A LogStore holds one SQLite connection: use it from one thread at a time.
+
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "mwd/core/status.hpp"
+#include "mwd/transport/messages.hpp"
+
+struct sqlite3;
+struct sqlite3_stmt;
+
+namespace mwd::log_store {
+
+// The schema this build writes. Version 1: the attitude table and its (tool_id, t_sample_ns)
+// index. Version 2: the survey_station table.
+inline constexpr int kLatestSchemaVersion = 2;
+
+struct LogStoreConfig {
+  std::string path;
+  int busy_timeout_ms = 5000;  // how long a write waits for another connection's lock
+  // Read-only: the file must exist and already be a log store; nothing is created, migrated or
+  // written (an older schema version is read as it is).
+  bool read_only = false;
+};
+
+// One logged attitude: the message as it arrived, its row id and when it was written.
+struct StoredAttitude {
+  std::int64_t row_id = 0;
+  std::int64_t t_logged_ns = 0;  // wall clock (ns since the Unix epoch) of the write
+  transport::AttitudeMsg attitude;
+};
+
+// One logged survey station.
+struct StoredSurveyStation {
+  std::int64_t row_id = 0;
+  std::int64_t t_logged_ns = 0;
+  transport::SurveyStationMsg station;
+};
+
+// What the store holds for one tool.
+struct ToolSummary {
+  std::string tool_id;
+  std::uint64_t count = 0;
+  std::int64_t t_first_ns = 0;  // earliest and latest t_sample_ns
+  std::int64_t t_last_ns = 0;
+};
+
+class LogStore {
+ public:
+  // Opens (creating when absent, unless read-only) and migrates to kLatestSchemaVersion;
+  // sets journal_mode=WAL and synchronous=NORMAL.
+  static core::Result<std::unique_ptr<LogStore>> open(const LogStoreConfig& config);
+
+  ~LogStore();
+  LogStore(const LogStore&) = delete;
+  LogStore& operator=(const LogStore&) = delete;
+
+  // Writes the whole batch in one transaction, each row stamped with the same wall-clock time;
+  // on failure nothing of it is written. Undefined (NaN) values are stored as NULL. Sequence
+  // numbers are stored as their 64-bit pattern (values above 2^63 read back exactly but sort
+  // as negative).
+  core::Status append(const std::vector<transport::AttitudeMsg>& batch);
+  core::Status append_survey_station(const transport::SurveyStationMsg& station);
+
+  // Rows with t_from_ns <= t_sample_ns < t_to_ns (either bound optional), ordered by tool,
+  // t_sample_ns, sequence (then row id), at most `limit` of them. NULL reads back as NaN.
+  struct Query {
+    std::string tool_id;  // empty = all tools
+    std::optional<std::int64_t> t_from_ns;
+    std::optional<std::int64_t> t_to_ns;
+    std::optional<std::size_t> limit;
+  };
+  core::Result<std::vector<StoredAttitude>> query(const Query& query) const;
+  // The same rows, one at a time, without holding them all in memory. The visitor returns
+  // false to stop early (that is not a failure).
+  core::Status for_each(const Query& query,
+                        const std::function<bool(const StoredAttitude&)>& visit) const;
+  // Survey stations by tool and t_last_ns range, ordered by tool and t_last_ns.
+  core::Result<std::vector<StoredSurveyStation>> query_survey_stations(const Query& query) const;
+
+  // Number of attitude rows (of one tool, or all when tool_id is empty).
+  core::Result<std::uint64_t> count(const std::string& tool_id = {}) const;
+  // The tools present, sorted by id, with their row counts and time spans.
+  core::Result<std::vector<ToolSummary>> tool_summaries() const;
+  core::Result<std::vector<std::string>> tools() const;
+
+  core::Result<int> schema_version() const;
+  const std::string& path() const { return path_; }
+  bool read_only() const { return read_only_; }
+
+ private:
+  LogStore(sqlite3* db, std::string path, bool read_only);
+
+  sqlite3* db_ = nullptr;
+  sqlite3_stmt* insert_attitude_ = nullptr;  // prepared once, reused by every append
+  std::string path_;
+  bool read_only_ = false;
+};
+
+}  // namespace mwd::log_store

@@ -1,0 +1,93 @@
+#pragma once
+// Writes attitudes to a LogStore from a background thread, so that the caller (a bus callback)
+// never waits for SQLite.
+//
+// The thread takes batches (up to batch_size, or what arrived within flush_interval of the
+// first) and writes each in one transaction. When a write fails (SQLITE_BUSY, disk full, I/O
+// error) it logs the error (rate-limited), counts it, backs off and retries the SAME batch:
+// nothing is dropped and the order of enqueue() calls is the order of the rows. While the store
+// keeps failing, the queue grows (stats().pending says how far behind it is).
+//
+// The one exception is shutdown: the destructor keeps retrying for shutdown_retry_limit, then
+// gives up and logs, as an error, how many attitudes were not written.
+
+#include <chrono>
+#include <condition_variable>
+#include <cstddef>
+#include <cstdint>
+#include <deque>
+#include <memory>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include <spdlog/logger.h>
+
+#include "mwd/log_store/log_store.hpp"
+#include "mwd/transport/messages.hpp"
+
+namespace mwd::log_store {
+
+struct LogWriterConfig {
+  std::size_t batch_size = 256;                   // rows per transaction, at most (0 counts as 1)
+  std::chrono::milliseconds flush_interval{200};  // how long a started batch waits to fill
+  std::chrono::milliseconds retry_backoff{100};   // first wait after a failed write; doubles
+  std::chrono::milliseconds max_retry_backoff{2000};      // ... up to this
+  std::chrono::milliseconds error_log_interval{5000};     // at most one error log line per interval
+  std::chrono::milliseconds shutdown_retry_limit{30000};  // the destructor's patience
+};
+
+struct LogWriterStats {
+  std::uint64_t enqueued = 0;
+  std::uint64_t written = 0;
+  std::uint64_t write_errors = 0;  // failed write attempts (each retried)
+  std::uint64_t pending = 0;       // enqueued - written
+};
+
+class LogWriter {
+ public:
+  // store must not be null. logger may be null (spdlog's default logger is used).
+  LogWriter(std::unique_ptr<LogStore> store, LogWriterConfig config,
+            std::shared_ptr<spdlog::logger> logger);
+  // Flushes everything still queued, retrying (see shutdown_retry_limit), then closes the store.
+  ~LogWriter();
+  LogWriter(const LogWriter&) = delete;
+  LogWriter& operator=(const LogWriter&) = delete;
+
+  // O(1): copies the message into the queue. Never blocks on SQLite, never drops. Thread-safe.
+  void enqueue(const transport::AttitudeMsg& attitude);
+
+  LogWriterStats stats() const;
+
+  // Waits until everything enqueued before the call is written (however long that takes).
+  void flush();
+  // The same with a limit; true when everything enqueued before the call was written.
+  bool flush_for(std::chrono::milliseconds timeout);
+
+ private:
+  void run();
+  void take_batch(std::unique_lock<std::mutex>& lock, std::vector<transport::AttitudeMsg>& batch);
+  // Rate-limited: the first failure of a run, then at most one line per error_log_interval.
+  void report_failure(const core::Status& status, std::uint64_t consecutive, std::uint64_t pending);
+
+  std::unique_ptr<LogStore> store_;  // used by the writer thread only
+  const LogWriterConfig config_;
+  std::shared_ptr<spdlog::logger> logger_;
+
+  mutable std::mutex mutex_;
+  std::condition_variable work_cv_;     // the writer waits for work, or for a stop
+  std::condition_variable written_cv_;  // flush() waits for progress
+  std::deque<transport::AttitudeMsg> queue_;
+  std::uint64_t enqueued_ = 0;
+  std::uint64_t written_ = 0;
+  std::uint64_t write_errors_ = 0;
+  std::uint64_t flush_target_ = 0;  // a flush() waits until written_ reaches it
+  bool stop_ = false;
+  // Touched by the writer thread only.
+  std::chrono::steady_clock::time_point last_error_log_{};
+  std::uint64_t errors_since_log_ = 0;
+
+  std::thread thread_;  // last: starts after everything above is initialized
+};
+
+}  // namespace mwd::log_store

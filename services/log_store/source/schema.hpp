@@ -1,0 +1,78 @@
+#pragma once
+// The log store's schema as an ordered list of migrations. Each runs in its own transaction
+// that also sets PRAGMA user_version, so an interrupted one leaves the previous version whole.
+// Append new versions at the end; never edit a released one.
+
+#include <array>
+
+#include "mwd/log_store/log_store.hpp"
+
+namespace mwd::log_store::detail {
+
+struct Migration {
+  int version;  // the user_version after it ran
+  const char* description;
+  const char* sql;
+};
+
+inline constexpr std::array<Migration, 2> kMigrations{{
+    {1, "attitude table",
+     R"sql(
+CREATE TABLE attitude (
+  id INTEGER PRIMARY KEY,
+  tool_id TEXT NOT NULL,
+  sequence INTEGER NOT NULL,
+  t_sample_ns INTEGER NOT NULL,
+  t_logged_ns INTEGER NOT NULL,
+  inclination_deg REAL,
+  azimuth_magnetic_deg REAL,
+  azimuth_true_deg REAL,
+  azimuth_grid_deg REAL,
+  toolface_deg REAL,
+  toolface_kind INTEGER NOT NULL,
+  gravity_toolface_deg REAL,
+  magnetic_toolface_deg REAL,
+  total_field_nT REAL,
+  total_gravity_g REAL,
+  dip_deg REAL,
+  qc INTEGER NOT NULL,
+  model TEXT NOT NULL
+);
+CREATE INDEX attitude_tool_time ON attitude (tool_id, t_sample_ns);
+)sql"},
+    {2, "survey_station table",
+     R"sql(
+CREATE TABLE survey_station (
+  id INTEGER PRIMARY KEY,
+  tool_id TEXT NOT NULL,
+  t_first_ns INTEGER NOT NULL,
+  t_last_ns INTEGER NOT NULL,
+  t_logged_ns INTEGER NOT NULL,
+  sample_count INTEGER NOT NULL,
+  sequence INTEGER NOT NULL,
+  t_sample_ns INTEGER NOT NULL,
+  inclination_deg REAL,
+  azimuth_magnetic_deg REAL,
+  azimuth_true_deg REAL,
+  azimuth_grid_deg REAL,
+  toolface_deg REAL,
+  toolface_kind INTEGER NOT NULL,
+  gravity_toolface_deg REAL,
+  magnetic_toolface_deg REAL,
+  total_field_nT REAL,
+  total_gravity_g REAL,
+  dip_deg REAL,
+  qc INTEGER NOT NULL,
+  model TEXT NOT NULL,
+  inclination_spread_deg REAL,
+  azimuth_spread_deg REAL,
+  toolface_spread_deg REAL
+);
+CREATE INDEX survey_station_tool_time ON survey_station (tool_id, t_last_ns);
+)sql"},
+}};
+
+static_assert(kMigrations.back().version == kLatestSchemaVersion,
+              "kLatestSchemaVersion must name the last migration");
+
+}  // namespace mwd::log_store::detail
