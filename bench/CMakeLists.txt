@@ -1,3 +1,8 @@
-# Google Benchmark suites. Run them with bench/run_benchmarks.sh (docs/BENCHMARKS.md).
+# Google Benchmark suites and the pipeline latency tool; how to run them: docs/BENCHMARKS.md.
 add_executable(bench_solver bench_solver.cpp)
 target_link_libraries(bench_solver PRIVATE mwd::core benchmark::benchmark mwd_warnings)
+
+# The pipeline latency tool: real solver and gateway processes beside a bare Fast DDS relay.
+if(MWD_BUILD_SERVICES AND MWD_WITH_FASTDDS)
+  add_subdirectory(latency)
+endif()

@@ -46,8 +46,10 @@ PACKAGES=(
   libgtest-dev
   libgmock-dev
   libbenchmark-dev
-  # Not yet: Fast DDS (libfastrtps-dev, libfastcdr-dev, fastddsgen, fastdds-tools) are in
-  # bookworm too; add them here when the first DDS backend lands in the build.
+  # the rig: Fast DDS 2.9 and its IDL generator (fastddsgen, a Java program)
+  libfastrtps-dev
+  libfastcdr-dev
+  fastddsgen
   # Deliberately absent: python3 (no test or script of the project may need it).
 )
 

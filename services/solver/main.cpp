@@ -39,6 +39,7 @@ int main(int argc, char** argv) {
   std::optional<std::string> log_level, model, hemisphere;
   std::optional<double> ref_field_nT, ref_dip_deg, declination_deg, convergence_deg;
   std::vector<std::string> tools;
+  std::optional<int> health_interval_ms;
   transport::FastDdsBusConfig bus_flags;
   app.add_option("--config", config_path, "YAML config file")->check(CLI::ExistingFile);
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error, critical, off");
@@ -49,6 +50,8 @@ int main(int argc, char** argv) {
   app.add_option("--declination-deg", declination_deg, "east positive");
   app.add_option("--convergence-deg", convergence_deg, "grid convergence");
   app.add_option("--tool", tools, "serve only these tools (repeatable; default: every tool)");
+  app.add_option("--health-interval-ms", health_interval_ms, "health topic period")
+      ->check(CLI::PositiveNumber);
   transport::add_bus_options(app, bus_flags);
   CLI11_PARSE(app, argc, argv);
 
@@ -91,6 +94,7 @@ int main(int argc, char** argv) {
   if (ref_dip_deg) config.solver.reference.dip_deg = ref_dip_deg;
   if (declination_deg) config.solver.reference.declination_deg = *declination_deg;
   if (convergence_deg) config.solver.reference.grid_convergence_deg = *convergence_deg;
+  if (health_interval_ms) config.health_interval = std::chrono::milliseconds(*health_interval_ms);
   if (!tools.empty()) config.tools = std::set<std::string>(tools.begin(), tools.end());
   if (auto s = solver::validate_solver_config(config); !s.ok()) return fail(s.message());
 

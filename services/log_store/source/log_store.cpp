@@ -270,7 +270,7 @@ core::Result<std::unique_ptr<LogStore>> LogStore::open(const LogStoreConfig& con
   std::unique_ptr<LogStore> store(new LogStore(connection.release(), path, config.read_only));
   if (!config.read_only) {
     const std::string sql = std::string(
-                                "INSERT INTO attitude (tool_id, sequence, t_sample_ns, "
+                                "INSERT OR IGNORE INTO attitude (tool_id, sequence, t_sample_ns, "
                                 "t_logged_ns, ") +
                             kAttitudeValueColumns +
                             ") VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, "

@@ -15,7 +15,7 @@ struct Migration {
   const char* sql;
 };
 
-inline constexpr std::array<Migration, 2> kMigrations{{
+inline constexpr std::array<Migration, 3> kMigrations{{
     {1, "attitude table",
      R"sql(
 CREATE TABLE attitude (
@@ -69,6 +69,14 @@ CREATE TABLE survey_station (
   toolface_spread_deg REAL
 );
 CREATE INDEX survey_station_tool_time ON survey_station (tool_id, t_last_ns);
+)sql"},
+    // A solution delivered twice (a gateway restarted and given the solver's recent history
+    // again) is the same solution: it is kept once. Earlier duplicates are folded first.
+    {3, "one row per solution",
+     R"sql(
+DELETE FROM attitude WHERE id NOT IN
+  (SELECT MIN(id) FROM attitude GROUP BY tool_id, sequence, t_sample_ns);
+CREATE UNIQUE INDEX attitude_solution ON attitude (tool_id, sequence, t_sample_ns);
 )sql"},
 }};
 

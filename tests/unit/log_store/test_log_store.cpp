@@ -466,3 +466,43 @@ TEST_F(LogStoreTest, survey_stations_round_trip_with_undefined_spreads) {
 
 }  // namespace
 }  // namespace mwd::log_store
+
+namespace mwd::log_store {
+namespace {
+
+TEST_F(LogStoreTest, keeps_a_solution_delivered_twice_once) {
+  // GIVEN a store holding two solutions
+  auto store = open_or_fail(path_);
+  ASSERT_NE(store, nullptr);
+  const auto first = test::make_attitude("T1", 1, 100);
+  const auto second = test::make_attitude("T1", 2, 200);
+  ASSERT_TRUE(store->append({first, second}).ok());
+  // WHEN the same solutions arrive again (a restarted gateway given the recent history)
+  ASSERT_TRUE(store->append({second, test::make_attitude("T1", 3, 300)}).ok());
+  // THEN each solution is there once
+  auto rows = store->query({});
+  ASSERT_TRUE(rows.ok());
+  EXPECT_EQ(sequences(*rows), (std::vector<std::uint64_t>{1, 2, 3}));
+}
+
+TEST_F(LogStoreTest, migration_to_version_3_folds_duplicate_rows_of_version_2) {
+  // GIVEN a version 1 database with a solution stored twice
+  {
+    RawDb raw(path_);
+    raw.exec(kVersion1Schema);
+    raw.exec(
+        "INSERT INTO attitude VALUES (4, 'T1', 7, 1000, 6000, 30.5, 89.4, NULL, NULL, 132.1, 0, "
+        "132.1, NULL, 50000.0, 1.0, 66.0, 0, 'exact');");
+  }
+  // WHEN the store opens and migrates it
+  auto store = open_or_fail(path_);
+  ASSERT_NE(store, nullptr);
+  // THEN the first copy stays and the duplicate is gone
+  auto rows = store->query({});
+  ASSERT_TRUE(rows.ok());
+  ASSERT_EQ(rows->size(), 3u);
+  EXPECT_EQ((*rows)[0].row_id, 1);
+}
+
+}  // namespace
+}  // namespace mwd::log_store

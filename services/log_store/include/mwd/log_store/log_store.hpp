@@ -31,7 +31,7 @@ namespace mwd::log_store {
 
 // The schema this build writes. Version 1: the attitude table and its (tool_id, t_sample_ns)
 // index. Version 2: the survey_station table.
-inline constexpr int kLatestSchemaVersion = 2;
+inline constexpr int kLatestSchemaVersion = 3;
 
 struct LogStoreConfig {
   std::string path;

@@ -1,0 +1,172 @@
+#!/usr/bin/env bash
+# Starts the whole rig on one host: mwd-monitor (the legacy surface equipment, reading a
+# pseudo-terminal it opens), mwd-gateway (writing the other end and the log store), mwd-solver
+# and mwd-acquisition, each its own process. Shows the monitor's live values; stops everything
+# on Ctrl-C, SIGTERM or after --seconds N, and checks that no process and no shared-memory file
+# of the run is left behind.
+#
+# Usage: deploy/rig.sh [options]     (deploy/rig.sh --help)
+set -euo pipefail
+
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+
+usage() {
+  cat <<'USAGE'
+Usage: deploy/rig.sh [options]
+
+Runs mwd-monitor, mwd-gateway, mwd-solver and mwd-acquisition as separate processes, the serial
+line on a pseudo-terminal pair, the log store in an SQLite file.
+
+  --seconds N        stop after N seconds (default: run until Ctrl-C)
+  --config-dir DIR   use DIR/acquisition.yaml, DIR/solver.yaml, DIR/gateway.yaml and
+                     DIR/monitor.yaml where present (default: the services' embedded defaults)
+  --scenario FILE    the simulator scenario (default: the acquisition's embedded demo scenario)
+  --work-dir DIR     where the log store, the pty link and the service logs go
+                     (default: build/rig)
+  --domain-id N      DDS domain id (default: 0, or the configs')
+  --qos-file FILE    Fast DDS XML profiles (default: the built-in single-host profiles)
+  --bin-dir DIR      where the executables are (default: build/bin)
+  --csv              the monitor prints CSV instead of live lines
+  --help             this text
+
+Each service's log goes to WORK_DIR/<service>.log; the monitor's output to the terminal.
+USAGE
+}
+
+die() { printf 'rig.sh: ERROR: %s\n' "$*" >&2; exit 2; }
+say() { printf '=== rig.sh: %s\n' "$*" >&2; }
+
+seconds=""
+config_dir=""
+scenario=""
+work_dir="$ROOT/build/rig"
+domain_id=""
+qos_file=""
+bin_dir="$ROOT/build/bin"
+monitor_csv=0
+while [[ $# -gt 0 ]]; do
+  case "$1" in
+    -h | --help) usage; exit 0 ;;
+    --seconds) [[ $# -ge 2 ]] || die "--seconds needs a value"; seconds="$2"; shift 2 ;;
+    --config-dir) [[ $# -ge 2 ]] || die "--config-dir needs a value"; config_dir="$2"; shift 2 ;;
+    --scenario) [[ $# -ge 2 ]] || die "--scenario needs a value"; scenario="$2"; shift 2 ;;
+    --work-dir) [[ $# -ge 2 ]] || die "--work-dir needs a value"; work_dir="$2"; shift 2 ;;
+    --domain-id) [[ $# -ge 2 ]] || die "--domain-id needs a value"; domain_id="$2"; shift 2 ;;
+    --qos-file) [[ $# -ge 2 ]] || die "--qos-file needs a value"; qos_file="$2"; shift 2 ;;
+    --bin-dir) [[ $# -ge 2 ]] || die "--bin-dir needs a value"; bin_dir="$2"; shift 2 ;;
+    --csv) monitor_csv=1; shift ;;
+    *) die "unknown argument '$1' (see --help)" ;;
+  esac
+done
+[[ -z "$seconds" || "$seconds" =~ ^[0-9]+([.][0-9]+)?$ ]] || die "--seconds needs a number, not '$seconds'"
+[[ -z "$domain_id" || "$domain_id" =~ ^[0-9]+$ ]] || die "--domain-id needs a number, not '$domain_id'"
+[[ -z "$config_dir" || -d "$config_dir" ]] || die "--config-dir '$config_dir' is not a directory"
+[[ -z "$scenario" || -f "$scenario" ]] || die "--scenario '$scenario' does not exist"
+[[ -z "$qos_file" || -f "$qos_file" ]] || die "--qos-file '$qos_file' does not exist"
+for exe in mwd-monitor mwd-gateway mwd-solver mwd-acquisition; do
+  [[ -x "$bin_dir/$exe" ]] || die "$bin_dir/$exe is missing: build first (cmake --build build)"
+done
+
+mkdir -p "$work_dir"
+work_dir="$(cd "$work_dir" && pwd)"
+tty_link="$work_dir/ttyMWD0"
+log_store="$work_dir/mwd-log.sqlite"
+
+# Arguments every DDS service shares.
+common=()
+[[ -n "$domain_id" ]] && common+=(--domain-id "$domain_id")
+[[ -n "$qos_file" ]] && common+=(--qos-file "$qos_file")
+config_of() {  # config_of SERVICE: the --config arguments for it, if the user gave one
+  [[ -n "$config_dir" && -f "$config_dir/$1.yaml" ]] && printf '%s\n' --config "$config_dir/$1.yaml"
+  return 0
+}
+mapfile -t monitor_config < <(config_of monitor)
+mapfile -t gateway_config < <(config_of gateway)
+mapfile -t solver_config < <(config_of solver)
+mapfile -t acquisition_config < <(config_of acquisition)
+
+# Shared-memory files of Fast DDS present before the run, to tell what the run leaves behind.
+shm_before="$(ls /dev/shm 2>/dev/null | sort || true)"
+
+pids=()
+names=()
+start() {  # start NAME COMMAND...: in the background, its stderr to WORK_DIR/NAME.log
+  local name="$1"
+  shift
+  "$@" 2>>"$work_dir/$name.log" &
+  pids+=($!)
+  names+=("$name")
+}
+
+stopping=0
+stop_all() {
+  [[ $stopping -eq 1 ]] && return
+  stopping=1
+  # Downstream last, so the monitor sees every frame the gateway writes.
+  local i pid deadline
+  for ((i = ${#pids[@]} - 1; i >= 0; i--)); do
+    pid="${pids[i]}"
+    kill -TERM "$pid" 2>/dev/null || true
+    deadline=$((SECONDS + 15))
+    while kill -0 "$pid" 2>/dev/null && [[ $SECONDS -lt $deadline ]]; do sleep 0.1; done
+    if kill -0 "$pid" 2>/dev/null; then
+      say "${names[i]} did not stop within 15 s: killing it"
+      kill -KILL "$pid" 2>/dev/null || true
+    fi
+    wait "$pid" 2>/dev/null || true
+  done
+}
+trap 'stop_all' EXIT
+trap 'say "stopping"; stop_all; exit 0' INT TERM
+
+: >"$work_dir/monitor.log"
+rm -f "$tty_link"
+monitor_args=(--pty-link "$tty_link" --stats)
+[[ $monitor_csv -eq 1 ]] && monitor_args+=(--csv)
+start monitor "$bin_dir/mwd-monitor" "${monitor_config[@]}" "${monitor_args[@]}"
+for _ in $(seq 100); do [[ -e "$tty_link" ]] && break; sleep 0.05; done
+[[ -e "$tty_link" ]] || die "mwd-monitor did not open its pseudo-terminal (see $work_dir/monitor.log)"
+
+say "serial line: $tty_link; log store: $log_store; service logs: $work_dir/*.log"
+start gateway "$bin_dir/mwd-gateway" "${gateway_config[@]}" "${common[@]}" \
+  --device "$tty_link" --log-store "$log_store"
+start solver "$bin_dir/mwd-solver" "${solver_config[@]}" "${common[@]}"
+acquisition_args=()
+[[ -n "$scenario" ]] && acquisition_args+=(--scenario "$scenario")
+start acquisition "$bin_dir/mwd-acquisition" "${acquisition_config[@]}" "${common[@]}" \
+  "${acquisition_args[@]}"
+
+if [[ -n "$seconds" ]]; then
+  end=$(awk -v s="$SECONDS" -v d="$seconds" 'BEGIN { printf "%d", s + d + 0.999 }')
+  while [[ $SECONDS -lt $end ]]; do
+    for i in "${!pids[@]}"; do
+      kill -0 "${pids[i]}" 2>/dev/null || { say "${names[i]} exited early (see $work_dir/${names[i]}.log)"; end=0; }
+    done
+    sleep 0.2
+  done
+else
+  wait -n "${pids[@]}" || true
+  say "a service exited (see the logs in $work_dir)"
+fi
+stop_all
+
+status=0
+for i in "${!pids[@]}"; do
+  if kill -0 "${pids[i]}" 2>/dev/null; then
+    say "${names[i]} is still running"
+    status=1
+  fi
+done
+shm_after="$(ls /dev/shm 2>/dev/null | sort || true)"
+left="$(comm -13 <(printf '%s\n' "$shm_before") <(printf '%s\n' "$shm_after") | grep -i fastrtps || true)"
+if [[ -n "$left" ]]; then
+  say "shared-memory files left behind: $(echo "$left" | tr '\n' ' ')"
+  status=1
+else
+  say "stopped cleanly: no process and no shared-memory file left behind"
+fi
+if [[ -x "$bin_dir/mwd-log" && -f "$log_store" ]]; then
+  say "log store: $("$bin_dir/mwd-log" --store "$log_store" --tools 2>&1 | tr '\n' ' ')"
+fi
+trap - EXIT
+exit $status

@@ -1,0 +1,262 @@
+// The rig end to end: mwd-acquisition, mwd-solver and mwd-gateway as real processes on a private
+// DDS domain, the serial line on a real pty, the log store a real SQLite file.
+#include <cmath>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "mwd/common/csv.hpp"
+#include "rig_fixture.hpp"
+
+namespace mwd::test {
+namespace {
+
+using namespace std::chrono_literals;
+
+double angle_error_deg(double a, double b) {
+  return std::abs(std::remainder(a - b, 360.0));
+}
+
+struct Truth {
+  double inclination_deg, azimuth_deg, toolface_deg;
+};
+
+// tool -> sequence -> the simulator's true attitude, from mwd-acquisition --truth-csv.
+std::map<std::string, std::map<std::uint64_t, Truth>> read_truth(const std::string& path) {
+  std::map<std::string, std::map<std::uint64_t, Truth>> truth;
+  std::ifstream in(path);
+  common::CsvReader reader(in);
+  auto header = reader.read_header();
+  if (!header.ok()) return truth;
+  const auto column = [&](const std::string& name) {
+    for (std::size_t i = 0; i < header->size(); ++i) {
+      if ((*header)[i] == name) return static_cast<int>(i);
+    }
+    return -1;
+  };
+  const int tool = column("tool_id"), seq = column("sequence"), inc = column("inclination_deg"),
+            az = column("azimuth_deg"), tf = column("toolface_deg");
+  if (tool < 0 || seq < 0 || inc < 0 || az < 0 || tf < 0) return truth;
+  while (auto row = reader.read_row()) {
+    if (!row->ok()) continue;
+    const auto& cells = row->value();
+    truth[cells[tool]][std::stoull(cells[seq])] = {std::stod(cells[inc]), std::stod(cells[az]),
+                                                   std::stod(cells[tf])};
+  }
+  return truth;
+}
+
+// Noise-free sensors: what the rig reports is the model's, and the exact model is exact.
+std::string scenario(const std::string& tools_yaml, double rate_hz = 50.0) {
+  std::ostringstream out;
+  out << "rate_hz: " << rate_hz << R"(
+seed: 3
+earth: {total_field_nT: 50000, dip_deg: 60, declination_deg: 0}
+errors:
+  inclinometer: {quantize: false, noise_deg: 0}
+  magnetometer: {gain: 1, quantize: false, noise_nT: 0}
+tools:
+)" << tools_yaml;
+  return out.str();
+}
+
+const char* kOneTool = R"(  - id: tool-1
+    at_end: loop
+    program:
+      - {inclination_deg: 30, azimuth_deg: 89.4, toolface_deg: 132.1, hold_s: 1}
+      - {inclination_deg: 45, azimuth_deg: 200, toolface_deg: 10, ramp_s: 1, hold_s: 1}
+      - {inclination_deg: 1.0, azimuth_deg: 300, toolface_deg: 50, ramp_s: 1, hold_s: 1}
+)";
+
+class RigEndToEndTest : public RigTest {
+ protected:
+  // Waits until the log store holds `expected` rows (of `tool`, or all).
+  bool wait_for_log(std::uint64_t expected, const std::string& tool = {},
+                    std::chrono::milliseconds timeout = 30s) {
+    return eventually([&] { return log_count("log.sqlite", tool) >= expected; }, timeout, 200ms);
+  }
+};
+
+TEST_F(RigEndToEndTest, frames_and_log_store_match_the_simulated_truth) {
+  // GIVEN the rig on a pty, a noise-free tool and a known scenario of 200 samples at 50 Hz
+  LegacyLine line;
+  ASSERT_TRUE(line.ok());
+  write_file("scenario.yaml", scenario(kOneTool));
+  auto& gateway =
+      start("gateway", "mwd-gateway",
+            {"--device", line.device(), "--tool-id", "tool-1", "--log-store", path("log.sqlite")});
+  auto& solver = start("solver", "mwd-solver", {"--ref-field-nt", "50000", "--ref-dip-deg", "60"});
+  std::this_thread::sleep_for(1500ms);  // discovery, so that no sample precedes the solver
+  // WHEN the acquisition publishes its samples and stops
+  auto& acquisition = start(
+      "acquisition", "mwd-acquisition",
+      {"--scenario", path("scenario.yaml"), "--count", "200", "--truth-csv", path("truth.csv")});
+  ASSERT_EQ(acquisition.wait_for_exit(30s), 0) << acquisition.err();
+  ASSERT_TRUE(wait_for_log(200)) << "log holds " << log_count("log.sqlite") << "\n"
+                                 << gateway.err() << solver.err();
+  EXPECT_EQ(gateway.stop(), 0) << gateway.err();
+  EXPECT_EQ(solver.stop(), 0) << solver.err();
+
+  // THEN the log store holds every solution, once, with the true values
+  const auto truth = read_truth(path("truth.csv"));
+  ASSERT_EQ(truth.count("tool-1"), 1u);
+  ASSERT_EQ(truth.at("tool-1").size(), 200u);
+  auto store = open_log("log.sqlite");
+  ASSERT_TRUE(store);
+  auto rows = store->query({});
+  ASSERT_TRUE(rows.ok()) << rows.status().message();
+  ASSERT_EQ(rows->size(), 200u);
+  std::set<std::uint64_t> sequences;
+  for (const auto& row : *rows) {
+    const auto& a = row.attitude;
+    sequences.insert(a.sequence);
+    const Truth& t = truth.at("tool-1").at(a.sequence);
+    EXPECT_NEAR(a.inclination_deg, t.inclination_deg, 1e-6) << a.sequence;
+    EXPECT_LT(angle_error_deg(a.azimuth_magnetic_deg, t.azimuth_deg), 1e-6) << a.sequence;
+    EXPECT_LT(angle_error_deg(a.toolface_deg, t.toolface_deg), 1e-6) << a.sequence;
+    EXPECT_EQ(a.toolface_kind, t.inclination_deg < 2.0 ? 1 : 0) << a.sequence;
+  }
+  EXPECT_EQ(sequences.size(), 200u);
+  EXPECT_EQ(*sequences.begin(), truth.at("tool-1").begin()->first);
+
+  // AND every frame at the far end of the line is one of the true attitudes, to 0.1 deg
+  const auto frames = line.frames();
+  ASSERT_GE(frames.size(), 20u);
+  EXPECT_EQ(line.stats().bad_bytes, 0u);
+  EXPECT_EQ(line.stats().rejected_frames, 0u);
+  for (const auto& frame : frames) {
+    bool matched = false;
+    for (const auto& [seq, t] : truth.at("tool-1")) {
+      if (std::abs(frame.inclination_deg - t.inclination_deg) <= 0.0501 &&
+          angle_error_deg(frame.azimuth_deg, t.azimuth_deg) <= 0.0501 &&
+          angle_error_deg(frame.toolface_deg, t.toolface_deg) <= 0.0501) {
+        matched = true;
+        break;
+      }
+    }
+    EXPECT_TRUE(matched) << "frame " << frame.inclination_deg << " " << frame.azimuth_deg << " "
+                         << frame.toolface_deg << " matches no true attitude";
+  }
+}
+
+TEST_F(RigEndToEndTest, serves_several_tools_at_once) {
+  // GIVEN three tools in one scenario and a gateway whose line carries tool-2
+  LegacyLine line;
+  ASSERT_TRUE(line.ok());
+  write_file("scenario.yaml", scenario(R"(  - id: tool-1
+    program: [{inclination_deg: 10, azimuth_deg: 10, toolface_deg: 10, hold_s: 10}]
+  - id: tool-2
+    program: [{inclination_deg: 20, azimuth_deg: 120, toolface_deg: 220, hold_s: 10}]
+  - id: tool-3
+    program: [{inclination_deg: 60, azimuth_deg: 250, toolface_deg: 330, hold_s: 10}]
+)"));
+  auto& gateway =
+      start("gateway", "mwd-gateway",
+            {"--device", line.device(), "--tool-id", "tool-2", "--log-store", path("log.sqlite")});
+  auto& solver = start("solver", "mwd-solver", {});
+  std::this_thread::sleep_for(1500ms);
+  // WHEN 100 samples of each are published
+  auto& acquisition = start("acquisition", "mwd-acquisition",
+                            {"--scenario", path("scenario.yaml"), "--count", "100"});
+  ASSERT_EQ(acquisition.wait_for_exit(30s), 0) << acquisition.err();
+  ASSERT_TRUE(wait_for_log(300)) << gateway.err() << solver.err();
+  EXPECT_EQ(gateway.stop(), 0);
+  EXPECT_EQ(solver.stop(), 0);
+  // THEN each tool has its own 100 solutions with its own attitude, and the line only tool-2's
+  const std::map<std::string, Truth> held{
+      {"tool-1", {10, 10, 10}}, {"tool-2", {20, 120, 220}}, {"tool-3", {60, 250, 330}}};
+  auto store = open_log("log.sqlite");
+  ASSERT_TRUE(store);
+  for (const auto& [tool, t] : held) {
+    log_store::LogStore::Query query;
+    query.tool_id = tool;
+    auto rows = store->query(query);
+    ASSERT_TRUE(rows.ok());
+    ASSERT_EQ(rows->size(), 100u) << tool;
+    for (const auto& row : *rows) {
+      EXPECT_NEAR(row.attitude.inclination_deg, t.inclination_deg, 1e-6) << tool;
+      EXPECT_LT(angle_error_deg(row.attitude.azimuth_magnetic_deg, t.azimuth_deg), 1e-6) << tool;
+    }
+  }
+  const auto frames = line.frames();
+  ASSERT_FALSE(frames.empty());
+  for (const auto& frame : frames) {
+    EXPECT_NEAR(frame.inclination_deg, 20.0, 0.0501);
+    EXPECT_NEAR(frame.azimuth_deg, 120.0, 0.0501);
+    EXPECT_NEAR(frame.toolface_deg, 220.0, 0.0501);
+  }
+}
+
+TEST_F(RigEndToEndTest, solver_and_gateway_that_start_late_join_the_running_rig) {
+  // GIVEN an acquisition already publishing (10 s of samples at 50 Hz)
+  LegacyLine line;
+  ASSERT_TRUE(line.ok());
+  write_file("scenario.yaml", scenario(kOneTool));
+  auto& acquisition = start("acquisition", "mwd-acquisition",
+                            {"--scenario", path("scenario.yaml"), "--count", "500"});
+  std::this_thread::sleep_for(2s);
+  // WHEN the solver and then the gateway start late
+  auto& solver = start("solver", "mwd-solver", {});
+  std::this_thread::sleep_for(2s);
+  auto& gateway =
+      start("gateway", "mwd-gateway",
+            {"--device", line.device(), "--tool-id", "tool-1", "--log-store", path("log.sqlite")});
+  ASSERT_EQ(acquisition.wait_for_exit(30s), 0) << acquisition.err();
+  std::this_thread::sleep_for(1s);
+  EXPECT_EQ(gateway.stop(), 0) << gateway.err();
+  EXPECT_EQ(solver.stop(), 0) << solver.err();
+  // THEN from the moment each joined, nothing is missing: the log's sequence numbers run
+  // without a gap up to the last sample, and frames reach the line
+  auto store = open_log("log.sqlite");
+  ASSERT_TRUE(store);
+  auto rows = store->query({});
+  ASSERT_TRUE(rows.ok());
+  ASSERT_GT(rows->size(), 50u);
+  std::set<std::uint64_t> sequences;
+  for (const auto& row : *rows) sequences.insert(row.attitude.sequence);
+  EXPECT_EQ(*sequences.rbegin(), 499u);
+  EXPECT_EQ(*sequences.rbegin() - *sequences.begin() + 1, sequences.size());
+  EXPECT_FALSE(line.frames().empty());
+}
+
+TEST_F(RigEndToEndTest, gateway_restarted_mid_run_logs_every_solution_after_it) {
+  // GIVEN the whole rig running
+  LegacyLine line;
+  ASSERT_TRUE(line.ok());
+  write_file("scenario.yaml", scenario(kOneTool));
+  const std::vector<std::string> gateway_args{"--device", line.device(), "--tool-id",
+                                              "tool-1",   "--log-store", path("log.sqlite")};
+  auto* gateway = &start("gateway-1", "mwd-gateway", gateway_args);
+  auto& solver = start("solver", "mwd-solver", {});
+  std::this_thread::sleep_for(1500ms);
+  auto& acquisition = start("acquisition", "mwd-acquisition",
+                            {"--scenario", path("scenario.yaml"), "--count", "400"});
+  // WHEN the gateway is stopped and started again while samples flow
+  std::this_thread::sleep_for(2s);
+  ASSERT_EQ(gateway->stop(), 0) << gateway->err();
+  const std::uint64_t before_restart = log_count("log.sqlite");
+  const std::size_t frames_before = line.frames().size();
+  std::this_thread::sleep_for(1s);
+  gateway = &start("gateway-2", "mwd-gateway", gateway_args);
+  ASSERT_EQ(acquisition.wait_for_exit(30s), 0) << acquisition.err();
+  std::this_thread::sleep_for(2s);
+  EXPECT_EQ(gateway->stop(), 0) << gateway->err();
+  EXPECT_EQ(solver.stop(), 0);
+  // THEN the first run's rows are kept, the second run logs up to the last sample, no row is
+  // there twice, and frames resumed on the line
+  ASSERT_GT(before_restart, 20u);
+  auto store = open_log("log.sqlite");
+  ASSERT_TRUE(store);
+  auto rows = store->query({});
+  ASSERT_TRUE(rows.ok());
+  std::multiset<std::uint64_t> sequences;
+  for (const auto& row : *rows) sequences.insert(row.attitude.sequence);
+  EXPECT_EQ(*sequences.begin(), 0u);
+  EXPECT_EQ(*sequences.rbegin(), 399u);
+  for (std::uint64_t s : sequences) EXPECT_EQ(sequences.count(s), 1u) << "sequence " << s;
+  EXPECT_GT(rows->size(), before_restart + 100);
+  EXPECT_GT(line.frames().size(), frames_before);
+}
+
+}  // namespace
+}  // namespace mwd::test
