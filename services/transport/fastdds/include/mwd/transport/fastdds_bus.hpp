@@ -2,12 +2,28 @@
 // The Fast DDS backend of MessageBus: one DomainParticipant per bus, topics keyed by tool id,
 // QoS from Fast DDS XML profiles (deploy/fastdds/), never from code.
 //
-// Failures: make_fastdds_bus fails (kIoError / kInvalidArgument) when the profiles file cannot
-// be read or parsed, a named profile does not exist, or the participant cannot start.
+// Profiles: participant `participant_profile` (default "mwd_participant"); for topic T (see
+// fastdds_topics.hpp) data_writer "T.writer" and data_reader "T.reader", unless
+// writer_profiles / reader_profiles name another one for T.
+//
+// Failures: make_fastdds_bus fails with kIoError when the profiles file cannot be read or the
+// participant cannot start, kParseError when Fast DDS cannot parse the file, kInvalidArgument
+// when the participant profile does not exist, the domain id is out of range or a profile
+// override names an unknown topic. An endpoint (writer or subscription) fails with
+// kInvalidArgument when its profile does not exist and kIoError when Fast DDS refuses it.
+//
+// Threads: handlers run on Fast DDS's receive threads. Destroying a Subscription waits for a
+// running handler, so a handler must not destroy its own Subscription. Endpoints keep the
+// participant alive: they may outlive the bus object that made them.
+//
+// Fast DDS keeps XML profiles per process: the first definition of a profile name wins. The
+// built-in profiles are loaded once per process; a process should use one profiles source.
 
+#include <map>
 #include <memory>
 #include <string>
 
+#include <spdlog/logger.h>
 #include <yaml-cpp/yaml.h>
 
 #include "mwd/core/status.hpp"
@@ -19,6 +35,8 @@ class App;
 
 namespace mwd::transport {
 
+inline constexpr int kMaxDomainId = 232;  // the highest id whose UDP ports fit in 16 bits
+
 struct FastDdsBusConfig {
   int domain_id = 0;
   // A Fast DDS XML profiles file. Empty: the profiles built into the binary (the single-host
@@ -28,12 +46,22 @@ struct FastDdsBusConfig {
   std::string participant_profile = "mwd_participant";
   // Shown in discovery tools; services pass their own name.
   std::string participant_name = "mwd";
+  // topic -> profile name, replacing "<topic>.writer" / "<topic>.reader" for that topic
+  // (e.g. {"mwd/attitude", "mwd/attitude.latest.reader"} for a reader that wants the latest
+  // solution of each tool on joining).
+  std::map<std::string, std::string> writer_profiles;
+  std::map<std::string, std::string> reader_profiles;
+  // Received samples that cannot be converted are dropped, counted and logged here;
+  // null: spdlog's default logger.
+  std::shared_ptr<spdlog::logger> logger;
 };
 
 core::Result<std::unique_ptr<MessageBus>> make_fastdds_bus(const FastDdsBusConfig& config);
 
 // The `bus:` section of a service's YAML config (keys domain_id, qos_file,
-// participant_profile); unknown keys are rejected. `where` names the file in errors.
+// participant_profile, writer_profiles, reader_profiles); unknown keys and unknown topics are
+// rejected. `where` names the file in errors. Relative qos_file paths are taken as they are
+// (relative to the working directory).
 core::Status read_bus_config(const YAML::Node& bus_section, FastDdsBusConfig& config,
                              const std::string& where);
 

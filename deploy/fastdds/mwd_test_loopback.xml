@@ -1,0 +1,167 @@
+<?xml version="1.0" encoding="UTF-8" ?>
+<!--
+  Profile names (the code looks them up by these names):
+    participant   "mwd_participant"
+    per topic T in mwd/raw_sample, mwd/attitude, mwd/mag_calibration, mwd/survey_station,
+    mwd/service_health:
+      data_writer "T.writer"          e.g. "mwd/raw_sample.writer"
+      data_reader "T.reader"          e.g. "mwd/raw_sample.reader"
+    and "mwd/attitude.latest.reader" (TRANSIENT_LOCAL: the latest solution of each tool on join).
+  Topic names, type names and the IDL: idl/mwd/*.idl. Keep the endpoint profiles of
+  mwd_single_host.xml and mwd_test_loopback.xml identical; only the participant differs.
+
+  mwd_test_loopback.xml: for tests, each on its own domain id. UDPv4 on 127.0.0.1 only (no
+  shared memory, no built-in transports, nothing leaves the host); the loopback interface has
+  no multicast, so discovery goes to unicast initial peers on 127.0.0.1. Intraprocess delivery
+  is off, so two buses in one test process really talk over UDP.
+-->
+<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <profiles>
+    <transport_descriptors>
+      <transport_descriptor>
+        <transport_id>mwd_udpv4_loopback</transport_id>
+        <type>UDPv4</type>
+        <interfaceWhiteList>
+          <address>127.0.0.1</address>
+        </interfaceWhiteList>
+        <!-- participants per domain that unicast discovery reaches on this host -->
+        <maxInitialPeersRange>32</maxInitialPeersRange>
+      </transport_descriptor>
+    </transport_descriptors>
+
+    <participant profile_name="mwd_participant">
+      <rtps>
+        <builtin>
+          <initialPeersList>
+            <locator>
+              <udpv4>
+                <address>127.0.0.1</address>
+              </udpv4>
+            </locator>
+          </initialPeersList>
+        </builtin>
+        <userTransports>
+          <transport_id>mwd_udpv4_loopback</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+      </rtps>
+    </participant>
+
+    <!-- mwd/raw_sample: every sample matters to the solver and the recorder; a bounded history
+         per tool keeps a slow reader from stalling the writer forever. -->
+    <data_writer profile_name="mwd/raw_sample.writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>100</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="mwd/raw_sample.reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>100</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+    </data_reader>
+
+    <!-- mwd/attitude: the writer keeps its recent history TRANSIENT_LOCAL, so a late gateway
+         can get the latest solution of each tool; ordinary readers stay VOLATILE (live data
+         only), the ".latest" reader asks for what the writer kept. -->
+    <data_writer profile_name="mwd/attitude.writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>100</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="mwd/attitude.reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>100</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+    </data_reader>
+    <data_reader profile_name="mwd/attitude.latest.reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+    </data_reader>
+
+    <!-- mwd/mag_calibration: durable, the latest calibration of each tool reaches a solver
+         that starts later. -->
+    <data_writer profile_name="mwd/mag_calibration.writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="mwd/mag_calibration.reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+    </data_reader>
+
+    <!-- mwd/survey_station: durable, a late surveyor gets the recent stations of each tool. -->
+    <data_writer profile_name="mwd/survey_station.writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>100</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="mwd/survey_station.reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>100</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+    </data_reader>
+
+    <!-- mwd/service_health: periodic counters; only the newest few matter. -->
+    <data_writer profile_name="mwd/service_health.writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>5</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="mwd/service_health.reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>5</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+    </data_reader>
+  </profiles>
+
+  <library_settings>
+    <intraprocess_delivery>OFF</intraprocess_delivery>
+  </library_settings>
+</dds>

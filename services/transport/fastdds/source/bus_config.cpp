@@ -1,0 +1,89 @@
+// The bus settings a service takes from its YAML file and its command line.
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "mwd/runtime/yaml_config.hpp"
+#include "mwd/transport/fastdds_bus.hpp"
+#include "mwd/transport/fastdds_topics.hpp"
+
+namespace mwd::transport {
+namespace {
+
+core::Status read_profile_map(const YAML::Node& section, const std::string& key,
+                              std::map<std::string, std::string>& profiles,
+                              const std::string& where) {
+  const YAML::Node node = section[key];
+  if (!node) return {};
+  if (!node.IsMap()) {
+    return {core::StatusCode::kInvalidArgument,
+            where + "." + key + ": must be a map of topic: profile name (line " +
+                std::to_string(node.Mark().line + 1) + ")"};
+  }
+  std::map<std::string, std::string> parsed;
+  if (auto status = runtime::read_optional(section, key, parsed, where); !status.ok()) {
+    return status;
+  }
+  for (const auto& [topic, profile] : parsed) {
+    if (find_fastdds_topic(topic) == nullptr) {
+      return {core::StatusCode::kInvalidArgument,
+              where + "." + key + ": unknown topic '" + topic + "'"};
+    }
+    if (profile.empty()) {
+      return {core::StatusCode::kInvalidArgument,
+              where + "." + key + "." + topic + ": empty profile name"};
+    }
+  }
+  profiles = std::move(parsed);
+  return {};
+}
+
+}  // namespace
+
+core::Status read_bus_config(const YAML::Node& bus_section, FastDdsBusConfig& config,
+                             const std::string& where) {
+  if (!bus_section.IsMap()) {
+    return {core::StatusCode::kInvalidArgument,
+            where +
+                ": must be a map (domain_id, qos_file, participant_profile, "
+                "writer_profiles, reader_profiles)"};
+  }
+  if (auto status = runtime::reject_unknown_keys(
+          bus_section,
+          {"domain_id", "qos_file", "participant_profile", "writer_profiles", "reader_profiles"},
+          where);
+      !status.ok()) {
+    return status;
+  }
+  // Into a copy: a bad section leaves the caller's config as it was.
+  FastDdsBusConfig parsed = config;
+  for (auto status :
+       {runtime::read_optional(bus_section, "domain_id", parsed.domain_id, where),
+        runtime::read_optional(bus_section, "qos_file", parsed.qos_file, where),
+        runtime::read_optional(bus_section, "participant_profile", parsed.participant_profile,
+                               where),
+        read_profile_map(bus_section, "writer_profiles", parsed.writer_profiles, where),
+        read_profile_map(bus_section, "reader_profiles", parsed.reader_profiles, where)}) {
+    if (!status.ok()) return status;
+  }
+  if (parsed.domain_id < 0 || parsed.domain_id > kMaxDomainId) {
+    return {core::StatusCode::kInvalidArgument,
+            where + ".domain_id: " + std::to_string(parsed.domain_id) + " is not in 0.." +
+                std::to_string(kMaxDomainId)};
+  }
+  if (parsed.participant_profile.empty()) {
+    return {core::StatusCode::kInvalidArgument, where + ".participant_profile: empty"};
+  }
+  config = std::move(parsed);
+  return {};
+}
+
+void add_bus_options(CLI::App& app, FastDdsBusConfig& config) {
+  app.add_option("--domain-id", config.domain_id, "DDS domain id")
+      ->check(CLI::Range(0, kMaxDomainId));
+  app.add_option("--qos-file", config.qos_file,
+                 "Fast DDS XML profiles file (default: the built-in single-host profiles)")
+      ->check(CLI::ExistingFile);
+}
+
+}  // namespace mwd::transport

@@ -1,0 +1,389 @@
+#include "mwd/transport/fastdds_bus.hpp"
+
+#include <atomic>
+#include <cstdint>
+#include <exception>
+#include <fstream>
+#include <mutex>
+#include <string>
+#include <utility>
+
+#include <spdlog/spdlog.h>
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include "convert.hpp"
+#include "mwd/transport/fastdds_topics.hpp"
+
+namespace mwd::transport {
+namespace {
+
+namespace dds = eprosima::fastdds::dds;
+using eprosima::fastrtps::types::ReturnCode_t;
+
+// Fast DDS keeps profiles per process and does not guard concurrent loading.
+std::mutex& profiles_mutex() {
+  static std::mutex mutex;
+  return mutex;
+}
+
+core::Status load_builtin_profiles(dds::DomainParticipantFactory& factory) {
+  // Loaded once: a second load would only re-define (and be refused for) the same names.
+  static bool loaded = false;
+  static core::Status result;
+  const std::lock_guard<std::mutex> lock(profiles_mutex());
+  if (!loaded) {
+    const std::string xml = embedded_qos_profiles();
+    if (factory.load_XML_profiles_string(xml.c_str(), xml.size()) != ReturnCode_t::RETCODE_OK) {
+      result = {core::StatusCode::kParseError, "Fast DDS cannot parse the built-in profiles"};
+    }
+    loaded = true;
+  }
+  return result;
+}
+
+core::Status load_profiles_file(dds::DomainParticipantFactory& factory, const std::string& path) {
+  // Fast DDS only logs why; say which of the two it is.
+  if (!std::ifstream(path).good()) {
+    return {core::StatusCode::kIoError, "cannot read Fast DDS profiles file '" + path + "'"};
+  }
+  const std::lock_guard<std::mutex> lock(profiles_mutex());
+  if (factory.load_XML_profiles_file(path) != ReturnCode_t::RETCODE_OK) {
+    return {core::StatusCode::kParseError,
+            "Fast DDS cannot parse profiles file '" + path + "' (its log above says where)"};
+  }
+  return {};
+}
+
+std::string profile_for(const std::map<std::string, std::string>& overrides,
+                        const std::string& topic, const char* suffix) {
+  const auto it = overrides.find(topic);
+  return it != overrides.end() ? it->second : topic + suffix;
+}
+
+// Everything Fast DDS: shared by the bus and its endpoints, so the participant is deleted
+// after the last endpoint, whatever order they are destroyed in.
+struct BusState {
+  std::shared_ptr<dds::DomainParticipantFactory> factory;
+  dds::DomainParticipant* participant = nullptr;
+  dds::Publisher* publisher = nullptr;
+  dds::Subscriber* subscriber = nullptr;
+  std::map<std::string, dds::Topic*> topics;
+  FastDdsBusConfig config;
+  std::string source;  // where the profiles came from, for errors
+  std::shared_ptr<spdlog::logger> logger;
+  std::atomic<std::uint64_t> rejected{0};
+
+  BusState() = default;
+  BusState(const BusState&) = delete;
+  BusState& operator=(const BusState&) = delete;
+
+  ~BusState() {
+    if (participant == nullptr) return;
+    // Endpoints are gone (they hold this state); topics, publisher and subscriber remain.
+    if (participant->delete_contained_entities() != ReturnCode_t::RETCODE_OK) {
+      logger->error("Fast DDS could not delete the entities of participant '{}'",
+                    config.participant_name);
+    }
+    if (factory->delete_participant(participant) != ReturnCode_t::RETCODE_OK) {
+      logger->error("Fast DDS could not delete participant '{}'", config.participant_name);
+    }
+  }
+
+  void reject(const std::string& topic, const std::string& why) {
+    const std::uint64_t count = ++rejected;
+    // Every one counts; the log shows the first few and then one in a thousand.
+    if (count <= 10 || count % 1000 == 0) {
+      logger->warn("{}: dropped a received sample: {} ({} dropped so far)", topic, why, count);
+    }
+  }
+};
+
+template <typename Msg>
+class FastDdsWriter final : public Writer<Msg> {
+ public:
+  FastDdsWriter(std::shared_ptr<BusState> state, dds::DataWriter* writer)
+      : state_(std::move(state)), writer_(writer) {}
+  ~FastDdsWriter() override {
+    if (state_->publisher->delete_datawriter(writer_) != ReturnCode_t::RETCODE_OK) {
+      state_->logger->error("Fast DDS could not delete a writer of {}",
+                            fastdds::TopicTraits<Msg>::kTopic);
+    }
+  }
+  FastDdsWriter(const FastDdsWriter&) = delete;
+  FastDdsWriter& operator=(const FastDdsWriter&) = delete;
+
+  core::Status write(const Msg& message) override {
+    typename fastdds::TopicTraits<Msg>::Idl sample;
+    if (auto status = fastdds::to_idl(message, sample); !status.ok()) return status;
+    if (!writer_->write(&sample)) {
+      return {core::StatusCode::kIoError, std::string("Fast DDS did not take a sample of ") +
+                                              fastdds::TopicTraits<Msg>::kTopic};
+    }
+    return {};
+  }
+
+ private:
+  std::shared_ptr<BusState> state_;
+  dds::DataWriter* writer_;
+};
+
+// Takes every sample on Fast DDS's thread and hands the valid ones to the handler. The mutex
+// is held while delivering, so a subscription's destructor waits for a running handler;
+// recursive, because a handler may write to a topic it reads, and Fast DDS may deliver that
+// on the same thread.
+template <typename Msg>
+class ReaderListener final : public dds::DataReaderListener {
+ public:
+  ReaderListener(BusState& state, Handler<Msg> handler)
+      : state_(state), handler_(std::move(handler)) {}
+
+  void on_data_available(dds::DataReader* reader) override {
+    const std::lock_guard<std::recursive_mutex> lock(mutex_);
+    if (!active_) return;
+    typename fastdds::TopicTraits<Msg>::Idl sample;
+    dds::SampleInfo info;
+    while (active_ && reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;  // an instance disposed or unregistered: no data
+      Msg message;
+      if (auto status = fastdds::from_idl(sample, message); !status.ok()) {
+        state_.reject(fastdds::TopicTraits<Msg>::kTopic, status.message());
+        continue;
+      }
+      const ReceiveInfo receive{info.source_timestamp.to_ns(), info.reception_timestamp.to_ns()};
+      try {
+        handler_(message, receive);
+      } catch (const std::exception& e) {
+        // No exception may unwind into Fast DDS's thread.
+        state_.logger->error("{}: handler failed: {}", fastdds::TopicTraits<Msg>::kTopic, e.what());
+      } catch (...) {
+        state_.logger->error("{}: handler failed", fastdds::TopicTraits<Msg>::kTopic);
+      }
+    }
+  }
+
+  void stop() {
+    const std::lock_guard<std::recursive_mutex> lock(mutex_);
+    active_ = false;
+  }
+
+ private:
+  BusState& state_;
+  Handler<Msg> handler_;
+  std::recursive_mutex mutex_;
+  bool active_ = true;
+};
+
+template <typename Msg>
+class FastDdsSubscription final : public Subscription {
+ public:
+  FastDdsSubscription(std::shared_ptr<BusState> state, Handler<Msg> handler)
+      : state_(std::move(state)), listener_(*state_, std::move(handler)) {}
+
+  ~FastDdsSubscription() override {
+    if (reader_ == nullptr) return;
+    // First no more deliveries (waiting for a running one), then the reader. Fast DDS calls
+    // the listener under the reader's lock, which delete_datareader takes too.
+    listener_.stop();
+    if (reader_->set_listener(nullptr) != ReturnCode_t::RETCODE_OK ||
+        state_->subscriber->delete_datareader(reader_) != ReturnCode_t::RETCODE_OK) {
+      state_->logger->error("Fast DDS could not delete a reader of {}",
+                            fastdds::TopicTraits<Msg>::kTopic);
+    }
+  }
+  FastDdsSubscription(const FastDdsSubscription&) = delete;
+  FastDdsSubscription& operator=(const FastDdsSubscription&) = delete;
+
+  ReaderListener<Msg>& listener() { return listener_; }
+  void set_reader(dds::DataReader* reader) { reader_ = reader; }
+
+ private:
+  std::shared_ptr<BusState> state_;
+  ReaderListener<Msg> listener_;
+  dds::DataReader* reader_ = nullptr;
+};
+
+class FastDdsBus final : public MessageBus {
+ public:
+  explicit FastDdsBus(std::shared_ptr<BusState> state) : state_(std::move(state)) {}
+
+  core::Result<std::unique_ptr<Writer<RawSampleMsg>>> raw_sample_writer() override {
+    return make_writer<RawSampleMsg>();
+  }
+  core::Result<std::unique_ptr<Writer<AttitudeMsg>>> attitude_writer() override {
+    return make_writer<AttitudeMsg>();
+  }
+  core::Result<std::unique_ptr<Writer<MagCalibrationMsg>>> calibration_writer() override {
+    return make_writer<MagCalibrationMsg>();
+  }
+  core::Result<std::unique_ptr<Writer<SurveyStationMsg>>> survey_station_writer() override {
+    return make_writer<SurveyStationMsg>();
+  }
+  core::Result<std::unique_ptr<Writer<ServiceHealthMsg>>> health_writer() override {
+    return make_writer<ServiceHealthMsg>();
+  }
+
+  core::Result<std::unique_ptr<Subscription>> subscribe_raw_samples(
+      Handler<RawSampleMsg> handler) override {
+    return subscribe<RawSampleMsg>(std::move(handler));
+  }
+  core::Result<std::unique_ptr<Subscription>> subscribe_attitude(
+      Handler<AttitudeMsg> handler) override {
+    return subscribe<AttitudeMsg>(std::move(handler));
+  }
+  core::Result<std::unique_ptr<Subscription>> subscribe_calibrations(
+      Handler<MagCalibrationMsg> handler) override {
+    return subscribe<MagCalibrationMsg>(std::move(handler));
+  }
+  core::Result<std::unique_ptr<Subscription>> subscribe_survey_stations(
+      Handler<SurveyStationMsg> handler) override {
+    return subscribe<SurveyStationMsg>(std::move(handler));
+  }
+  core::Result<std::unique_ptr<Subscription>> subscribe_health(
+      Handler<ServiceHealthMsg> handler) override {
+    return subscribe<ServiceHealthMsg>(std::move(handler));
+  }
+
+ private:
+  template <typename Msg>
+  core::Result<std::unique_ptr<Writer<Msg>>> make_writer() {
+    const std::string topic = fastdds::TopicTraits<Msg>::kTopic;
+    const std::string profile = profile_for(state_->config.writer_profiles, topic, ".writer");
+    dds::DataWriterQos qos;
+    if (state_->publisher->get_datawriter_qos_from_profile(profile, qos) !=
+        ReturnCode_t::RETCODE_OK) {
+      return core::Status{core::StatusCode::kInvalidArgument,
+                          "no data_writer profile '" + profile + "' in " + state_->source};
+    }
+    dds::DataWriter* writer = state_->publisher->create_datawriter(state_->topics.at(topic), qos);
+    if (writer == nullptr) {
+      return core::Status{core::StatusCode::kIoError, "Fast DDS refused a writer of " + topic +
+                                                          " with profile '" + profile + "'"};
+    }
+    return std::unique_ptr<Writer<Msg>>(std::make_unique<FastDdsWriter<Msg>>(state_, writer));
+  }
+
+  template <typename Msg>
+  core::Result<std::unique_ptr<Subscription>> subscribe(Handler<Msg> handler) {
+    const std::string topic = fastdds::TopicTraits<Msg>::kTopic;
+    const std::string profile = profile_for(state_->config.reader_profiles, topic, ".reader");
+    dds::DataReaderQos qos;
+    if (state_->subscriber->get_datareader_qos_from_profile(profile, qos) !=
+        ReturnCode_t::RETCODE_OK) {
+      return core::Status{core::StatusCode::kInvalidArgument,
+                          "no data_reader profile '" + profile + "' in " + state_->source};
+    }
+    auto subscription = std::make_unique<FastDdsSubscription<Msg>>(state_, std::move(handler));
+    // The listener is in place before the first sample (a durable topic's history) arrives.
+    dds::DataReader* reader = state_->subscriber->create_datareader(state_->topics.at(topic), qos,
+                                                                    &subscription->listener());
+    if (reader == nullptr) {
+      return core::Status{core::StatusCode::kIoError, "Fast DDS refused a reader of " + topic +
+                                                          " with profile '" + profile + "'"};
+    }
+    subscription->set_reader(reader);
+    return std::unique_ptr<Subscription>(std::move(subscription));
+  }
+
+  std::shared_ptr<BusState> state_;
+};
+
+template <typename Msg>
+core::Status add_topic(BusState& state) {
+  dds::TypeSupport type(new typename fastdds::TopicTraits<Msg>::PubSubType());
+  const std::string topic = fastdds::TopicTraits<Msg>::kTopic;
+  if (type.register_type(state.participant) != ReturnCode_t::RETCODE_OK) {
+    return {core::StatusCode::kIoError, "Fast DDS refused type " + type.get_type_name()};
+  }
+  dds::Topic* created =
+      state.participant->create_topic(topic, type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
+  if (created == nullptr) {
+    return {core::StatusCode::kIoError, "Fast DDS refused topic " + topic};
+  }
+  state.topics[topic] = created;
+  return {};
+}
+
+core::Status check_overrides(const std::map<std::string, std::string>& overrides,
+                             const char* what) {
+  for (const auto& [topic, profile] : overrides) {
+    if (find_fastdds_topic(topic) == nullptr) {
+      return {core::StatusCode::kInvalidArgument,
+              std::string(what) + " names unknown topic '" + topic + "'"};
+    }
+    if (profile.empty()) {
+      return {core::StatusCode::kInvalidArgument,
+              std::string(what) + " gives topic '" + topic + "' an empty profile name"};
+    }
+  }
+  return {};
+}
+
+}  // namespace
+
+core::Result<std::unique_ptr<MessageBus>> make_fastdds_bus(const FastDdsBusConfig& config) {
+  if (config.domain_id < 0 || config.domain_id > kMaxDomainId) {
+    return core::Status{core::StatusCode::kInvalidArgument,
+                        "domain id " + std::to_string(config.domain_id) + " is not in 0.." +
+                            std::to_string(kMaxDomainId)};
+  }
+  if (auto status = check_overrides(config.writer_profiles, "writer_profiles"); !status.ok()) {
+    return status;
+  }
+  if (auto status = check_overrides(config.reader_profiles, "reader_profiles"); !status.ok()) {
+    return status;
+  }
+
+  auto state = std::make_shared<BusState>();
+  state->factory = dds::DomainParticipantFactory::get_shared_instance();
+  state->config = config;
+  state->logger = config.logger ? config.logger : spdlog::default_logger();
+  if (config.qos_file.empty()) {
+    state->source = "the built-in profiles";
+    if (auto status = load_builtin_profiles(*state->factory); !status.ok()) return status;
+  } else {
+    state->source = "'" + config.qos_file + "'";
+    if (auto status = load_profiles_file(*state->factory, config.qos_file); !status.ok()) {
+      return status;
+    }
+  }
+
+  dds::DomainParticipantQos qos;
+  if (state->factory->get_participant_qos_from_profile(config.participant_profile, qos) !=
+      ReturnCode_t::RETCODE_OK) {
+    return core::Status{
+        core::StatusCode::kInvalidArgument,
+        "no participant profile '" + config.participant_profile + "' in " + state->source};
+  }
+  qos.name(config.participant_name);
+  state->participant =
+      state->factory->create_participant(static_cast<dds::DomainId_t>(config.domain_id), qos);
+  if (state->participant == nullptr) {
+    return core::Status{core::StatusCode::kIoError,
+                        "Fast DDS could not start a participant on domain " +
+                            std::to_string(config.domain_id) + " with profile '" +
+                            config.participant_profile + "' of " + state->source};
+  }
+  state->publisher = state->participant->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
+  state->subscriber = state->participant->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
+  if (state->publisher == nullptr || state->subscriber == nullptr) {
+    return core::Status{core::StatusCode::kIoError,
+                        "Fast DDS could not create a publisher and a subscriber"};
+  }
+  for (auto status : {add_topic<RawSampleMsg>(*state), add_topic<AttitudeMsg>(*state),
+                      add_topic<MagCalibrationMsg>(*state), add_topic<SurveyStationMsg>(*state),
+                      add_topic<ServiceHealthMsg>(*state)}) {
+    if (!status.ok()) return status;
+  }
+  return std::unique_ptr<MessageBus>(std::make_unique<FastDdsBus>(std::move(state)));
+}
+
+}  // namespace mwd::transport

@@ -1,0 +1,30 @@
+# The Fast DDS backend: conversion, config, profiles (unit) and real participants on a private
+# domain with the loopback profile (integration).
+set(_mwd_qos_test_file ${PROJECT_SOURCE_DIR}/deploy/fastdds/mwd_test_loopback.xml)
+set(_mwd_fastdds_private ${PROJECT_SOURCE_DIR}/services/transport/fastdds/source)
+
+mwd_add_unit_test(test_transport_fastdds
+  SOURCES test_convert.cpp test_bus_config.cpp test_fastdds_topics.cpp
+          test_fastdds_bus_errors.cpp test_fastdds_profiles.cpp
+  LIBS mwd::transport_fastdds mwd::idl CLI11::CLI11)
+# Fast DDS keeps one set of profile names per process: the built-in profiles get their own.
+mwd_add_unit_test(test_transport_fastdds_builtin_profiles
+  SOURCES test_fastdds_profiles.cpp
+  LIBS mwd::transport_fastdds mwd::idl)
+target_compile_definitions(test_transport_fastdds_builtin_profiles PRIVATE MWD_PROFILES_BUILTIN)
+
+mwd_add_unit_test(test_fastdds_bus
+  SOURCES test_fastdds_bus.cpp asan_options.cpp
+  LIBS mwd::transport_fastdds
+  LABEL integration)
+mwd_add_unit_test(test_fastdds_bus_builtin
+  SOURCES test_fastdds_bus_builtin.cpp asan_options.cpp
+  LIBS mwd::transport_fastdds
+  LABEL integration)
+
+foreach(_test test_transport_fastdds test_transport_fastdds_builtin_profiles test_fastdds_bus
+              test_fastdds_bus_builtin)
+  target_include_directories(${_test} PRIVATE ${_mwd_fastdds_private})
+  target_compile_definitions(${_test} PRIVATE
+    MWD_QOS_TEST_FILE="${_mwd_qos_test_file}" MWD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endforeach()

@@ -1,0 +1,112 @@
+// The QoS of DESIGN.md, as the profiles under test give it to Fast DDS. Compiled twice: with
+// MWD_PROFILES_BUILTIN (the profiles built into the library) and without (the test loopback
+// file); each in its own process, because Fast DDS keeps one set of profile names per process.
+#include <string>
+
+#include <fastrtps/xmlparser/XMLProfileManager.h>
+#include <gtest/gtest.h>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+
+#include "mwd/transport/fastdds_topics.hpp"
+
+namespace mwd::transport {
+namespace {
+
+namespace dds = eprosima::fastdds::dds;
+using eprosima::fastrtps::xmlparser::XMLP_ret;
+using eprosima::fastrtps::xmlparser::XMLProfileManager;
+
+struct Expected {
+  const char* profile;
+  bool writer;
+  dds::ReliabilityQosPolicyKind reliability;
+  dds::DurabilityQosPolicyKind durability;
+  int depth;  // KEEP_LAST depth, per instance
+};
+
+constexpr auto kReliable = dds::RELIABLE_RELIABILITY_QOS;
+constexpr auto kVolatile = dds::VOLATILE_DURABILITY_QOS;
+constexpr auto kTransientLocal = dds::TRANSIENT_LOCAL_DURABILITY_QOS;
+
+constexpr Expected kExpected[] = {
+    {"mwd/raw_sample.writer", true, kReliable, kVolatile, 100},
+    {"mwd/raw_sample.reader", false, kReliable, kVolatile, 100},
+    {"mwd/attitude.writer", true, kReliable, kTransientLocal, 100},
+    {"mwd/attitude.reader", false, kReliable, kVolatile, 100},
+    {"mwd/attitude.latest.reader", false, kReliable, kTransientLocal, 1},
+    {"mwd/mag_calibration.writer", true, kReliable, kTransientLocal, 1},
+    {"mwd/mag_calibration.reader", false, kReliable, kTransientLocal, 1},
+    {"mwd/survey_station.writer", true, kReliable, kTransientLocal, 100},
+    {"mwd/survey_station.reader", false, kReliable, kTransientLocal, 100},
+    {"mwd/service_health.writer", true, kReliable, kVolatile, 5},
+    {"mwd/service_health.reader", false, kReliable, kVolatile, 5},
+};
+
+class FastDdsProfilesTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    auto* factory = dds::DomainParticipantFactory::get_instance();
+#ifdef MWD_PROFILES_BUILTIN
+    const std::string xml = embedded_qos_profiles();
+    ASSERT_EQ(factory->load_XML_profiles_string(xml.c_str(), xml.size()),
+              eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK);
+#else
+    ASSERT_EQ(factory->load_XML_profiles_file(MWD_QOS_TEST_FILE),
+              eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK);
+#endif
+  }
+};
+
+TEST_F(FastDdsProfilesTest, endpoint_profiles_carry_the_designed_qos) {
+  for (const Expected& e : kExpected) {
+    SCOPED_TRACE(e.profile);
+    if (e.writer) {
+      eprosima::fastrtps::PublisherAttributes attributes;
+      ASSERT_EQ(XMLProfileManager::fillPublisherAttributes(e.profile, attributes, false),
+                XMLP_ret::XML_OK);
+      EXPECT_EQ(attributes.qos.m_reliability.kind, e.reliability);
+      EXPECT_EQ(attributes.qos.m_durability.kind, e.durability);
+      EXPECT_EQ(attributes.topic.historyQos.kind, dds::KEEP_LAST_HISTORY_QOS);
+      EXPECT_EQ(attributes.topic.historyQos.depth, e.depth);
+    } else {
+      eprosima::fastrtps::SubscriberAttributes attributes;
+      ASSERT_EQ(XMLProfileManager::fillSubscriberAttributes(e.profile, attributes, false),
+                XMLP_ret::XML_OK);
+      EXPECT_EQ(attributes.qos.m_reliability.kind, e.reliability);
+      EXPECT_EQ(attributes.qos.m_durability.kind, e.durability);
+      EXPECT_EQ(attributes.topic.historyQos.kind, dds::KEEP_LAST_HISTORY_QOS);
+      EXPECT_EQ(attributes.topic.historyQos.depth, e.depth);
+    }
+  }
+}
+
+TEST_F(FastDdsProfilesTest, every_topic_has_its_default_writer_and_reader_profile) {
+  for (const FastDdsTopic& topic : fastdds_topics()) {
+    eprosima::fastrtps::PublisherAttributes writer;
+    eprosima::fastrtps::SubscriberAttributes reader;
+    EXPECT_EQ(XMLProfileManager::fillPublisherAttributes(topic.writer_profile, writer, false),
+              XMLP_ret::XML_OK)
+        << topic.writer_profile;
+    EXPECT_EQ(XMLProfileManager::fillSubscriberAttributes(topic.reader_profile, reader, false),
+              XMLP_ret::XML_OK)
+        << topic.reader_profile;
+  }
+}
+
+TEST_F(FastDdsProfilesTest, participant_uses_only_its_own_transports) {
+  eprosima::fastrtps::ParticipantAttributes attributes;
+  ASSERT_EQ(XMLProfileManager::fillParticipantAttributes("mwd_participant", attributes, false),
+            XMLP_ret::XML_OK);
+  EXPECT_FALSE(attributes.rtps.useBuiltinTransports);
+#ifdef MWD_PROFILES_BUILTIN
+  // Shared memory on the host, UDPv4 to other hosts.
+  EXPECT_EQ(attributes.rtps.userTransports.size(), 2U);
+#else
+  // UDPv4 on 127.0.0.1 alone, found through unicast initial peers.
+  EXPECT_EQ(attributes.rtps.userTransports.size(), 1U);
+  EXPECT_FALSE(attributes.rtps.builtin.initialPeersList.empty());
+#endif
+}
+
+}  // namespace
+}  // namespace mwd::transport
