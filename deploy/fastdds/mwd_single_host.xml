@@ -6,7 +6,9 @@
     mwd/service_health:
       data_writer "T.writer"          e.g. "mwd/raw_sample.writer"
       data_reader "T.reader"          e.g. "mwd/raw_sample.reader"
-    and "mwd/attitude.latest.reader" (TRANSIENT_LOCAL: the latest solution of each tool on join).
+    and "mwd/attitude.latest.reader" (TRANSIENT_LOCAL: the latest solution of each tool on join),
+    "mwd/attitude.history.reader" (TRANSIENT_LOCAL: the writer's whole kept history on join; the
+    gateway's, so that a restarted gateway logs what it missed while it was down).
   Topic names, type names and the IDL: idl/mwd/*.idl. Keep the endpoint profiles of
   mwd_single_host.xml and mwd_test_loopback.xml identical; only the participant differs.
 
@@ -82,6 +84,15 @@
     <data_reader profile_name="mwd/attitude.latest.reader">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+    </data_reader>
+    <data_reader profile_name="mwd/attitude.history.reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>100</depth></historyQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>

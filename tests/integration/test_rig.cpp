@@ -219,18 +219,19 @@ TEST_F(RigEndToEndTest, solver_and_gateway_that_start_late_join_the_running_rig)
   EXPECT_FALSE(line.frames().empty());
 }
 
-TEST_F(RigEndToEndTest, gateway_restarted_mid_run_logs_every_solution_after_it) {
+TEST_F(RigEndToEndTest, gateway_restarted_mid_run_logs_every_solution_once) {
   // GIVEN the whole rig running
   LegacyLine line;
   ASSERT_TRUE(line.ok());
-  write_file("scenario.yaml", scenario(kOneTool));
+  // 25 Hz: the gap while the gateway is down stays well inside the writer's kept history (100).
+  write_file("scenario.yaml", scenario(kOneTool, 25.0));
   const std::vector<std::string> gateway_args{"--device", line.device(), "--tool-id",
                                               "tool-1",   "--log-store", path("log.sqlite")};
   auto* gateway = &start("gateway-1", "mwd-gateway", gateway_args);
   auto& solver = start("solver", "mwd-solver", {});
   std::this_thread::sleep_for(1500ms);
   auto& acquisition = start("acquisition", "mwd-acquisition",
-                            {"--scenario", path("scenario.yaml"), "--count", "400"});
+                            {"--scenario", path("scenario.yaml"), "--count", "200"});
   // WHEN the gateway is stopped and started again while samples flow
   std::this_thread::sleep_for(2s);
   ASSERT_EQ(gateway->stop(), 0) << gateway->err();
@@ -242,8 +243,8 @@ TEST_F(RigEndToEndTest, gateway_restarted_mid_run_logs_every_solution_after_it) 
   std::this_thread::sleep_for(2s);
   EXPECT_EQ(gateway->stop(), 0) << gateway->err();
   EXPECT_EQ(solver.stop(), 0);
-  // THEN the first run's rows are kept, the second run logs up to the last sample, no row is
-  // there twice, and frames resumed on the line
+  // THEN every solution is logged exactly once, those solved while the gateway was down
+  // included (its history reader gets what the solver kept), and frames resumed on the line
   ASSERT_GT(before_restart, 20u);
   auto store = open_log("log.sqlite");
   ASSERT_TRUE(store);
@@ -252,9 +253,10 @@ TEST_F(RigEndToEndTest, gateway_restarted_mid_run_logs_every_solution_after_it) 
   std::multiset<std::uint64_t> sequences;
   for (const auto& row : *rows) sequences.insert(row.attitude.sequence);
   EXPECT_EQ(*sequences.begin(), 0u);
-  EXPECT_EQ(*sequences.rbegin(), 399u);
+  EXPECT_EQ(*sequences.rbegin(), 199u);
+  EXPECT_EQ(sequences.size(), 200u);  // nothing missed while the gateway was down
   for (std::uint64_t s : sequences) EXPECT_EQ(sequences.count(s), 1u) << "sequence " << s;
-  EXPECT_GT(rows->size(), before_restart + 100);
+  EXPECT_GT(rows->size(), before_restart);
   EXPECT_GT(line.frames().size(), frames_before);
 }
 

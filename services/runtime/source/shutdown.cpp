@@ -24,7 +24,7 @@ ShutdownSignal::ShutdownSignal() {
 ShutdownSignal::~ShutdownSignal() = default;
 
 bool ShutdownSignal::wait_for(std::chrono::milliseconds timeout) {
-  if (stop_requested()) return true;
+  if (stop_.load()) return true;
   const sigset_t set = stop_signals();
   const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(timeout).count();
   timespec ts{static_cast<time_t>(ns / 1000000000), static_cast<long>(ns % 1000000000)};
@@ -33,7 +33,11 @@ bool ShutdownSignal::wait_for(std::chrono::milliseconds timeout) {
     signal_.store(sig);
     stop_.store(true);
   }
-  return stop_requested();
+  return stop_.load();
+}
+
+bool ShutdownSignal::stop_requested() {
+  return wait_for(std::chrono::milliseconds(0));
 }
 
 }  // namespace mwd::runtime

@@ -1,0 +1,31 @@
+# mwd-solver: an example config for deploy/rig.sh --config-dir deploy/config.
+# Every key is optional; flags override the file (mwd-solver --help).
+log_level: info
+bus:
+  domain_id: 0
+  # qos_file: deploy/fastdds/mwd_single_host.xml   # default: the same profiles, built in
+solver:
+  model: exact                # exact | paper | paper-corrected | eq3
+  hemisphere: from-dip        # upper | lower | from-dip (two-axis inclinometer)
+  toolface_switch_deg: 2.0    # magnetic toolface below this inclination (the paper's)
+  toolface_hysteresis_deg: 0.25
+  tools: []                   # empty: serve every tool on the bus
+  health_interval_ms: 1000
+reference:                    # the site's geomagnetic reference (e.g. from a field model)
+  total_field_nT: 50000
+  dip_deg: 60
+  declination_deg: 0          # true = magnetic + declination (east positive)
+  grid_convergence_deg: 0     # grid = true - convergence
+qc:
+  total_field_tolerance_nT: 300
+  dip_tolerance_deg: 0.45
+mounting:                     # sensor axes to tool axes
+  inclinometer: "+x,+y,+z"
+  magnetometer: "+x,+y,+z"
+# calibrations:               # per tool, a file from mwd-calibrate (relative to this file)
+#   tool-1: tool-1.calibration.json
+survey:
+  enabled: true
+  window_samples: 50
+  max_gravity_spread_g: 0.002
+  max_field_spread_nT: 150
