@@ -1,0 +1,154 @@
+// mwd-acquisition: reads the downhole tool's sensors (or simulates tools from a scenario) and
+// publishes raw samples at a steady rate, with periodic service health.
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <fstream>
+#include <iostream>
+#include <memory>
+
+#include "mwd/acquisition/acquisition_service.hpp"
+#include "mwd/acquisition/hardware_source.hpp"
+#include "mwd/acquisition/scenario.hpp"
+#include "mwd/acquisition/service_config.hpp"
+#include "mwd/acquisition/simulator_source.hpp"
+#include "mwd/runtime/clock.hpp"
+#include "mwd/runtime/logging.hpp"
+#include "mwd/runtime/shutdown.hpp"
+#include "mwd/runtime/yaml_config.hpp"
+#include "mwd/transport/fastdds_bus.hpp"
+
+namespace {
+
+constexpr const char* kService = "mwd-acquisition";
+constexpr int kExitBadConfig = 2;
+constexpr int kExitFailure = 1;
+
+int fail(int code, const std::string& message) {
+  std::cerr << kService << ": error: " << message << '\n';
+  return code;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace mwd;
+  runtime::ShutdownSignal shutdown;  // first, before any thread starts
+
+  CLI::App app{"Downhole acquisition: ADIS16209 + HMC5843 (or a simulated tool) to raw samples",
+               kService};
+  app.set_version_flag("--version", std::string(kService) + " " + MWD_VERSION);
+  std::string config_path, scenario_path, truth_csv, log_level, source;
+  double rate_hz = 0.0;
+  std::uint64_t count = 0;
+  app.add_option("--config", config_path, "YAML config file")->check(CLI::ExistingFile);
+  app.add_option("--source", source, "simulator | hardware (overrides the config)")
+      ->check(CLI::IsMember({"simulator", "hardware"}));
+  app.add_option("--scenario", scenario_path,
+                 "simulator scenario YAML (default: the embedded demo scenario)");
+  app.add_option("--rate-hz", rate_hz, "samples per second per tool")->check(CLI::PositiveNumber);
+  app.add_option("--count", count, "publish N samples per tool, then exit (0: run until stopped)");
+  app.add_option("--truth-csv", truth_csv,
+                 "simulator: write tool,sequence,t_sample_ns,inc,az,tf of every sample");
+  app.add_option("--log-level", log_level, "trace, debug, info, warn, error, critical, off");
+  transport::FastDdsBusConfig cli_bus;
+  transport::add_bus_options(app, cli_bus);
+  CLI11_PARSE(app, argc, argv);
+
+  // The config file first, then the flags over it.
+  acquisition::ServiceConfig config;
+  transport::FastDdsBusConfig bus_config;
+  if (!config_path.empty()) {
+    auto root = runtime::load_yaml_file(config_path);
+    if (!root.ok()) return fail(kExitBadConfig, root.status().message());
+    if (core::Status st = acquisition::read_service_config(root.value(), config, config_path);
+        !st.ok()) {
+      return fail(kExitBadConfig, st.message());
+    }
+    if (root.value().IsMap() && root.value()["bus"]) {
+      if (core::Status st =
+              transport::read_bus_config(root.value()["bus"], bus_config, config_path + ".bus");
+          !st.ok()) {
+        return fail(kExitBadConfig, st.message());
+      }
+    }
+  }
+  if (app.count("--domain-id") > 0) bus_config.domain_id = cli_bus.domain_id;
+  if (app.count("--qos-file") > 0) bus_config.qos_file = cli_bus.qos_file;
+  bus_config.participant_name = kService;
+  if (!log_level.empty()) config.log_level = log_level;
+  if (!source.empty()) {
+    bool known = false;
+    config.source = acquisition::parse_source_kind(source, known);
+  }
+  if (!scenario_path.empty()) config.scenario = scenario_path;
+  if (app.count("--rate-hz") > 0) config.rate_hz = rate_hz;
+  if (app.count("--count") > 0) config.max_samples = count;
+  const std::string where = config_path.empty() ? std::string("config") : config_path;
+  if (core::Status st = acquisition::validate_service_config(config, where); !st.ok()) {
+    return fail(kExitBadConfig, st.message());
+  }
+  auto logger = runtime::make_service_logger(kService, config.log_level);
+  if (!logger.ok()) return fail(kExitBadConfig, logger.status().message());
+  auto log = logger.value();
+
+  // Sources before the bus: a missing device stops the service before DDS starts.
+  std::vector<std::unique_ptr<acquisition::SampleSource>> sources;
+  std::shared_ptr<const acquisition::Scenario> scenario;
+  double rate = 0.0;
+  if (config.source == acquisition::SourceKind::kSimulator) {
+    auto loaded = config.scenario.empty() ? acquisition::load_embedded_demo_scenario()
+                                          : acquisition::load_scenario_file(config.scenario);
+    if (!loaded.ok()) return fail(kExitBadConfig, loaded.status().message());
+    acquisition::Scenario s = std::move(loaded).value();
+    if (config.rate_hz) s.rate_hz = *config.rate_hz;  // the truth follows the rate used
+    rate = s.rate_hz;
+    scenario = std::make_shared<const acquisition::Scenario>(std::move(s));
+    auto made =
+        acquisition::make_simulator_sources(scenario, config.tools, runtime::wall_clock_ns());
+    if (!made.ok()) return fail(kExitBadConfig, made.status().message());
+    sources = std::move(made).value();
+    log->info("simulator: scenario {} ({} tool(s))", scenario->origin, sources.size());
+  } else {
+    if (!truth_csv.empty()) return fail(kExitBadConfig, "--truth-csv needs the simulator source");
+    acquisition::HardwareConfig hw = config.hardware;
+    if (config.rate_hz) hw.rate_hz = *config.rate_hz;
+    rate = hw.rate_hz;
+    auto opened = acquisition::HardwareSource::open(hw);
+    if (!opened.ok()) return fail(kExitFailure, opened.status().message());
+    sources.push_back(std::move(opened).value());
+    log->info("hardware: ADIS16209 on {}, HMC5843 on {} address 0x{:02X}, tool {}", hw.spi_device,
+              hw.i2c_device, hw.i2c_address, hw.tool_id);
+  }
+
+  std::ofstream truth;
+  if (!truth_csv.empty()) {
+    truth.open(truth_csv, std::ios::trunc);
+    if (!truth) return fail(kExitFailure, "cannot write truth CSV " + truth_csv);
+    truth << acquisition::truth_csv_header();
+  }
+
+  auto bus = transport::make_fastdds_bus(bus_config);
+  if (!bus.ok()) return fail(kExitFailure, bus.status().message());
+
+  acquisition::AcquisitionConfig service_config;
+  service_config.rate_hz = rate;
+  service_config.max_samples = config.max_samples;
+  service_config.health_interval_s = config.health_interval_s;
+  acquisition::SteadyPacingClock clock;
+  acquisition::AcquisitionService service(service_config, *bus.value(), std::move(sources), clock,
+                                          log);
+  if (truth.is_open()) {
+    service.set_sample_observer([&](std::size_t, const transport::RawSampleMsg& sample) {
+      truth << acquisition::truth_csv_row(*scenario, sample);
+    });
+  }
+  // The signals are blocked; polling takes a pending one (the service asks every <= 100 ms).
+  core::Status ran = service.run([&] { return shutdown.wait_for(std::chrono::milliseconds(0)); });
+  if (!ran.ok()) return fail(kExitFailure, ran.message());
+  if (truth.is_open()) {
+    truth.flush();
+    if (!truth) return fail(kExitFailure, "writing truth CSV " + truth_csv + " failed");
+  }
+  if (shutdown.signal_number() != 0) log->info("stopped by signal {}", shutdown.signal_number());
+  return 0;
+}

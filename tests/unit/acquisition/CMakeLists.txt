@@ -1,0 +1,17 @@
+# The acquisition library: drivers on fake buses, scenarios, the service on the in-process bus.
+mwd_add_unit_test(test_acquisition
+  SOURCES test_adis16209.cpp test_hmc5843.cpp test_scenario.cpp test_acquisition_service.cpp
+          test_hardware_source.cpp test_service_config.cpp
+  LIBS mwd::acquisition)
+target_compile_definitions(test_acquisition PRIVATE
+  MWD_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/deploy/scenarios")
+
+# mwd-acquisition as a real process (built only with the Fast DDS bus).
+if(TARGET mwd-acquisition)
+  mwd_add_unit_test(test_mwd_acquisition SOURCES test_mwd_acquisition.cpp
+    LIBS mwd::acquisition LABEL integration)
+  target_include_directories(test_mwd_acquisition PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+  target_compile_definitions(test_mwd_acquisition PRIVATE
+    MWD_ACQUISITION_BIN="$<TARGET_FILE:mwd-acquisition>")
+  add_dependencies(test_mwd_acquisition mwd-acquisition)
+endif()
