@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # The project's demo: install dependencies, build, run the main job.
 #
-# Usage: deploy/demo.sh [--help] [--seconds N] [other arguments of the main job...]
+# Usage: deploy/demo.sh [--help] [--seconds N] [other arguments of deploy/rig.sh...]
 #
-# Now the main job is the virtual turntable, build/bin/mwd-turntable, which prints an accuracy
-# table; every argument but --help is passed to it unchanged (--seconds N among them).
+# The main job is the whole rig on the simulated tool (deploy/rig.sh): acquisition, solver and
+# gateway as separate processes, the serial line on a pseudo-terminal read by mwd-monitor, the
+# log store in build/rig/mwd-log.sqlite. Every argument but --help is passed to deploy/rig.sh.
 #
 # Environment:
 #   MWD_SKIP_DEPS=1   do not run deploy/install-deps.sh
@@ -21,13 +22,14 @@ usage() {
 Usage: deploy/demo.sh [--help] [--seconds N] [arguments of the main job...]
 
 Installs the Debian packages (deploy/install-deps.sh), configures and builds build/
-(Ninja, RelWithDebInfo) and runs the main job: now the virtual turntable
-build/bin/mwd-turntable, which prints an accuracy table.
+(Ninja, RelWithDebInfo) and runs the main job: the whole rig on the simulated tool
+(deploy/rig.sh), showing live inclination, azimuth and toolface as the legacy surface
+equipment decodes them from the serial line. Ctrl-C stops it cleanly.
 
-  --seconds N   passed to the main job (how long it runs)
-  --help        this text (build/bin/mwd-turntable --help lists the job's own options)
+  --seconds N   stop after N seconds (default: run until Ctrl-C)
+  --help        this text (deploy/rig.sh --help lists the other options)
 
-All arguments except --help are passed to the main job unchanged.
+All arguments except --help are passed to deploy/rig.sh unchanged.
 Environment: MWD_SKIP_DEPS=1 skips the package installation.
 USAGE
 }
@@ -53,24 +55,13 @@ done
 
 # ---------------------------------------------------------------------------------------------
 # The main job. MAIN_JOB_TARGETS are the build targets it needs; run_main_job runs it with the
-# script's arguments. Later this starts several services (and stops them on exit).
+# script's arguments (deploy/rig.sh starts the services and stops them on exit).
 # ---------------------------------------------------------------------------------------------
-MAIN_JOB_TARGETS=(mwd-turntable)
+MAIN_JOB_TARGETS=(mwd-acquisition mwd-solver mwd-gateway mwd-monitor mwd-log)
 
 run_main_job() {
-  local turntable="$BUILD_DIR/bin/mwd-turntable"
-  [[ -x "$turntable" ]] || die "$turntable was not built"
-  # The turntable report is finite: --seconds N (the services' run time) does not apply to it.
-  local job_args=() i
-  for ((i = 1; i <= $#; i++)); do
-    case "${!i}" in
-      --seconds) i=$((i + 1)) ;;
-      --seconds=*) ;;
-      *) job_args+=("${!i}") ;;
-    esac
-  done
-  log "main job: ${turntable#"$ROOT"/} ${job_args[*]:-}"
-  "$turntable" "${job_args[@]}"
+  log "main job: deploy/rig.sh $*"
+  exec bash "$ROOT/deploy/rig.sh" --bin-dir "$BUILD_DIR/bin" "$@"
 }
 
 # ---------------------------------------------------------------------------------------------

@@ -48,6 +48,7 @@ while [[ $# -gt 0 ]]; do
   case "$1" in
     -h | --help) usage; exit 0 ;;
     --seconds) [[ $# -ge 2 ]] || die "--seconds needs a value"; seconds="$2"; shift 2 ;;
+    --seconds=*) seconds="${1#--seconds=}"; shift ;;
     --config-dir) [[ $# -ge 2 ]] || die "--config-dir needs a value"; config_dir="$2"; shift 2 ;;
     --scenario) [[ $# -ge 2 ]] || die "--scenario needs a value"; scenario="$2"; shift 2 ;;
     --work-dir) [[ $# -ge 2 ]] || die "--work-dir needs a value"; work_dir="$2"; shift 2 ;;
@@ -131,7 +132,7 @@ say "serial line: $tty_link; log store: $log_store; service logs: $work_dir/*.lo
 start gateway "$bin_dir/mwd-gateway" "${gateway_config[@]}" "${common[@]}" \
   --device "$tty_link" --log-store "$log_store"
 start solver "$bin_dir/mwd-solver" "${solver_config[@]}" "${common[@]}"
-acquisition_args=()
+acquisition_args=(--wait-for-readers-s 10)
 [[ -n "$scenario" ]] && acquisition_args+=(--scenario "$scenario")
 start acquisition "$bin_dir/mwd-acquisition" "${acquisition_config[@]}" "${common[@]}" \
   "${acquisition_args[@]}"

@@ -9,6 +9,8 @@
     and "mwd/attitude.latest.reader" (TRANSIENT_LOCAL: the latest solution of each tool on join),
     "mwd/attitude.history.reader" (TRANSIENT_LOCAL: the writer's whole kept history on join; the
     gateway's, so that a restarted gateway logs what it missed while it was down).
+  Every topic is keyed by tool (or service): resource limits allow 1000 instances (Fast DDS's
+  default is 10, which would refuse the eleventh tool's samples).
   Topic names, type names and the IDL: idl/mwd/*.idl. Keep the endpoint profiles of
   mwd_single_host.xml and mwd_test_loopback.xml identical; only the participant differs.
 
@@ -44,6 +46,7 @@
     <data_writer profile_name="mwd/raw_sample.writer">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>100</depth></historyQos>
+        <resourceLimitsQos><max_instances>1000</max_instances><max_samples_per_instance>100</max_samples_per_instance><max_samples>100000</max_samples></resourceLimitsQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
@@ -53,6 +56,7 @@
     <data_reader profile_name="mwd/raw_sample.reader">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>100</depth></historyQos>
+        <resourceLimitsQos><max_instances>1000</max_instances><max_samples_per_instance>100</max_samples_per_instance><max_samples>100000</max_samples></resourceLimitsQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
@@ -66,6 +70,7 @@
     <data_writer profile_name="mwd/attitude.writer">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>100</depth></historyQos>
+        <resourceLimitsQos><max_instances>1000</max_instances><max_samples_per_instance>100</max_samples_per_instance><max_samples>100000</max_samples></resourceLimitsQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
@@ -75,6 +80,7 @@
     <data_reader profile_name="mwd/attitude.reader">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>100</depth></historyQos>
+        <resourceLimitsQos><max_instances>1000</max_instances><max_samples_per_instance>100</max_samples_per_instance><max_samples>100000</max_samples></resourceLimitsQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
@@ -84,6 +90,7 @@
     <data_reader profile_name="mwd/attitude.latest.reader">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <resourceLimitsQos><max_instances>1000</max_instances><max_samples_per_instance>1</max_samples_per_instance><max_samples>1000</max_samples></resourceLimitsQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
@@ -93,6 +100,7 @@
     <data_reader profile_name="mwd/attitude.history.reader">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>100</depth></historyQos>
+        <resourceLimitsQos><max_instances>1000</max_instances><max_samples_per_instance>100</max_samples_per_instance><max_samples>100000</max_samples></resourceLimitsQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
@@ -105,6 +113,7 @@
     <data_writer profile_name="mwd/mag_calibration.writer">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <resourceLimitsQos><max_instances>1000</max_instances><max_samples_per_instance>1</max_samples_per_instance><max_samples>1000</max_samples></resourceLimitsQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
@@ -114,6 +123,7 @@
     <data_reader profile_name="mwd/mag_calibration.reader">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <resourceLimitsQos><max_instances>1000</max_instances><max_samples_per_instance>1</max_samples_per_instance><max_samples>1000</max_samples></resourceLimitsQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
@@ -125,6 +135,7 @@
     <data_writer profile_name="mwd/survey_station.writer">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>100</depth></historyQos>
+        <resourceLimitsQos><max_instances>1000</max_instances><max_samples_per_instance>100</max_samples_per_instance><max_samples>100000</max_samples></resourceLimitsQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
@@ -134,6 +145,7 @@
     <data_reader profile_name="mwd/survey_station.reader">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>100</depth></historyQos>
+        <resourceLimitsQos><max_instances>1000</max_instances><max_samples_per_instance>100</max_samples_per_instance><max_samples>100000</max_samples></resourceLimitsQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
@@ -145,6 +157,7 @@
     <data_writer profile_name="mwd/service_health.writer">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>5</depth></historyQos>
+        <resourceLimitsQos><max_instances>1000</max_instances><max_samples_per_instance>5</max_samples_per_instance><max_samples>5000</max_samples></resourceLimitsQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
@@ -154,6 +167,7 @@
     <data_reader profile_name="mwd/service_health.reader">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>5</depth></historyQos>
+        <resourceLimitsQos><max_instances>1000</max_instances><max_samples_per_instance>5</max_samples_per_instance><max_samples>5000</max_samples></resourceLimitsQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>

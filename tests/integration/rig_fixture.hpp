@@ -4,6 +4,7 @@
 // pseudo-terminal whose master end the test reads, the log store a real SQLite file.
 
 #include <fcntl.h>
+#include <poll.h>
 #include <pty.h>
 #include <termios.h>
 #include <unistd.h>

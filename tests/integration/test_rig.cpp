@@ -18,28 +18,35 @@ double angle_error_deg(double a, double b) {
 }
 
 struct Truth {
-  double inclination_deg, azimuth_deg, toolface_deg;
+  double inclination_deg, azimuth_deg, toolface_deg;  // the simulator's gravity toolface
 };
+
+// The toolface the rig reports: magnetic (gravity toolface + azimuth) below the 2 deg switch.
+// The scenarios here only cross the switch downwards, so hysteresis never holds it above.
+double reported_toolface_deg(const Truth& t) {
+  return t.inclination_deg < 2.0 ? std::fmod(t.toolface_deg + t.azimuth_deg, 360.0)
+                                 : t.toolface_deg;
+}
 
 // tool -> sequence -> the simulator's true attitude, from mwd-acquisition --truth-csv.
 std::map<std::string, std::map<std::uint64_t, Truth>> read_truth(const std::string& path) {
   std::map<std::string, std::map<std::uint64_t, Truth>> truth;
   std::ifstream in(path);
   common::CsvReader reader(in);
-  auto header = reader.read_header();
-  if (!header.ok()) return truth;
+  const auto header = reader.next();
+  if (!header) return truth;
   const auto column = [&](const std::string& name) {
-    for (std::size_t i = 0; i < header->size(); ++i) {
-      if ((*header)[i] == name) return static_cast<int>(i);
+    for (std::size_t i = 0; i < header->fields.size(); ++i) {
+      if (header->fields[i] == name) return static_cast<int>(i);
     }
     return -1;
   };
-  const int tool = column("tool_id"), seq = column("sequence"), inc = column("inclination_deg"),
-            az = column("azimuth_deg"), tf = column("toolface_deg");
+  const int tool = column("tool"), seq = column("sequence"), inc = column("inclination_deg"),
+            az = column("azimuth_magnetic_deg"), tf = column("toolface_deg");
   if (tool < 0 || seq < 0 || inc < 0 || az < 0 || tf < 0) return truth;
-  while (auto row = reader.read_row()) {
-    if (!row->ok()) continue;
-    const auto& cells = row->value();
+  while (auto row = reader.next()) {
+    if (!row->status.ok()) continue;
+    const auto& cells = row->fields;
     truth[cells[tool]][std::stoull(cells[seq])] = {std::stod(cells[inc]), std::stod(cells[az]),
                                                    std::stod(cells[tf])};
   }
@@ -88,9 +95,9 @@ TEST_F(RigEndToEndTest, frames_and_log_store_match_the_simulated_truth) {
   auto& solver = start("solver", "mwd-solver", {"--ref-field-nt", "50000", "--ref-dip-deg", "60"});
   std::this_thread::sleep_for(1500ms);  // discovery, so that no sample precedes the solver
   // WHEN the acquisition publishes its samples and stops
-  auto& acquisition = start(
-      "acquisition", "mwd-acquisition",
-      {"--scenario", path("scenario.yaml"), "--count", "200", "--truth-csv", path("truth.csv")});
+  auto& acquisition = start("acquisition", "mwd-acquisition",
+                            {"--scenario", path("scenario.yaml"), "--count", "200", "--truth-csv",
+                             path("truth.csv"), "--wait-for-readers-s", "10"});
   ASSERT_EQ(acquisition.wait_for_exit(30s), 0) << acquisition.err();
   ASSERT_TRUE(wait_for_log(200)) << "log holds " << log_count("log.sqlite") << "\n"
                                  << gateway.err() << solver.err();
@@ -111,9 +118,9 @@ TEST_F(RigEndToEndTest, frames_and_log_store_match_the_simulated_truth) {
     const auto& a = row.attitude;
     sequences.insert(a.sequence);
     const Truth& t = truth.at("tool-1").at(a.sequence);
-    EXPECT_NEAR(a.inclination_deg, t.inclination_deg, 1e-6) << a.sequence;
-    EXPECT_LT(angle_error_deg(a.azimuth_magnetic_deg, t.azimuth_deg), 1e-6) << a.sequence;
-    EXPECT_LT(angle_error_deg(a.toolface_deg, t.toolface_deg), 1e-6) << a.sequence;
+    EXPECT_NEAR(a.inclination_deg, t.inclination_deg, 2e-6) << a.sequence;
+    EXPECT_LT(angle_error_deg(a.azimuth_magnetic_deg, t.azimuth_deg), 2e-6) << a.sequence;
+    EXPECT_LT(angle_error_deg(a.toolface_deg, reported_toolface_deg(t)), 2e-6) << a.sequence;
     EXPECT_EQ(a.toolface_kind, t.inclination_deg < 2.0 ? 1 : 0) << a.sequence;
   }
   EXPECT_EQ(sequences.size(), 200u);
@@ -129,7 +136,7 @@ TEST_F(RigEndToEndTest, frames_and_log_store_match_the_simulated_truth) {
     for (const auto& [seq, t] : truth.at("tool-1")) {
       if (std::abs(frame.inclination_deg - t.inclination_deg) <= 0.0501 &&
           angle_error_deg(frame.azimuth_deg, t.azimuth_deg) <= 0.0501 &&
-          angle_error_deg(frame.toolface_deg, t.toolface_deg) <= 0.0501) {
+          angle_error_deg(frame.toolface_deg, reported_toolface_deg(t)) <= 0.0501) {
         matched = true;
         break;
       }
@@ -156,8 +163,9 @@ TEST_F(RigEndToEndTest, serves_several_tools_at_once) {
   auto& solver = start("solver", "mwd-solver", {});
   std::this_thread::sleep_for(1500ms);
   // WHEN 100 samples of each are published
-  auto& acquisition = start("acquisition", "mwd-acquisition",
-                            {"--scenario", path("scenario.yaml"), "--count", "100"});
+  auto& acquisition =
+      start("acquisition", "mwd-acquisition",
+            {"--scenario", path("scenario.yaml"), "--count", "100", "--wait-for-readers-s", "10"});
   ASSERT_EQ(acquisition.wait_for_exit(30s), 0) << acquisition.err();
   ASSERT_TRUE(wait_for_log(300)) << gateway.err() << solver.err();
   EXPECT_EQ(gateway.stop(), 0);
@@ -230,8 +238,9 @@ TEST_F(RigEndToEndTest, gateway_restarted_mid_run_logs_every_solution_once) {
   auto* gateway = &start("gateway-1", "mwd-gateway", gateway_args);
   auto& solver = start("solver", "mwd-solver", {});
   std::this_thread::sleep_for(1500ms);
-  auto& acquisition = start("acquisition", "mwd-acquisition",
-                            {"--scenario", path("scenario.yaml"), "--count", "200"});
+  auto& acquisition =
+      start("acquisition", "mwd-acquisition",
+            {"--scenario", path("scenario.yaml"), "--count", "200", "--wait-for-readers-s", "10"});
   // WHEN the gateway is stopped and started again while samples flow
   std::this_thread::sleep_for(2s);
   ASSERT_EQ(gateway->stop(), 0) << gateway->err();

@@ -54,8 +54,8 @@ TEST_F(RigBadInputTest, every_service_refuses_a_malformed_config_with_a_message)
 }
 
 TEST_F(RigBadInputTest, gateway_refuses_a_serial_device_that_does_not_exist) {
-  const auto result = run_process(
-      {bin("mwd-gateway"), "--device", "/dev/ttyMWD-missing", "--log-store", path("log.sqlite")});
+  const auto result = run_process({bin("mwd-gateway"), "--device", "/dev/ttyMWD-missing",
+                                   "--tool-id", "tool-1", "--log-store", path("log.sqlite")});
   EXPECT_EQ(result.exit_code, 2);
   EXPECT_NE(result.err.find("/dev/ttyMWD-missing"), std::string::npos) << result.err;
 }

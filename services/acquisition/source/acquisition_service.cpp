@@ -116,6 +116,19 @@ core::Status AcquisitionService::run(const std::function<bool()>& stop_requested
   if (!health_writer.ok()) return health_writer.status();
   health_writer_ = std::move(health_writer).value();
 
+  if (config_.wait_for_readers_s > 0.0) {
+    const std::int64_t give_up_ns =
+        clock_.now_ns() + static_cast<std::int64_t>(std::llround(config_.wait_for_readers_s * 1e9));
+    while (sample_writer_->matched_readers() == 0 && clock_.now_ns() < give_up_ns &&
+           !(stop_requested && stop_requested())) {
+      clock_.sleep_until_ns(clock_.now_ns() + 10'000'000);
+    }
+    if (sample_writer_->matched_readers() == 0) {
+      logger_->warn("no reader of the raw samples after {} s: publishing anyway",
+                    config_.wait_for_readers_s);
+    }
+  }
+
   const auto period_ns = static_cast<std::int64_t>(std::llround(1e9 / config_.rate_hz));
   const auto health_ns =
       static_cast<std::int64_t>(std::llround(std::max(config_.health_interval_s, 0.001) * 1e9));

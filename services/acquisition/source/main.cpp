@@ -40,6 +40,7 @@ int main(int argc, char** argv) {
   std::string config_path, scenario_path, truth_csv, log_level, source;
   double rate_hz = 0.0;
   std::uint64_t count = 0;
+  double wait_for_readers_s = 0.0;
   app.add_option("--config", config_path, "YAML config file")->check(CLI::ExistingFile);
   app.add_option("--source", source, "simulator | hardware (overrides the config)")
       ->check(CLI::IsMember({"simulator", "hardware"}));
@@ -47,6 +48,9 @@ int main(int argc, char** argv) {
                  "simulator scenario YAML (default: the embedded demo scenario)");
   app.add_option("--rate-hz", rate_hz, "samples per second per tool")->check(CLI::PositiveNumber);
   app.add_option("--count", count, "publish N samples per tool, then exit (0: run until stopped)");
+  app.add_option("--wait-for-readers-s", wait_for_readers_s,
+                 "before the first sample, wait up to S s for a reader of the raw samples")
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--truth-csv", truth_csv,
                  "simulator: write tool,sequence,t_sample_ns,inc,az,tf of every sample");
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error, critical, off");
@@ -83,6 +87,7 @@ int main(int argc, char** argv) {
   if (!scenario_path.empty()) config.scenario = scenario_path;
   if (app.count("--rate-hz") > 0) config.rate_hz = rate_hz;
   if (app.count("--count") > 0) config.max_samples = count;
+  if (app.count("--wait-for-readers-s") > 0) config.wait_for_readers_s = wait_for_readers_s;
   const std::string where = config_path.empty() ? std::string("config") : config_path;
   if (core::Status st = acquisition::validate_service_config(config, where); !st.ok()) {
     return fail(kExitBadConfig, st.message());
@@ -134,6 +139,7 @@ int main(int argc, char** argv) {
   service_config.rate_hz = rate;
   service_config.max_samples = config.max_samples;
   service_config.health_interval_s = config.health_interval_s;
+  service_config.wait_for_readers_s = config.wait_for_readers_s;
   acquisition::SteadyPacingClock clock;
   acquisition::AcquisitionService service(service_config, *bus.value(), std::move(sources), clock,
                                           log);

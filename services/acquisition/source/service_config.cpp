@@ -45,11 +45,11 @@ core::Status read_service_config(const YAML::Node& root, ServiceConfig& config,
                                  const std::string& where) {
   if (!root || root.IsNull()) return {};  // an empty file: every default
   if (!root.IsMap()) return invalid(where + ": a config file is a map of keys");
-  if (core::Status st =
-          runtime::reject_unknown_keys(root,
-                                       {"log_level", "bus", "source", "scenario", "rate_hz",
-                                        "tools", "max_samples", "health_interval_s", "hardware"},
-                                       where);
+  if (core::Status st = runtime::reject_unknown_keys(
+          root,
+          {"log_level", "bus", "source", "scenario", "rate_hz", "tools", "max_samples",
+           "health_interval_s", "wait_for_readers_s", "hardware"},
+          where);
       !st.ok()) {
     return st;
   }
@@ -62,7 +62,8 @@ core::Status read_service_config(const YAML::Node& root, ServiceConfig& config,
         runtime::read_optional(root, "rate_hz", rate_hz, where),
         runtime::read_optional(root, "tools", config.tools, where),
         runtime::read_optional(root, "max_samples", config.max_samples, where),
-        runtime::read_optional(root, "health_interval_s", config.health_interval_s, where)}) {
+        runtime::read_optional(root, "health_interval_s", config.health_interval_s, where),
+        runtime::read_optional(root, "wait_for_readers_s", config.wait_for_readers_s, where)}) {
     if (!st.ok()) return st;
   }
   bool known = false;
@@ -75,6 +76,9 @@ core::Status read_service_config(const YAML::Node& root, ServiceConfig& config,
 core::Status validate_service_config(const ServiceConfig& config, const std::string& where) {
   if (config.rate_hz && !(*config.rate_hz > 0.0 && std::isfinite(*config.rate_hz))) {
     return invalid(where + ".rate_hz: must be a positive number of Hz");
+  }
+  if (!(config.wait_for_readers_s >= 0.0) || !std::isfinite(config.wait_for_readers_s)) {
+    return invalid(where + ".wait_for_readers_s: must be zero or positive");
   }
   if (!(config.health_interval_s > 0.0) || !std::isfinite(config.health_interval_s)) {
     return invalid(where + ".health_interval_s: must be positive");

@@ -58,6 +58,11 @@ class TopicWriter final : public Writer<Msg> {
     return {};
   }
 
+  int matched_readers() const override {
+    const std::lock_guard<std::recursive_mutex> lock(topic_.mutex);
+    return static_cast<int>(topic_.handlers.size());
+  }
+
  private:
   std::shared_ptr<InProcessBus::State> state_;  // keeps topic_ alive
   Topic<Msg>& topic_;

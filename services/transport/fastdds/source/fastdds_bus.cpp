@@ -131,6 +131,12 @@ class FastDdsWriter final : public Writer<Msg> {
     return {};
   }
 
+  int matched_readers() const override {
+    dds::PublicationMatchedStatus status;
+    if (writer_->get_publication_matched_status(status) != ReturnCode_t::RETCODE_OK) return 0;
+    return status.current_count;
+  }
+
  private:
   std::shared_ptr<BusState> state_;
   dds::DataWriter* writer_;

@@ -32,6 +32,9 @@ struct AcquisitionConfig {
   double rate_hz = 10.0;
   std::uint64_t max_samples = 0;  // per tool; 0: until stopped or every source has ended
   double health_interval_s = 5.0;
+  // Before the first sample, wait up to this long for a reader of the raw-sample topic, so a
+  // rig started all at once does not lose its first samples to discovery; 0: do not wait.
+  double wait_for_readers_s = 0.0;
   std::string service_name = "mwd-acquisition";
 };
 

@@ -29,6 +29,7 @@ struct ServiceConfig {
   std::vector<std::string> tools;  // simulator: which of the scenario's tools; empty: all
   std::uint64_t max_samples = 0;   // per tool; 0: run until stopped
   double health_interval_s = 5.0;
+  double wait_for_readers_s = 0.0;  // see AcquisitionConfig
   HardwareConfig hardware;
 };
 

@@ -20,6 +20,9 @@ class Writer {
   virtual ~Writer() = default;
   // Fails (kIoError) when the backend could not take the message.
   virtual core::Status write(const Msg& message) = 0;
+  // Readers of this topic matched now. A volatile reader only gets what is written after it
+  // matched: a publisher that must not lose its first messages waits for one.
+  virtual int matched_readers() const = 0;
 };
 
 struct ReceiveInfo {
