@@ -12,6 +12,8 @@
 
 #include <gtest/gtest.h>
 
+#include <vector>
+
 #include "bus_test_support.hpp"
 #include "mwd/runtime/clock.hpp"
 #include "mwd/transport/fastdds_bus.hpp"
@@ -45,8 +47,8 @@ using SubscribeFn = core::Result<std::unique_ptr<Subscription>> (MessageBus::*)(
 template <typename Msg>
 using MakeFn = Msg (*)(const std::string&, std::uint64_t);
 
-// Writes one message for each of three keys after matching, and expects each to arrive once,
-// intact, with plausible timestamps.
+// Writes one message for each of 100 keys after matching (more tools than Fast DDS's default
+// 10 instances), and expects each to arrive once, intact, with plausible timestamps.
 template <typename Msg>
 void expect_topic_delivers(MessageBus& from, MessageBus& to, WriterFactory<Msg> make_writer,
                            SubscribeFn<Msg> subscribe, MakeFn<Msg> make) {
@@ -59,8 +61,10 @@ void expect_topic_delivers(MessageBus& from, MessageBus& to, WriterFactory<Msg> 
   ASSERT_TRUE(test::write_until_matched(**writer, inbox, make(prefix + "probe", 0)));
 
   const std::int64_t before_ns = runtime::wall_clock_ns();
-  const std::string keys[] = {prefix + "T1", prefix + "T2", prefix + "T3"};
-  for (std::uint64_t n = 1; n <= 3; ++n) {
+  constexpr std::uint64_t kKeys = 100;
+  std::vector<std::string> keys;
+  for (std::uint64_t n = 1; n <= kKeys; ++n) keys.push_back(prefix + "T" + std::to_string(n));
+  for (std::uint64_t n = 1; n <= kKeys; ++n) {
     ASSERT_TRUE((*writer)->write(make(keys[n - 1], n)).ok());
   }
   const std::int64_t after_write_ns = runtime::wall_clock_ns();
@@ -73,7 +77,7 @@ void expect_topic_delivers(MessageBus& from, MessageBus& to, WriterFactory<Msg> 
   const std::int64_t after_receive_ns = runtime::wall_clock_ns();
 
   const auto all = inbox.all();
-  for (std::uint64_t n = 1; n <= 3; ++n) {
+  for (std::uint64_t n = 1; n <= kKeys; ++n) {
     SCOPED_TRACE(keys[n - 1]);
     EXPECT_EQ(Inbox<Msg>::count_key(all, keys[n - 1]), 1U);
     for (const auto& r : all) {
@@ -93,7 +97,7 @@ TEST_F(FastDdsBusTest, delivers_every_topic_between_two_buses_with_values_intact
   auto a = make_bus("test-writer");
   auto b = make_bus("test-reader");
   ASSERT_TRUE(a && b);
-  // WHEN each topic carries messages of three tools  THEN each arrives once, field for field
+  // WHEN each topic carries messages of 100 tools  THEN each arrives once, field for field
   {
     SCOPED_TRACE("raw samples");
     expect_topic_delivers<RawSampleMsg>(*a, *b, &MessageBus::raw_sample_writer,
