@@ -1,6 +1,6 @@
 # Every build option of the project, in one place.
 option(MWD_BUILD_TOOLS "Build the command-line tools (mwd-solve, mwd-turntable, ...)" ON)
-option(MWD_BUILD_SERVICES "Build the rig's services (acquisition, solver, gateway) and their tools" OFF)
+option(MWD_BUILD_SERVICES "Build the rig's services (acquisition, solver, gateway) and their tools" ON)
 option(MWD_WITH_FASTDDS "Fast DDS transport backend (needs fastrtps, fastcdr, fastddsgen)" ON)
 option(MWD_BUILD_TESTS "Build the unit and integration tests" ON)
 option(MWD_BUILD_BENCHMARKS "Build the Google Benchmark suites" ON)

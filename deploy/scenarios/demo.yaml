@@ -1,6 +1,6 @@
 # Demo scenario for mwd-acquisition's simulator (compiled into the binary as its default).
-# One tool: near vertical below the 2 deg toolface switch, a build to 30 deg, a still period
-# for a static survey, a turntable spin, and a second survey station; then it loops.
+# One tool: the paper's figure-7 attitude held still for a static survey, a turntable spin, a
+# second survey station, then near vertical below the 2 deg toolface switch; then it loops.
 # Format: services/acquisition/README.md.
 rate_hz: 10
 seed: 2010
@@ -29,13 +29,14 @@ tools:
   - id: tool-1
     at_end: loop
     program:
-      # Near vertical: gravity toolface is ill-conditioned, the solver reports magnetic.
-      - {inclination_deg: 0.5, azimuth_deg: 40, toolface_deg: 0, hold_s: 10}
-      - {inclination_deg: 1.5, azimuth_deg: 42, toolface_deg: 90, ramp_s: 10, hold_s: 5}
-      # Build to 30 deg, then hold still long enough for a survey station.
-      - {inclination_deg: 30, azimuth_deg: 89.4, toolface_deg: 132.1, ramp_s: 15, hold_s: 30}
+      # The paper's figure-7 attitude, held still long enough for a survey station.
+      - {inclination_deg: 30, azimuth_deg: 89.4, toolface_deg: 132.1, hold_s: 15}
       # Turntable: one full turn of toolface at 30 deg/s.
       - spin: {inclination_deg: 30, azimuth_deg: 89.4, toolface_from_deg: 132.1,
                toolface_to_deg: 492.1, rate_deg_s: 30}
       # Second survey station.
       - {inclination_deg: 45, azimuth_deg: 95, toolface_deg: 200, ramp_s: 10, hold_s: 20}
+      # Back to near vertical: gravity toolface is ill-conditioned, the solver reports magnetic
+      # toolface, and the azimuth shows how poorly it is defined there.
+      - {inclination_deg: 0.5, azimuth_deg: 40, toolface_deg: 0, ramp_s: 15, hold_s: 10}
+      - {inclination_deg: 1.5, azimuth_deg: 42, toolface_deg: 90, ramp_s: 10, hold_s: 5}

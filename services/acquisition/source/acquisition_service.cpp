@@ -1,6 +1,7 @@
 #include "mwd/acquisition/acquisition_service.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 #include <spdlog/sinks/null_sink.h>
@@ -166,6 +167,10 @@ core::Status AcquisitionService::run(const std::function<bool()>& stop_requested
     }
   }
   publish_health();
+  // The last samples may still be in flight: an exiting writer would take them with it.
+  if (!sample_writer_->wait_for_acknowledgments(std::chrono::seconds(5))) {
+    logger_->warn("the last samples were not acknowledged by every reader within 5 s");
+  }
   logger_->info("stopped: {} samples published, {} ticks skipped, {} read failures",
                 counters_.published, counters_.skipped_ticks, counters_.read_failures);
   return {};

@@ -73,6 +73,10 @@ void SolverService::stop() {
   calibration_subscription_.reset();
   if (health_thread_.joinable()) health_thread_.join();
   if (health_writer_) publish_health();
+  // Solutions still in flight would leave with the writer.
+  if (attitude_writer_ && !attitude_writer_->wait_for_acknowledgments(std::chrono::seconds(2))) {
+    logger_->warn("the last solutions were not acknowledged by every reader within 2 s");
+  }
   const SolverCounters c = counters();
   logger_->info("stopped: {} samples received, {} solutions, {} rejected, {} unknown-tool samples",
                 c.samples_received, c.solutions_published, c.samples_rejected, c.unknown_tools);

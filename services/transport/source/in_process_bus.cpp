@@ -58,6 +58,9 @@ class TopicWriter final : public Writer<Msg> {
     return {};
   }
 
+  // Delivery is synchronous: everything written has been handled already.
+  bool wait_for_acknowledgments(std::chrono::milliseconds) override { return true; }
+
   int matched_readers() const override {
     const std::lock_guard<std::recursive_mutex> lock(topic_.mutex);
     return static_cast<int>(topic_.handlers.size());

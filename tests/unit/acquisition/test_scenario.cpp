@@ -37,20 +37,24 @@ class ScenarioTest : public ::testing::Test {};
 TEST_F(ScenarioTest, parses_the_demo_scenario_file) {
   // GIVEN deploy/scenarios/demo.yaml
   auto s = load_scenario_file(std::string(MWD_SCENARIO_DIR) + "/demo.yaml");
-  // THEN one tool with a program that starts below 2 deg, spins and holds still for a survey
+  // THEN one tool with a program that starts at the paper's figure-7 attitude, spins, holds
+  // still for a survey and goes below the 2 deg toolface switch
   ASSERT_TRUE(s.ok()) << s.status().message();
   EXPECT_DOUBLE_EQ(s->rate_hz, 10.0);
   ASSERT_EQ(s->tools.size(), 1u);
   const ToolProgram& tool = s->tools[0];
   EXPECT_EQ(tool.tool_id, "tool-1");
   EXPECT_EQ(tool.at_end, AtEnd::kLoop);
-  EXPECT_LT(tool.segments.front().inclination_deg, 2.0);
-  bool has_spin = false, has_survey_hold = false;
+  EXPECT_DOUBLE_EQ(tool.segments.front().inclination_deg, 30.0);
+  EXPECT_DOUBLE_EQ(tool.segments.front().azimuth_deg, 89.4);
+  bool has_spin = false, has_survey_hold = false, below_switch = false;
   for (const auto& seg : tool.segments) {
     has_spin |= seg.kind == AttitudeSegment::Kind::kSpin;
     has_survey_hold |= seg.kind == AttitudeSegment::Kind::kHold && seg.hold_s >= 20.0;
+    below_switch |= seg.kind == AttitudeSegment::Kind::kHold && seg.inclination_deg < 2.0;
   }
   EXPECT_TRUE(has_spin);
+  EXPECT_TRUE(below_switch);
   EXPECT_TRUE(has_survey_hold);
   EXPECT_TRUE(s->errors.quantize_inclinometer);
   EXPECT_DOUBLE_EQ(s->errors.mag_counts_per_gauss, 1300.0);  // gain 1

@@ -131,6 +131,13 @@ class FastDdsWriter final : public Writer<Msg> {
     return {};
   }
 
+  bool wait_for_acknowledgments(std::chrono::milliseconds timeout) override {
+    const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(timeout).count();
+    const eprosima::fastrtps::Duration_t max_wait(static_cast<std::int32_t>(ns / 1000000000),
+                                                  static_cast<std::uint32_t>(ns % 1000000000));
+    return writer_->wait_for_acknowledgments(max_wait) == ReturnCode_t::RETCODE_OK;
+  }
+
   int matched_readers() const override {
     dds::PublicationMatchedStatus status;
     if (writer_->get_publication_matched_status(status) != ReturnCode_t::RETCODE_OK) return 0;

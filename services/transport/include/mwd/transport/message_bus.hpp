@@ -6,6 +6,7 @@
 // it must not block for long. Destroying a Subscription stops its deliveries (the destructor
 // waits for a running handler to return).
 
+#include <chrono>
 #include <functional>
 #include <memory>
 
@@ -23,6 +24,9 @@ class Writer {
   // Readers of this topic matched now. A volatile reader only gets what is written after it
   // matched: a publisher that must not lose its first messages waits for one.
   virtual int matched_readers() const = 0;
+  // Waits until every matched reliable reader has acknowledged what was written, so a
+  // publisher that is about to exit does not take its last messages with it. False on timeout.
+  virtual bool wait_for_acknowledgments(std::chrono::milliseconds timeout) = 0;
 };
 
 struct ReceiveInfo {

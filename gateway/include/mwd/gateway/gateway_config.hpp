@@ -1,0 +1,45 @@
+#pragma once
+// The gateway's YAML config file, apart from the `bus:` section (read by the transport's
+// read_bus_config in main). Layout:
+//   log_level: info
+//   bus: {domain_id: 0, qos_file: ..., participant_profile: ...}
+//   health_interval_ms: 1000
+//   serial: {device: /dev/ttyS0, baud: 9600, data_bits: 8, parity: none, stop_bits: 1,
+//            header: 0xFF, tool_id: tool-1, min_interval_ms: 0, reject_suspect: false,
+//            write_timeout_ms: 250, max_age_ms: 2000}
+//   log_store: {path: /var/lib/mwd/attitude.sqlite, batch_size: 256, flush_interval_ms: 200}
+//
+// Failures (kInvalidArgument, naming file and key): an unknown key in any section, a value of
+// the wrong type, an unsupported baud/parity/data or stop bits, a header that is not a byte or
+// not a valid legacy header, a negative interval, a batch size of 0.
+
+#include <chrono>
+#include <string>
+
+#include <yaml-cpp/yaml.h>
+
+#include "mwd/core/status.hpp"
+#include "mwd/gateway/gateway_service.hpp"
+#include "mwd/log_store/log_store.hpp"
+#include "mwd/log_store/log_writer.hpp"
+
+namespace mwd::gateway {
+
+struct GatewayAppConfig {
+  std::string log_level = "info";
+  GatewayConfig gateway;
+  log_store::LogStoreConfig log_store;
+  log_store::LogWriterConfig log_writer;
+  std::chrono::milliseconds health_interval{1000};
+};
+
+// Reads the keys present (absent ones keep their values); `where` names the file in errors.
+core::Status read_gateway_config(const YAML::Node& root, GatewayAppConfig& config,
+                                 const std::string& where);
+
+// What start-up needs that the file may leave out: a device, a (non-empty) tool id, a log
+// store path.
+// Call after flags have overridden the file.
+core::Status check_gateway_config(const GatewayAppConfig& config);
+
+}  // namespace mwd::gateway

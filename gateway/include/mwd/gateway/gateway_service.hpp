@@ -1,0 +1,147 @@
+#pragma once
+// The gateway: attitudes from the bus to the legacy serial line and to the log store.
+//
+// Every attitude of every tool, valid or not, goes to the log writer with its QC. Attitudes of
+// the line's one tool (config.tool_id) that decide_frame() accepts are encoded at once and put
+// in a one-slot mailbox; a writer thread sends the newest one per frame interval (the line's
+// frame time at its baud, or a slower min_interval). So the bus callback never waits for the
+// line, a slow line never builds a backlog, and a frame replaced before it went out is counted
+// as superseded. When nothing new arrived since the last frame, nothing is sent: the legacy
+// host reads a gap as "no data", which is true, whereas a repeated frame would claim a fresh
+// reading. For the same reason an attitude older than max_age on arrival (the history a
+// restarted gateway receives from the solver) is logged but not framed.
+//
+// The line failing (EIO, hang-up: a pulled USB adapter) is logged, counted as a write error,
+// and the port reopened with exponential backoff; attitudes keep flowing to the log meanwhile,
+// and the first frame after reopening is the newest attitude not yet sent. A write that times
+// out (the line does not drain) is a write error too, without a reopen.
+//
+// Failures: start() fails when the serial port cannot be opened (the message says why: missing
+// device, not a tty, unsupported baud), when the header is not a valid legacy header, when no
+// tool id is set, or when the bus refuses the subscription or the health writer.
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <set>
+#include <string>
+#include <thread>
+
+#include <spdlog/logger.h>
+
+#include "mwd/core/legacy_frame.hpp"
+#include "mwd/gateway/frame_policy.hpp"
+#include "mwd/gateway/latest_value.hpp"
+#include "mwd/log_store/log_writer.hpp"
+#include "mwd/serial/serial_config.hpp"
+#include "mwd/serial/serial_port.hpp"
+#include "mwd/transport/message_bus.hpp"
+
+namespace mwd::gateway {
+
+struct GatewayConfig {
+  serial::SerialPortConfig line;
+  std::uint8_t header = core::kDefaultLegacyHeader;
+  // The one tool the line carries; the default is the acquisition's default tool. Empty fails.
+  std::string tool_id = "tool-1";
+  std::chrono::milliseconds min_interval{0};  // 0: pace to the line's frame time
+  bool reject_suspect = false;                // see frame_policy.hpp
+  // Attitudes older than this on arrival (source to reception time) are logged, not framed:
+  // the history a late-joining reader receives (see too_old_to_frame). 0: no limit.
+  std::chrono::milliseconds max_age{2000};
+  std::chrono::milliseconds write_timeout{250};
+  std::chrono::milliseconds reopen_backoff_initial{100};
+  std::chrono::milliseconds reopen_backoff_max{5000};
+  std::string service_name = "mwd-gateway";
+};
+
+struct GatewayStats {
+  std::uint64_t attitudes_received = 0;  // every tool
+  std::uint64_t frames_written = 0;
+  std::uint64_t frames_superseded = 0;  // accepted, but a newer one replaced it before sending
+  std::uint64_t frames_suspect = 0;     // accepted with a suspect-magnetic QC flag
+  std::uint64_t write_errors = 0;       // failed or timed-out writes (the frame is lost)
+  std::uint64_t port_reopens = 0;       // successful reopens after a failure
+  std::uint64_t rejected = 0;           // attitudes of the line's tool that may not be framed
+  std::uint64_t stale = 0;              // valid attitudes of the line's tool older than max_age
+  std::uint64_t other_tools = 0;        // attitudes of tools the line does not carry
+  std::uint64_t qc_flagged = 0;         // attitudes with a QC flag other than geometry
+};
+
+class GatewayService {
+ public:
+  // bus and log_writer must outlive the service. logger must not be null.
+  GatewayService(transport::MessageBus& bus, log_store::LogWriter& log_writer, GatewayConfig config,
+                 std::shared_ptr<spdlog::logger> logger);
+  ~GatewayService();  // stop()
+  GatewayService(const GatewayService&) = delete;
+  GatewayService& operator=(const GatewayService&) = delete;
+
+  // Opens the port, starts the writer thread, then subscribes. Call once.
+  core::Status start();
+  // Unsubscribes, stops the writer (an unsent frame is dropped, counted as superseded) and
+  // closes the port. Idempotent.
+  void stop();
+
+  GatewayStats stats() const;
+  // The counters as a health message (service name, time, counters, detail text).
+  transport::ServiceHealthMsg health_message() const;
+  // Publishes health_message() on the health topic; fails when the bus write fails.
+  core::Status publish_health();
+  // A one-line summary of the counters, for the log.
+  std::string stats_text() const;
+  // The interval frames are paced to.
+  std::chrono::nanoseconds frame_interval() const { return interval_; }
+
+ private:
+  void on_attitude(const transport::AttitudeMsg& attitude, const transport::ReceiveInfo& info);
+  void run_writer();
+  // Tries to open the port until it opens or stop; waits with backoff between attempts.
+  bool reopen_port(std::unique_lock<std::mutex>& lock);
+  void write_frame(const core::LegacyFrameBytes& frame);
+
+  transport::MessageBus& bus_;
+  log_store::LogWriter& log_writer_;
+  const GatewayConfig config_;
+  const FramePolicy policy_;
+  const std::chrono::nanoseconds interval_;
+  std::shared_ptr<spdlog::logger> logger_;
+
+  std::unique_ptr<transport::Writer<transport::ServiceHealthMsg>> health_writer_;
+  std::unique_ptr<transport::Subscription> subscription_;
+
+  // Guards the mailbox and stop_; the writer waits on wake_.
+  mutable std::mutex mutex_;
+  std::condition_variable wake_;
+  LatestValue<core::LegacyFrameBytes> mailbox_;
+  bool stop_ = false;
+  bool started_ = false;
+
+  // The writer thread's own (no lock): the port and the error state.
+  std::optional<serial::SerialPort> port_;
+  bool in_error_run_ = false;
+
+  // Touched by the bus callback only (one message at a time per subscription).
+  std::set<std::string> other_tools_seen_;
+  bool in_reject_run_ = false;
+  bool in_stale_run_ = false;
+
+  std::atomic<std::uint64_t> attitudes_received_{0};
+  std::atomic<std::uint64_t> frames_written_{0};
+  std::atomic<std::uint64_t> frames_superseded_{0};
+  std::atomic<std::uint64_t> frames_suspect_{0};
+  std::atomic<std::uint64_t> write_errors_{0};
+  std::atomic<std::uint64_t> port_reopens_{0};
+  std::atomic<std::uint64_t> rejected_{0};
+  std::atomic<std::uint64_t> stale_{0};
+  std::atomic<std::uint64_t> other_tools_{0};
+  std::atomic<std::uint64_t> qc_flagged_{0};
+
+  std::thread writer_;
+};
+
+}  // namespace mwd::gateway

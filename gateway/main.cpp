@@ -1,0 +1,171 @@
+// mwd-gateway: attitude from the bus to the legacy 7-byte serial line and to the log store.
+#include <CLI/CLI.hpp>
+#include <iostream>
+#include <optional>
+#include <string>
+
+#include "mwd/gateway/gateway_config.hpp"
+#include "mwd/gateway/gateway_service.hpp"
+#include "mwd/log_store/log_store.hpp"
+#include "mwd/log_store/log_writer.hpp"
+#include "mwd/runtime/logging.hpp"
+#include "mwd/runtime/shutdown.hpp"
+#include "mwd/runtime/yaml_config.hpp"
+#include "mwd/serial/serial_config.hpp"
+#include "mwd/serial/serial_port.hpp"
+#include "mwd/transport/fastdds_bus.hpp"
+
+namespace {
+
+constexpr const char* kDescription = R"(The gateway: subscribes attitude; writes the newest valid
+attitude of one tool (serial.tool_id) as legacy 7-byte frames on a serial line, paced to the
+line (one frame per frame time, or min_interval_ms), never a backlog and never a repeat; logs
+every attitude of every tool to the SQLite log store; publishes its counters on the health
+topic. Flags override the config file. Exit status 2 on a bad config or a missing serial
+device, 1 when the bus or the log store cannot start.)";
+
+int fail(const std::string& message, int code = 2) {
+  std::cerr << "mwd-gateway: " << message << "\n";
+  return code;
+}
+
+std::string directory_of(const std::string& path) {
+  const auto slash = path.find_last_of('/');
+  return slash == std::string::npos ? "." : path.substr(0, slash);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace mwd;
+  runtime::ShutdownSignal shutdown;
+
+  CLI::App app{kDescription, "mwd-gateway"};
+  app.set_version_flag("--version", std::string("mwd-gateway ") + MWD_VERSION);
+  std::string config_path;
+  std::optional<std::string> log_level, device, baud, data_bits, parity, stop_bits, header, tool_id,
+      log_store_path;
+  std::optional<long long> min_interval_ms, health_interval_ms, max_age_ms;
+  transport::FastDdsBusConfig bus_flags;
+  app.add_option("--config", config_path, "YAML config file")->check(CLI::ExistingFile);
+  app.add_option("--log-level", log_level, "trace, debug, info, warn, error, critical, off");
+  app.add_option("--device", device, "serial device (serial.device)");
+  app.add_option("--baud", baud, "line rate (serial.baud; default 9600)");
+  app.add_option("--data-bits", data_bits, "5..8 (serial.data_bits; default 8)");
+  app.add_option("--parity", parity, "none | even | odd (serial.parity; default none)");
+  app.add_option("--stop-bits", stop_bits, "1 | 2 (serial.stop_bits; default 1)");
+  app.add_option("--header", header, "frame header byte, e.g. 0xFF (serial.header)");
+  app.add_option("--tool-id", tool_id,
+                 "the one tool the line carries (serial.tool_id; default tool-1)");
+  app.add_option("--min-interval-ms", min_interval_ms,
+                 "at most one frame per this interval, if longer than the frame time")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--max-age-ms", max_age_ms,
+                 "attitudes older than this on arrival are logged, not framed (0: no limit)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--log-store", log_store_path, "SQLite log store file (log_store.path)");
+  app.add_option("--health-interval-ms", health_interval_ms, "health topic period")
+      ->check(CLI::PositiveNumber);
+  transport::add_bus_options(app, bus_flags);
+  CLI11_PARSE(app, argc, argv);
+
+  // The file first, then the flags over it.
+  gateway::GatewayAppConfig config;
+  transport::FastDdsBusConfig bus_config;
+  bus_config.participant_name = "mwd-gateway";
+  // On joining, the solver's kept history of each tool: a restarted gateway logs what it
+  // missed (the log store keeps a solution delivered twice once). A file may name another.
+  bus_config.reader_profiles[transport::kAttitudeTopic] = "mwd/attitude.history.reader";
+  if (!config_path.empty()) {
+    auto root = runtime::load_yaml_file(config_path);
+    if (!root.ok()) return fail(root.status().message());
+    if (auto s = gateway::read_gateway_config(*root, config, config_path); !s.ok()) {
+      return fail(s.message());
+    }
+    if ((*root)["bus"]) {
+      if (auto s = transport::read_bus_config((*root)["bus"], bus_config, config_path + ": bus");
+          !s.ok()) {
+        return fail(s.message());
+      }
+    }
+    // A relative log store path in the file is relative to the file.
+    const std::string& path = config.log_store.path;
+    if (!path.empty() && path.front() != '/') {
+      config.log_store.path = directory_of(config_path) + "/" + path;
+    }
+  }
+  serial::SerialPortConfig& line = config.gateway.line;
+  if (log_level) config.log_level = *log_level;
+  if (device) line.device = *device;
+  if (baud) {
+    auto parsed = serial::parse_baud(*baud);
+    if (!parsed.ok()) return fail("--baud: " + parsed.status().message());
+    line.baud = *parsed;
+  }
+  if (data_bits) {
+    auto parsed = serial::parse_data_bits(*data_bits);
+    if (!parsed.ok()) return fail("--data-bits: " + parsed.status().message());
+    line.data_bits = *parsed;
+  }
+  if (parity) {
+    auto parsed = serial::parse_parity(*parity);
+    if (!parsed.ok()) return fail("--parity: " + parsed.status().message());
+    line.parity = *parsed;
+  }
+  if (stop_bits) {
+    auto parsed = serial::parse_stop_bits(*stop_bits);
+    if (!parsed.ok()) return fail("--stop-bits: " + parsed.status().message());
+    line.stop_bits = *parsed;
+  }
+  if (header) {
+    auto parsed = serial::parse_header_byte(*header);
+    if (!parsed.ok()) return fail("--header: " + parsed.status().message());
+    if (!core::is_valid_legacy_header(*parsed)) {
+      return fail("--header: " + serial::header_byte_text(*parsed) +
+                  " is a valid BCD byte; a legacy header needs a nibble above 9");
+    }
+    config.gateway.header = *parsed;
+  }
+  if (tool_id) config.gateway.tool_id = *tool_id;
+  if (min_interval_ms) config.gateway.min_interval = std::chrono::milliseconds{*min_interval_ms};
+  if (max_age_ms) config.gateway.max_age = std::chrono::milliseconds{*max_age_ms};
+  if (log_store_path) config.log_store.path = *log_store_path;
+  if (health_interval_ms) config.health_interval = std::chrono::milliseconds{*health_interval_ms};
+  if (app.count("--domain-id") > 0) bus_config.domain_id = bus_flags.domain_id;
+  if (app.count("--qos-file") > 0) bus_config.qos_file = bus_flags.qos_file;
+  if (auto s = gateway::check_gateway_config(config); !s.ok()) return fail(s.message());
+
+  auto logger = runtime::make_service_logger("mwd-gateway", config.log_level);
+  if (!logger.ok()) return fail(logger.status().message());
+
+  // The line first: a missing or wrong device is the likeliest start-up fault, and it should
+  // not wait for DDS discovery to be reported.
+  {
+    auto probe = serial::SerialPort::open(line);
+    if (!probe.ok()) return fail(probe.status().message());
+  }
+  auto store = log_store::LogStore::open(config.log_store);
+  if (!store.ok()) return fail("log store: " + store.status().message(), 1);
+  log_store::LogWriter log_writer(std::move(store).value(), config.log_writer, *logger);
+
+  auto bus = transport::make_fastdds_bus(bus_config);
+  if (!bus.ok()) return fail("bus: " + bus.status().message(), 1);
+  {
+    gateway::GatewayService service(**bus, log_writer, config.gateway, *logger);
+    if (auto s = service.start(); !s.ok()) return fail(s.message());
+    (*logger)->info("running on domain {}, log store {}", bus_config.domain_id,
+                    config.log_store.path);
+    while (!shutdown.wait_for(config.health_interval)) {
+      if (auto s = service.publish_health(); !s.ok()) {
+        (*logger)->warn("health: {}", s.message());
+      }
+    }
+    (*logger)->info("signal {}: stopping", shutdown.signal_number());
+    service.stop();
+    (void)service.publish_health();
+    (*logger)->info("at shutdown: {}", service.stats_text());
+  }
+  log_writer.flush();
+  (*logger)->info("log store: {} attitudes written", log_writer.stats().written);
+  return 0;
+}
