@@ -65,7 +65,8 @@ cmake --build "$BUILD_DIR" -j"$JOBS"
 fuzz_status=0
 fuzz_what=""
 if ! configure "$FUZZ_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
-       -DMWD_BUILD_FUZZERS=ON -DMWD_BUILD_TESTS=OFF -DMWD_BUILD_BENCHMARKS=OFF; then
+       -DMWD_BUILD_FUZZERS=ON -DMWD_BUILD_TESTS=OFF -DMWD_BUILD_BENCHMARKS=OFF \
+       -DMWD_BUILD_SERVICES=OFF; then
   fuzz_status=1
   fuzz_what="configuring $FUZZ_DIR/ failed"
 elif ! (log "build $FUZZ_DIR/ (-j$JOBS)" && cmake --build "$FUZZ_DIR" -j"$JOBS"); then

@@ -8,7 +8,8 @@
       data_reader "T.reader"          e.g. "mwd/raw_sample.reader"
     and "mwd/attitude.latest.reader" (TRANSIENT_LOCAL: the latest solution of each tool on join),
     "mwd/attitude.history.reader" (TRANSIENT_LOCAL: the writer's whole kept history on join; the
-    gateway's, so that a restarted gateway logs what it missed while it was down).
+    gateway's, so that a restarted gateway logs what it missed while it was down: the writer
+    keeps 500 solutions per tool, 5 s at 100 Hz).
   Every topic is keyed by tool (or service): resource limits allow 1000 instances (Fast DDS's
   default is 10, which would refuse the eleventh tool's samples).
   Topic names, type names and the IDL: idl/mwd/*.idl. Keep the endpoint profiles of
@@ -79,8 +80,8 @@
          only), the ".latest" reader asks for what the writer kept. -->
     <data_writer profile_name="mwd/attitude.writer">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>100</depth></historyQos>
-        <resourceLimitsQos><max_instances>1000</max_instances><max_samples_per_instance>100</max_samples_per_instance><max_samples>100000</max_samples></resourceLimitsQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>500</depth></historyQos>
+        <resourceLimitsQos><max_instances>1000</max_instances><max_samples_per_instance>500</max_samples_per_instance><max_samples>500000</max_samples></resourceLimitsQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
@@ -109,8 +110,8 @@
     </data_reader>
     <data_reader profile_name="mwd/attitude.history.reader">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>100</depth></historyQos>
-        <resourceLimitsQos><max_instances>1000</max_instances><max_samples_per_instance>100</max_samples_per_instance><max_samples>100000</max_samples></resourceLimitsQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>500</depth></historyQos>
+        <resourceLimitsQos><max_instances>1000</max_instances><max_samples_per_instance>500</max_samples_per_instance><max_samples>500000</max_samples></resourceLimitsQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>

@@ -242,7 +242,7 @@ TEST_F(RigEndToEndTest, gateway_restarted_mid_run_logs_every_solution_once) {
       start("acquisition", "mwd-acquisition",
             {"--scenario", path("scenario.yaml"), "--count", "200", "--wait-for-readers-s", "10"});
   // WHEN the gateway is stopped and started again while samples flow
-  std::this_thread::sleep_for(2s);
+  ASSERT_TRUE(wait_for_log(25)) << gateway->err();
   ASSERT_EQ(gateway->stop(), 0) << gateway->err();
   const std::uint64_t before_restart = log_count("log.sqlite");
   const std::size_t frames_before = line.frames().size();

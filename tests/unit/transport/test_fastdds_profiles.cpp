@@ -31,9 +31,10 @@ constexpr auto kTransientLocal = dds::TRANSIENT_LOCAL_DURABILITY_QOS;
 constexpr Expected kExpected[] = {
     {"mwd/raw_sample.writer", true, kReliable, kVolatile, 100},
     {"mwd/raw_sample.reader", false, kReliable, kVolatile, 100},
-    {"mwd/attitude.writer", true, kReliable, kTransientLocal, 100},
+    {"mwd/attitude.writer", true, kReliable, kTransientLocal, 500},
     {"mwd/attitude.reader", false, kReliable, kVolatile, 100},
     {"mwd/attitude.latest.reader", false, kReliable, kTransientLocal, 1},
+    {"mwd/attitude.history.reader", false, kReliable, kTransientLocal, 500},
     {"mwd/mag_calibration.writer", true, kReliable, kTransientLocal, 1},
     {"mwd/mag_calibration.reader", false, kReliable, kTransientLocal, 1},
     {"mwd/survey_station.writer", true, kReliable, kTransientLocal, 100},
@@ -68,6 +69,9 @@ TEST_F(FastDdsProfilesTest, endpoint_profiles_carry_the_designed_qos) {
       EXPECT_EQ(attributes.qos.m_durability.kind, e.durability);
       EXPECT_EQ(attributes.topic.historyQos.kind, dds::KEEP_LAST_HISTORY_QOS);
       EXPECT_EQ(attributes.topic.historyQos.depth, e.depth);
+      // Every topic is keyed by tool: Fast DDS's default of 10 instances would refuse tools.
+      EXPECT_EQ(attributes.topic.resourceLimitsQos.max_instances, 1000);
+      EXPECT_EQ(attributes.topic.resourceLimitsQos.max_samples_per_instance, e.depth);
     } else {
       eprosima::fastrtps::SubscriberAttributes attributes;
       ASSERT_EQ(XMLProfileManager::fillSubscriberAttributes(e.profile, attributes, false),
@@ -76,6 +80,9 @@ TEST_F(FastDdsProfilesTest, endpoint_profiles_carry_the_designed_qos) {
       EXPECT_EQ(attributes.qos.m_durability.kind, e.durability);
       EXPECT_EQ(attributes.topic.historyQos.kind, dds::KEEP_LAST_HISTORY_QOS);
       EXPECT_EQ(attributes.topic.historyQos.depth, e.depth);
+      // Every topic is keyed by tool: Fast DDS's default of 10 instances would refuse tools.
+      EXPECT_EQ(attributes.topic.resourceLimitsQos.max_instances, 1000);
+      EXPECT_EQ(attributes.topic.resourceLimitsQos.max_samples_per_instance, e.depth);
     }
   }
 }
