@@ -12,6 +12,7 @@
 #include "mwd/runtime/shutdown.hpp"
 #include "mwd/runtime/yaml_config.hpp"
 #include "mwd/serial/serial_config.hpp"
+#include "mwd/serial/serial_flags.hpp"
 #include "mwd/serial/serial_port.hpp"
 #include "mwd/transport/fastdds_bus.hpp"
 
@@ -29,11 +30,6 @@ int fail(const std::string& message, int code = 2) {
   return code;
 }
 
-std::string directory_of(const std::string& path) {
-  const auto slash = path.find_last_of('/');
-  return slash == std::string::npos ? "." : path.substr(0, slash);
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -43,17 +39,13 @@ int main(int argc, char** argv) {
   CLI::App app{kDescription, "mwd-gateway"};
   app.set_version_flag("--version", std::string("mwd-gateway ") + MWD_VERSION);
   std::string config_path;
-  std::optional<std::string> log_level, device, baud, data_bits, parity, stop_bits, header, tool_id,
-      log_store_path;
+  std::optional<std::string> log_level, header, tool_id, log_store_path;
   std::optional<long long> min_interval_ms, health_interval_ms, max_age_ms;
   transport::FastDdsBusConfig bus_flags;
   app.add_option("--config", config_path, "YAML config file")->check(CLI::ExistingFile);
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error, critical, off");
-  app.add_option("--device", device, "serial device (serial.device)");
-  app.add_option("--baud", baud, "line rate (serial.baud; default 9600)");
-  app.add_option("--data-bits", data_bits, "5..8 (serial.data_bits; default 8)");
-  app.add_option("--parity", parity, "none | even | odd (serial.parity; default none)");
-  app.add_option("--stop-bits", stop_bits, "1 | 2 (serial.stop_bits; default 1)");
+  serial::SerialLineFlags line_flags;
+  serial::add_serial_line_flags(app, line_flags);
   app.add_option("--header", header, "frame header byte, e.g. 0xFF (serial.header)");
   app.add_option("--tool-id", tool_id,
                  "the one tool the line carries (serial.tool_id; default tool-1)");
@@ -91,31 +83,13 @@ int main(int argc, char** argv) {
     // A relative log store path in the file is relative to the file.
     const std::string& path = config.log_store.path;
     if (!path.empty() && path.front() != '/') {
-      config.log_store.path = directory_of(config_path) + "/" + path;
+      config.log_store.path = runtime::directory_of(config_path) + "/" + path;
     }
   }
   serial::SerialPortConfig& line = config.gateway.line;
   if (log_level) config.log_level = *log_level;
-  if (device) line.device = *device;
-  if (baud) {
-    auto parsed = serial::parse_baud(*baud);
-    if (!parsed.ok()) return fail("--baud: " + parsed.status().message());
-    line.baud = *parsed;
-  }
-  if (data_bits) {
-    auto parsed = serial::parse_data_bits(*data_bits);
-    if (!parsed.ok()) return fail("--data-bits: " + parsed.status().message());
-    line.data_bits = *parsed;
-  }
-  if (parity) {
-    auto parsed = serial::parse_parity(*parity);
-    if (!parsed.ok()) return fail("--parity: " + parsed.status().message());
-    line.parity = *parsed;
-  }
-  if (stop_bits) {
-    auto parsed = serial::parse_stop_bits(*stop_bits);
-    if (!parsed.ok()) return fail("--stop-bits: " + parsed.status().message());
-    line.stop_bits = *parsed;
+  if (auto s = serial::apply_serial_line_flags(line_flags, line); !s.ok()) {
+    return fail(s.message());
   }
   if (header) {
     auto parsed = serial::parse_header_byte(*header);

@@ -22,11 +22,6 @@ int fail(const std::string& message) {
   return 2;
 }
 
-std::string directory_of(const std::string& path) {
-  const auto slash = path.find_last_of('/');
-  return slash == std::string::npos ? "." : path.substr(0, slash);
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -72,7 +67,8 @@ int main(int argc, char** argv) {
         return fail(s.message());
       }
     }
-    if (auto s = solver::read_solver_config(*root, config, directory_of(config_path), config_path);
+    if (auto s = solver::read_solver_config(*root, config, runtime::directory_of(config_path),
+                                            config_path);
         !s.ok()) {
       return fail(s.message());
     }

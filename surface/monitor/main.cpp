@@ -24,6 +24,7 @@
 #include "mwd/runtime/yaml_config.hpp"
 #include "mwd/serial/serial_config.hpp"
 #include "mwd/serial/serial_config_yaml.hpp"
+#include "mwd/serial/serial_flags.hpp"
 #include "mwd/serial/serial_port.hpp"
 
 namespace {
@@ -131,21 +132,18 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("mwd-monitor ") + MWD_VERSION);
   std::string config_path;
   std::string pty_link;
-  std::optional<std::string> log_level, device, baud, data_bits, parity, stop_bits, header;
+  std::optional<std::string> log_level, header;
   std::optional<std::uint64_t> count;
   std::optional<double> seconds;
   bool csv = false;
   bool stats = false;
   app.add_option("--config", config_path, "YAML config file")->check(CLI::ExistingFile);
   app.add_option("--log-level", log_level, "trace, debug, info, warn (default), error, off");
-  auto* device_option = app.add_option("--device", device, "serial device (serial.device)");
+  serial::SerialLineFlags line_flags;
+  CLI::Option* device_option = serial::add_serial_line_flags(app, line_flags);
   app.add_option("--pty-link", pty_link,
                  "make a pseudo-terminal and link this path to its slave end, for the gateway")
       ->excludes(device_option);
-  app.add_option("--baud", baud, "line rate (default 9600)");
-  app.add_option("--data-bits", data_bits, "5..8 (default 8)");
-  app.add_option("--parity", parity, "none | even | odd (default none)");
-  app.add_option("--stop-bits", stop_bits, "1 | 2 (default 1)");
   app.add_option("--header", header, "frame header byte (default 0xFF)");
   app.add_flag("--csv", csv, "CSV: frame,t_received_ns,inc_deg,azi_deg,tf_deg");
   app.add_option("--count", count, "exit after N frames")->check(CLI::PositiveNumber);
@@ -186,26 +184,8 @@ int main(int argc, char** argv) {
     }
   }
   if (log_level) level = *log_level;
-  if (device) line.device = *device;
-  if (baud) {
-    auto parsed = serial::parse_baud(*baud);
-    if (!parsed.ok()) return fail("--baud: " + parsed.status().message());
-    line.baud = *parsed;
-  }
-  if (data_bits) {
-    auto parsed = serial::parse_data_bits(*data_bits);
-    if (!parsed.ok()) return fail("--data-bits: " + parsed.status().message());
-    line.data_bits = *parsed;
-  }
-  if (parity) {
-    auto parsed = serial::parse_parity(*parity);
-    if (!parsed.ok()) return fail("--parity: " + parsed.status().message());
-    line.parity = *parsed;
-  }
-  if (stop_bits) {
-    auto parsed = serial::parse_stop_bits(*stop_bits);
-    if (!parsed.ok()) return fail("--stop-bits: " + parsed.status().message());
-    line.stop_bits = *parsed;
+  if (auto s = serial::apply_serial_line_flags(line_flags, line); !s.ok()) {
+    return fail(s.message());
   }
   if (header) header_text = *header;
   const auto header_byte = serial::parse_header_byte(header_text);

@@ -36,8 +36,12 @@ core::Status reject_unknown_keys(const YAML::Node& node, const std::vector<std::
     }
   }
   if (unknown.empty()) return {};
-  return core::Status{core::StatusCode::kInvalidArgument,
-                      where + ": unknown key(s): " + unknown};
+  return core::Status{core::StatusCode::kInvalidArgument, where + ": unknown key(s): " + unknown};
+}
+
+std::string directory_of(const std::string& path) {
+  const auto slash = path.find_last_of('/');
+  return slash == std::string::npos ? "." : path.substr(0, slash);
 }
 
 }  // namespace mwd::runtime

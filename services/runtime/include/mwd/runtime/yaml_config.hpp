@@ -26,12 +26,16 @@ core::Status read_optional(const YAML::Node& node, const std::string& key, T& va
   try {
     value = child.as<T>();
   } catch (const YAML::Exception& e) {
-    return core::Status{core::StatusCode::kInvalidArgument,
-                        where + "." + key + ": " + e.msg + " (line " +
-                            std::to_string(child.Mark().line + 1) + ")"};
+    return core::Status{
+        core::StatusCode::kInvalidArgument,
+        where + "." + key + ": " + e.msg + " (line " + std::to_string(child.Mark().line + 1) + ")"};
   }
   return {};
 }
+
+// The directory of a config file's path ("." for a bare name): relative paths inside a config
+// are taken from there.
+std::string directory_of(const std::string& path);
 
 // Fails naming every key of `node` that is not in `known` (a typo must not pass in silence).
 core::Status reject_unknown_keys(const YAML::Node& node, const std::vector<std::string>& known,
