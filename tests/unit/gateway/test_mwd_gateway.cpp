@@ -13,12 +13,12 @@
 #include <thread>
 #include <vector>
 
-#include "child_process.hpp"
 #include "mwd/core/legacy_frame.hpp"
 #include "mwd/core/qc_flags.hpp"
 #include "mwd/log_store/log_store.hpp"
 #include "mwd/serial/test_support/pty_pair.hpp"
 #include "mwd/transport/fastdds_bus.hpp"
+#include "piped_process.hpp"
 #include "subprocess.hpp"
 
 namespace mwd {
@@ -118,7 +118,7 @@ TEST_F(MwdGatewayTest, frames_attitudes_from_the_bus_and_logs_every_tool) {
                       "\nserial:\n  device: " + pty.value().slave_path() +
                       "\n  baud: 9600\n  tool_id: wrong-tool\nlog_store:\n  path: " + store +
                       "\n  flush_interval_ms: 20\n");
-  test::ChildProcess gateway({MWD_GATEWAY_BIN, "--config", config, "--tool-id", "tool-1"});
+  test::PipedProcess gateway({MWD_GATEWAY_BIN, "--config", config, "--tool-id", "tool-1"});
   ASSERT_TRUE(gateway.started());
 
   transport::FastDdsBusConfig bus_config;

@@ -18,7 +18,6 @@
 #include <atomic>
 #include <thread>
 
-#include "child_process.hpp"
 #include "mwd/core/legacy_frame.hpp"
 #include "mwd/gateway/gateway_service.hpp"
 #include "mwd/log_store/log_store.hpp"
@@ -26,6 +25,7 @@
 #include "mwd/serial/serial_port.hpp"
 #include "mwd/serial/test_support/pty_pair.hpp"
 #include "mwd/transport/in_process_bus.hpp"
+#include "piped_process.hpp"
 #include "subprocess.hpp"
 
 namespace mwd {
@@ -144,7 +144,7 @@ TEST_F(MwdMonitorTest, reads_the_line_from_a_config_file) {
 TEST_F(MwdMonitorTest, stops_cleanly_on_sigterm_and_sigint) {
   for (int sig : {SIGTERM, SIGINT}) {
     // GIVEN a monitor that has printed one frame and waits for more
-    test::ChildProcess monitor({MWD_MONITOR_BIN, "--device", pty_->slave_path(), "--stats"});
+    test::PipedProcess monitor({MWD_MONITOR_BIN, "--device", pty_->slave_path(), "--stats"});
     ASSERT_TRUE(monitor.started());
     ASSERT_TRUE(pty_->write_master(frame(1.0, 2.0, 3.0)).ok());
     ASSERT_TRUE(monitor.wait_for_output("frame 1:", 10000ms)) << monitor.out() << monitor.err();
@@ -158,7 +158,7 @@ TEST_F(MwdMonitorTest, stops_cleanly_on_sigterm_and_sigint) {
 
 TEST_F(MwdMonitorTest, a_line_that_goes_away_is_exit_1_with_a_message) {
   // GIVEN a monitor reading a line
-  test::ChildProcess monitor({MWD_MONITOR_BIN, "--device", pty_->slave_path(), "--stats"});
+  test::PipedProcess monitor({MWD_MONITOR_BIN, "--device", pty_->slave_path(), "--stats"});
   ASSERT_TRUE(monitor.started());
   ASSERT_TRUE(pty_->write_master(frame(1.0, 2.0, 3.0)).ok());
   ASSERT_TRUE(monitor.wait_for_output("frame 1:", 10000ms)) << monitor.err();
@@ -209,7 +209,7 @@ TEST_F(MwdMonitorTest, decodes_what_the_gateway_writes_across_a_relayed_line) {
         }
       }
     });
-    test::ChildProcess monitor(
+    test::PipedProcess monitor(
         {MWD_MONITOR_BIN, "--device", pty_->slave_path(), "--csv", "--count", "3", "--stats"});
     ASSERT_TRUE(monitor.wait_for_output("frame,", 10000ms)) << monitor.err();
     // WHEN three attitudes are published, each after the previous one was shown
@@ -248,7 +248,7 @@ TEST_F(MwdMonitorTest, pty_link_gives_the_writer_a_line_that_survives_its_restar
   // GIVEN a monitor that makes its own pseudo-terminal, linked where the gateway will look
   const std::string link = ::testing::TempDir() + "mwd_monitor_link_" + std::to_string(::getpid());
   std::remove(link.c_str());
-  test::ChildProcess monitor(
+  test::PipedProcess monitor(
       {MWD_MONITOR_BIN, "--pty-link", link, "--csv", "--count", "2", "--stats"});
   ASSERT_TRUE(monitor.wait_for_output("frame,", 10000ms)) << monitor.err();
   char target[256] = {};

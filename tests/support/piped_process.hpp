@@ -1,5 +1,5 @@
 #pragma once
-// A child process that runs while the test talks to it (tests/support/subprocess.hpp runs one
+// A child process that runs while the test talks to it through pipes (subprocess.hpp runs one
 // to completion): started with its stdout and stderr captured, signalled, then waited for.
 
 #include <fcntl.h>
@@ -15,9 +15,9 @@
 
 namespace mwd::test {
 
-class ChildProcess {
+class PipedProcess {
  public:
-  explicit ChildProcess(const std::vector<std::string>& argv) {
+  explicit PipedProcess(const std::vector<std::string>& argv) {
     int out_pipe[2], err_pipe[2];
     if (pipe(out_pipe) != 0 || pipe(err_pipe) != 0) return;
     pid_ = fork();
@@ -42,7 +42,7 @@ class ChildProcess {
     out_fd_ = out_pipe[0];
     err_fd_ = err_pipe[0];
   }
-  ~ChildProcess() {
+  ~PipedProcess() {
     if (pid_ > 0 && !waited_) {
       kill(pid_, SIGKILL);
       wait(std::chrono::milliseconds(5000));
@@ -50,8 +50,8 @@ class ChildProcess {
     if (out_fd_ >= 0) close(out_fd_);
     if (err_fd_ >= 0) close(err_fd_);
   }
-  ChildProcess(const ChildProcess&) = delete;
-  ChildProcess& operator=(const ChildProcess&) = delete;
+  PipedProcess(const PipedProcess&) = delete;
+  PipedProcess& operator=(const PipedProcess&) = delete;
 
   bool started() const { return pid_ > 0; }
   void signal(int number) {
