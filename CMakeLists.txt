@@ -23,6 +23,7 @@ add_library(mwd_version INTERFACE)
 target_compile_definitions(mwd_version INTERFACE MWD_VERSION="${PROJECT_VERSION}")
 
 add_subdirectory(services/core)
+add_subdirectory(services/can)
 if(MWD_BUILD_TOOLS)
   find_package(CLI11 REQUIRED)
   find_package(nlohmann_json 3 REQUIRED)

@@ -18,6 +18,7 @@ endfunction()
 set(MWD_REFS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data/refs" CACHE PATH "Public MWD reference data")
 
 add_subdirectory(unit/core)
+add_subdirectory(unit/can)
 if(MWD_BUILD_TOOLS)
   add_subdirectory(unit/common)
   add_subdirectory(cli)
