@@ -6,3 +6,6 @@ target_link_libraries(bench_solver PRIVATE mwd::core benchmark::benchmark mwd_wa
 if(MWD_BUILD_SERVICES AND MWD_WITH_FASTDDS)
   add_subdirectory(latency)
 endif()
+
+# MCAP file reading and writing (services/mcap).
+add_subdirectory(mcap)

@@ -50,6 +50,17 @@ PACKAGES=(
   libfastrtps-dev
   libfastcdr-dev
   fastddsgen
+  # recording: MCAP chunk compression
+  libzstd-dev
+  liblz4-dev
+  # SocketCAN tests: Debian's kernel booted in QEMU with vcan (tests/vm/), can-utils in the guest
+  qemu-system-x86
+  busybox-static
+  can-utils
+  iproute2               # ip link add ... type vcan, in the guest
+  cpio                   # the guest's initramfs
+  # survey plots: SVG to PNG (mwd-survey plot)
+  librsvg2-bin
   # Deliberately absent: python3 (no test or script of the project may need it).
 )
 
@@ -83,6 +94,15 @@ missing=()
 for pkg in "${PACKAGES[@]}"; do
   is_installed "$pkg" || missing+=("$pkg")
 done
+
+# Node.js and npm run the MCAP interop test (an independent reader from the npm registry). A
+# machine that already has them (from any source) keeps its own; otherwise Debian's.
+if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then
+  for pkg in nodejs npm; do
+    PACKAGES+=("$pkg")
+    is_installed "$pkg" || missing+=("$pkg")
+  done
+fi
 
 log "${#PACKAGES[@]} packages required: ${PACKAGES[*]}"
 if [[ ${#missing[@]} -eq 0 && "${MWD_DEPS_FORCE:-0}" != "1" ]]; then

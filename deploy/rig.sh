@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Starts the whole rig on one host: mwd-monitor (the legacy surface equipment, reading a
-# pseudo-terminal it opens), mwd-gateway (writing the other end and the log store), mwd-solver
-# and mwd-acquisition, each its own process. Shows the monitor's live values; stops everything
+# pseudo-terminal it opens), mwd-gateway (writing the other end and the log store), mwd-solver,
+# mwd-rig-depth (the simulated rig depth) and mwd-acquisition, each its own process. Shows the monitor's live values; stops everything
 # on Ctrl-C, SIGTERM or after --seconds N, and checks that no process and no shared-memory file
 # of the run is left behind.
 #
@@ -14,12 +14,13 @@ usage() {
   cat <<'USAGE'
 Usage: deploy/rig.sh [options]
 
-Runs mwd-monitor, mwd-gateway, mwd-solver and mwd-acquisition as separate processes, the serial
-line on a pseudo-terminal pair, the log store in an SQLite file.
+Runs mwd-monitor, mwd-gateway, mwd-solver, mwd-rig-depth and mwd-acquisition as separate
+processes, the serial line on a pseudo-terminal pair, the log store (attitudes and survey
+stations with their depth) in an SQLite file.
 
   --seconds N        stop after N seconds (default: run until Ctrl-C)
-  --config-dir DIR   use DIR/acquisition.yaml, DIR/solver.yaml, DIR/gateway.yaml and
-                     DIR/monitor.yaml where present (default: the services' embedded defaults)
+  --config-dir DIR   use DIR/acquisition.yaml, DIR/solver.yaml, DIR/gateway.yaml,
+                     DIR/rig-depth.yaml and DIR/monitor.yaml where present (default: the services' embedded defaults)
   --scenario FILE    the simulator scenario (default: the acquisition's embedded demo scenario)
   --work-dir DIR     where the log store, the pty link and the service logs go
                      (default: build/rig)
@@ -64,7 +65,7 @@ done
 [[ -z "$config_dir" || -d "$config_dir" ]] || die "--config-dir '$config_dir' is not a directory"
 [[ -z "$scenario" || -f "$scenario" ]] || die "--scenario '$scenario' does not exist"
 [[ -z "$qos_file" || -f "$qos_file" ]] || die "--qos-file '$qos_file' does not exist"
-for exe in mwd-monitor mwd-gateway mwd-solver mwd-acquisition; do
+for exe in mwd-monitor mwd-gateway mwd-solver mwd-rig-depth mwd-acquisition; do
   [[ -x "$bin_dir/$exe" ]] || die "$bin_dir/$exe is missing: build first (cmake --build build)"
 done
 
@@ -85,6 +86,7 @@ mapfile -t monitor_config < <(config_of monitor)
 mapfile -t gateway_config < <(config_of gateway)
 mapfile -t solver_config < <(config_of solver)
 mapfile -t acquisition_config < <(config_of acquisition)
+mapfile -t depth_config < <(config_of rig-depth)
 
 # Shared-memory files of Fast DDS present before the run, to tell what the run leaves behind.
 shm_before="$(ls /dev/shm 2>/dev/null | sort || true)"
@@ -132,6 +134,11 @@ say "serial line: $tty_link; log store: $log_store; service logs: $work_dir/*.lo
 start gateway "$bin_dir/mwd-gateway" "${gateway_config[@]}" "${common[@]}" \
   --device "$tty_link" --log-store "$log_store"
 start solver "$bin_dir/mwd-solver" "${solver_config[@]}" "${common[@]}"
+# The rig's depth, simulated from the same scenario: drilling while the tool moves, still while
+# it holds (so every survey station has a depth).
+depth_args=()
+[[ -n "$scenario" ]] && depth_args+=(--scenario "$scenario")
+start depth "$bin_dir/mwd-rig-depth" "${depth_config[@]}" "${common[@]}" "${depth_args[@]}"
 acquisition_args=(--wait-for-readers-s 10)
 [[ -n "$scenario" ]] && acquisition_args+=(--scenario "$scenario")
 start acquisition "$bin_dir/mwd-acquisition" "${acquisition_config[@]}" "${common[@]}" \
@@ -168,6 +175,10 @@ else
 fi
 if [[ -x "$bin_dir/mwd-log" && -f "$log_store" ]]; then
   say "log store: $("$bin_dir/mwd-log" --store "$log_store" --tools 2>&1 | tr '\n' ' ')"
+fi
+if [[ -x "$bin_dir/mwd-survey" && -f "$log_store" ]]; then
+  stations="$("$bin_dir/mwd-survey" stations --log-store "$log_store" --all 2>/dev/null | tail -n +2 | wc -l)"
+  say "survey stations logged: $stations (mwd-survey stations --log-store $log_store)"
 fi
 trap - EXIT
 exit $status

@@ -5,11 +5,13 @@ add_library(mwd_gateway
   source/gateway_config.cpp
   source/gateway_service.cpp
   source/line_pacer.cpp
+  source/wits_output.cpp
+  source/wits_sink.cpp
 )
 add_library(mwd::gateway ALIAS mwd_gateway)
 target_include_directories(mwd_gateway PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(mwd_gateway
-  PUBLIC mwd::core mwd::transport mwd::serial mwd::log_store spdlog::spdlog yaml-cpp
+  PUBLIC mwd::core mwd::transport mwd::serial mwd::log_store mwd::wits spdlog::spdlog yaml-cpp
          Threads::Threads
   PRIVATE mwd::runtime mwd_warnings)
 

@@ -56,6 +56,13 @@ int main(int argc, char** argv) {
                  "attitudes older than this on arrival are logged, not framed (0: no limit)")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--log-store", log_store_path, "SQLite log store file (log_store.path)");
+  std::optional<std::string> wits_device;
+  std::optional<int> wits_tcp_port;
+  app.add_option("--wits-device", wits_device,
+                 "WITS level 0 on this second serial device (wits.device; enables wits)");
+  app.add_option("--wits-tcp-port", wits_tcp_port,
+                 "WITS level 0 on this TCP port, 0 any free one (wits.tcp_port; enables wits)")
+      ->check(CLI::Range(0, 65535));
   app.add_option("--health-interval-ms", health_interval_ms, "health topic period")
       ->check(CLI::PositiveNumber);
   transport::add_bus_options(app, bus_flags);
@@ -104,6 +111,14 @@ int main(int argc, char** argv) {
   if (min_interval_ms) config.gateway.min_interval = std::chrono::milliseconds{*min_interval_ms};
   if (max_age_ms) config.gateway.max_age = std::chrono::milliseconds{*max_age_ms};
   if (log_store_path) config.log_store.path = *log_store_path;
+  if (wits_device) {
+    config.wits.enabled = true;
+    config.wits.line.device = *wits_device;
+  }
+  if (wits_tcp_port) {
+    config.wits.enabled = true;
+    config.wits.tcp_port = *wits_tcp_port;
+  }
   if (health_interval_ms) config.health_interval = std::chrono::milliseconds{*health_interval_ms};
   if (app.count("--domain-id") > 0) bus_config.domain_id = bus_flags.domain_id;
   if (app.count("--qos-file") > 0) bus_config.qos_file = bus_flags.qos_file;
@@ -124,8 +139,48 @@ int main(int argc, char** argv) {
 
   auto bus = transport::make_fastdds_bus(bus_config);
   if (!bus.ok()) return fail("bus: " + bus.status().message(), 1);
+  // WITS level 0 on a second serial device or a TCP port, when enabled.
+  std::unique_ptr<gateway::WitsOutput> wits;
+  if (config.wits.enabled) {
+    std::unique_ptr<gateway::WitsSink> sink;
+    if (!config.wits.line.device.empty()) {
+      auto serial_sink = gateway::SerialWitsSink::open(config.wits.line);
+      if (!serial_sink.ok()) return fail(serial_sink.status().message());
+      sink = std::move(serial_sink).value();
+    } else {
+      auto server = gateway::TcpWitsServer::open(config.wits.tcp_bind,
+                                                 static_cast<std::uint16_t>(config.wits.tcp_port));
+      if (!server.ok()) return fail(server.status().message());
+      sink = std::move(server).value();
+    }
+    (*logger)->info("WITS level 0 on {}", sink->describe());
+    wits = std::make_unique<gateway::WitsOutput>(config.wits, config.gateway.tool_id,
+                                                 std::move(sink), *logger);
+    // The trajectory of a new station needs the tool's earlier ones: the log store's (edits
+    // included: an excluded survey is left out), once the writer has caught up.
+    wits->set_station_history([&log_writer, path = config.log_store.path](const std::string& tool)
+                                  -> core::Result<std::vector<transport::SurveyStationMsg>> {
+      (void)log_writer.flush_for(std::chrono::seconds(2));
+      log_store::LogStoreConfig read_config;
+      read_config.path = path;
+      read_config.read_only = true;
+      auto reader = log_store::LogStore::open(read_config);
+      if (!reader.ok()) return reader.status();
+      log_store::LogStore::Query query;
+      query.tool_id = tool;
+      auto rows = reader.value()->query_survey_stations(query);
+      if (!rows.ok()) return rows.status();
+      std::vector<transport::SurveyStationMsg> stations;
+      for (const auto& row : rows.value()) {
+        if (!row.excluded) stations.push_back(row.station);
+      }
+      return stations;
+    });
+    wits->start();
+  }
   {
     gateway::GatewayService service(**bus, log_writer, config.gateway, *logger);
+    service.set_wits_output(wits.get());
     if (auto s = service.start(); !s.ok()) return fail(s.message());
     (*logger)->info("running on domain {}, log store {}", bus_config.domain_id,
                     config.log_store.path);
@@ -138,6 +193,12 @@ int main(int argc, char** argv) {
     service.stop();
     (void)service.publish_health();
     (*logger)->info("at shutdown: {}", service.stats_text());
+  }
+  if (wits) {
+    wits->stop();
+    const gateway::WitsStats w = wits->stats();
+    (*logger)->info("WITS: {} survey, {} live, {} heartbeat records sent, {} failed",
+                    w.survey_records, w.live_records, w.heartbeats, w.send_failures);
   }
   log_writer.flush();
   (*logger)->info("log store: {} attitudes written", log_writer.stats().written);

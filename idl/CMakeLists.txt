@@ -3,7 +3,7 @@
 # constants (mwd/idl/idl_text.hpp) so a recorder can store it as the MCAP schema.
 find_program(MWD_FASTDDSGEN fastddsgen REQUIRED)
 
-set(_mwd_idl_names raw_sample attitude mag_calibration survey_station service_health)
+set(_mwd_idl_names raw_sample attitude mag_calibration survey_station service_health rig_depth)
 set(_mwd_idl_dir ${CMAKE_CURRENT_SOURCE_DIR}/mwd)
 set(_mwd_gen_root ${CMAKE_CURRENT_BINARY_DIR}/generated)
 set(_mwd_gen_dir ${_mwd_gen_root}/mwd/idl)

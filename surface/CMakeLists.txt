@@ -1,5 +1,7 @@
 add_subdirectory(solve)
 add_subdirectory(turntable)
+add_subdirectory(survey)
+add_subdirectory(mcap)
 if(MWD_BUILD_SERVICES)
   add_subdirectory(monitor)
   add_subdirectory(log)

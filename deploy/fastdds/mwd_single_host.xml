@@ -3,10 +3,11 @@
   Profile names (the code looks them up by these names):
     participant   "mwd_participant"
     per topic T in mwd/raw_sample, mwd/attitude, mwd/mag_calibration, mwd/survey_station,
-    mwd/service_health:
+    mwd/service_health, mwd/rig_depth:
       data_writer "T.writer"          e.g. "mwd/raw_sample.writer"
       data_reader "T.reader"          e.g. "mwd/raw_sample.reader"
     and "mwd/attitude.latest.reader" (TRANSIENT_LOCAL: the latest solution of each tool on join),
+    "T.recorder.reader" for every topic T (mwd-record: KEEP_ALL),
     "mwd/attitude.history.reader" (TRANSIENT_LOCAL: the writer's whole kept history on join; the
     gateway's, so that a restarted gateway logs what it missed while it was down: the writer
     keeps 500 solutions per tool, 5 s at 100 Hz).
@@ -173,6 +174,90 @@
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
+      </qos>
+    </data_reader>
+    <!-- mwd/rig_depth: the rig's depth, durable: a solver that starts later gets the current
+         depth of each well at once. -->
+    <data_writer profile_name="mwd/rig_depth.writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <resourceLimitsQos><max_instances>1000</max_instances><max_samples_per_instance>1</max_samples_per_instance><max_samples>1000</max_samples></resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="mwd/rig_depth.reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <resourceLimitsQos><max_instances>1000</max_instances><max_samples_per_instance>1</max_samples_per_instance><max_samples>1000</max_samples></resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+    </data_reader>
+    <!-- The recorder's readers (mwd-record): every sample kept until it is written (KEEP_ALL,
+         room for 1000 per instance, 10 s at 100 Hz), durability as the topic's readers. -->
+    <data_reader profile_name="mwd/raw_sample.recorder.reader">
+      <topic>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
+        <resourceLimitsQos><max_instances>1000</max_instances><max_samples_per_instance>1000</max_samples_per_instance><max_samples>1000000</max_samples></resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+    </data_reader>
+    <data_reader profile_name="mwd/attitude.recorder.reader">
+      <topic>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
+        <resourceLimitsQos><max_instances>1000</max_instances><max_samples_per_instance>1000</max_samples_per_instance><max_samples>1000000</max_samples></resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+    </data_reader>
+    <data_reader profile_name="mwd/mag_calibration.recorder.reader">
+      <topic>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
+        <resourceLimitsQos><max_instances>1000</max_instances><max_samples_per_instance>1000</max_samples_per_instance><max_samples>1000000</max_samples></resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+    </data_reader>
+    <data_reader profile_name="mwd/survey_station.recorder.reader">
+      <topic>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
+        <resourceLimitsQos><max_instances>1000</max_instances><max_samples_per_instance>1000</max_samples_per_instance><max_samples>1000000</max_samples></resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+    </data_reader>
+    <data_reader profile_name="mwd/service_health.recorder.reader">
+      <topic>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
+        <resourceLimitsQos><max_instances>1000</max_instances><max_samples_per_instance>1000</max_samples_per_instance><max_samples>1000000</max_samples></resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+    </data_reader>
+    <data_reader profile_name="mwd/rig_depth.recorder.reader">
+      <topic>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
+        <resourceLimitsQos><max_instances>1000</max_instances><max_samples_per_instance>1000</max_samples_per_instance><max_samples>1000000</max_samples></resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
     </data_reader>
   </profiles>

@@ -1,5 +1,7 @@
 #include "mwd/gateway/gateway_config.hpp"
 
+#include <optional>
+#include <utility>
 #include <vector>
 
 #include "mwd/runtime/yaml_config.hpp"
@@ -76,6 +78,96 @@ core::Status read_log_store_section(const YAML::Node& section, GatewayAppConfig&
   return read_ms(section, "flush_interval_ms", config.log_writer.flush_interval, where);
 }
 
+// The item map's keys, each with its field.
+const std::vector<std::pair<const char*, std::optional<wits::ItemId> wits::ItemMap::*>>&
+item_fields() {
+  static const std::vector<std::pair<const char*, std::optional<wits::ItemId> wits::ItemMap::*>>
+      fields{{"survey_measured_depth", &wits::ItemMap::survey_measured_depth},
+             {"survey_vertical_depth", &wits::ItemMap::survey_vertical_depth},
+             {"survey_inclination", &wits::ItemMap::survey_inclination},
+             {"survey_azimuth", &wits::ItemMap::survey_azimuth},
+             {"survey_magnetic_toolface", &wits::ItemMap::survey_magnetic_toolface},
+             {"survey_gravity_toolface", &wits::ItemMap::survey_gravity_toolface},
+             {"survey_north", &wits::ItemMap::survey_north},
+             {"survey_east", &wits::ItemMap::survey_east},
+             {"survey_dogleg_severity", &wits::ItemMap::survey_dogleg_severity},
+             {"live_gravity_toolface", &wits::ItemMap::live_gravity_toolface},
+             {"live_magnetic_toolface", &wits::ItemMap::live_magnetic_toolface},
+             {"heartbeat", &wits::ItemMap::heartbeat}};
+  return fields;
+}
+
+core::Status read_wits_items(const YAML::Node& node, wits::ItemMap& items,
+                             const std::string& where) {
+  core::Status status = check_map(node, where);
+  if (!status.ok() || !node) return status;
+  std::vector<std::string> known;
+  for (const auto& field : item_fields()) known.emplace_back(field.first);
+  status = runtime::reject_unknown_keys(node, known, where);
+  if (!status.ok()) return status;
+  for (const auto& [key, member] : item_fields()) {
+    if (!node[key]) continue;
+    int number = -1;
+    status = runtime::read_optional(node, key, number, where);
+    if (!status.ok()) return status;
+    if (number == 0) {
+      (items.*member).reset();
+      continue;
+    }
+    auto id = wits::item_id_from_number(number);
+    if (!id.ok()) return invalid(where + "." + key + ": " + id.status().message());
+    items.*member = id.value();
+  }
+  return {};
+}
+
+core::Status read_tie_on(const YAML::Node& node, core::survey::TieOn& tie_on,
+                         const std::string& where) {
+  core::Status status = check_map(node, where);
+  if (!status.ok() || !node) return status;
+  status = runtime::reject_unknown_keys(node, {"md", "inc", "azi", "tvd", "north", "east"}, where);
+  if (!status.ok()) return status;
+  for (core::Status st : {runtime::read_optional(node, "md", tie_on.md, where),
+                          runtime::read_optional(node, "inc", tie_on.inc_deg, where),
+                          runtime::read_optional(node, "azi", tie_on.azi_deg, where),
+                          runtime::read_optional(node, "tvd", tie_on.tvd, where),
+                          runtime::read_optional(node, "north", tie_on.north, where),
+                          runtime::read_optional(node, "east", tie_on.east, where)}) {
+    if (!st.ok()) return st;
+  }
+  core::survey::TrajectoryOptions options;
+  options.tie_on = tie_on;
+  if (auto valid = core::survey::validate_options(options); !valid.ok()) {
+    return invalid(where + ": " + valid.message());
+  }
+  return {};
+}
+
+core::Status read_wits_section(const YAML::Node& section, WitsConfig& config,
+                               const std::string& where) {
+  core::Status status = check_map(section, where);
+  if (!status.ok() || !section) return status;
+  std::vector<std::string> known = serial::serial_port_keys();
+  known.insert(known.end(), {"enabled", "tcp_port", "tcp_bind", "decimals", "live_interval_ms",
+                             "heartbeat_interval_ms", "well_id", "items", "tie_on"});
+  status = runtime::reject_unknown_keys(section, known, where);
+  if (!status.ok()) return status;
+  for (core::Status st :
+       {serial::read_serial_port_config(section, config.line, where),
+        runtime::read_optional(section, "enabled", config.enabled, where),
+        runtime::read_optional(section, "tcp_port", config.tcp_port, where),
+        runtime::read_optional(section, "tcp_bind", config.tcp_bind, where),
+        runtime::read_optional(section, "decimals", config.decimals, where),
+        runtime::read_optional(section, "well_id", config.well_id, where),
+        read_ms(section, "live_interval_ms", config.live_interval, where),
+        read_ms(section, "heartbeat_interval_ms", config.heartbeat_interval, where),
+        read_wits_items(section["items"], config.items, where + ".items"),
+        read_tie_on(section["tie_on"], config.tie_on, where + ".tie_on")}) {
+    if (!st.ok()) return st;
+  }
+  return check_wits_config(config);
+}
+
 }  // namespace
 
 core::Status read_gateway_config(const YAML::Node& root, GatewayAppConfig& config,
@@ -83,7 +175,7 @@ core::Status read_gateway_config(const YAML::Node& root, GatewayAppConfig& confi
   if (!root || root.IsNull()) return {};
   if (!root.IsMap()) return invalid(where + ": the config must be a map of sections");
   core::Status status = runtime::reject_unknown_keys(
-      root, {"log_level", "bus", "health_interval_ms", "serial", "log_store"}, where);
+      root, {"log_level", "bus", "health_interval_ms", "serial", "log_store", "wits"}, where);
   if (!status.ok()) return status;
   status = runtime::read_optional(root, "log_level", config.log_level, where);
   if (!status.ok()) return status;
@@ -94,7 +186,9 @@ core::Status read_gateway_config(const YAML::Node& root, GatewayAppConfig& confi
   }
   status = read_serial_section(root["serial"], config.gateway, where + ".serial");
   if (!status.ok()) return status;
-  return read_log_store_section(root["log_store"], config, where + ".log_store");
+  status = read_log_store_section(root["log_store"], config, where + ".log_store");
+  if (!status.ok()) return status;
+  return read_wits_section(root["wits"], config.wits, where + ".wits");
 }
 
 core::Status check_gateway_config(const GatewayAppConfig& config) {
@@ -109,6 +203,16 @@ core::Status check_gateway_config(const GatewayAppConfig& config) {
   }
   const core::Status line = serial::validate(config.gateway.line);
   if (!line.ok()) return line;
+  if (config.wits.enabled) {
+    if (const core::Status wits = check_wits_config(config.wits); !wits.ok()) return wits;
+    if (!config.wits.line.device.empty()) {
+      if (config.wits.line.device == config.gateway.line.device) {
+        return invalid("wits.device is the legacy line's device: WITS needs a second device");
+      }
+      const core::Status wits_line = serial::validate(config.wits.line);
+      if (!wits_line.ok()) return wits_line;
+    }
+  }
   return {};
 }
 

@@ -72,6 +72,18 @@ core::Status GatewayService::start() {
     return subscription.status();
   }
   subscription_ = std::move(subscription).value();
+  // Survey stations of every tool go to the log store (and the line tool's to WITS).
+  auto stations = bus_.subscribe_survey_stations(
+      [this](const transport::SurveyStationMsg& station, const transport::ReceiveInfo&) {
+        ++stations_received_;
+        log_writer_.enqueue(station);
+        if (wits_ != nullptr) wits_->on_survey_station(station);
+      });
+  if (!stations.ok()) {
+    stop();
+    return stations.status();
+  }
+  station_subscription_ = std::move(stations).value();
   logger_->info("serial line {} {} {}, tool {}, header {}, one frame per {:.3f} ms",
                 config_.line.device, config_.line.baud, serial::framing_name(config_.line),
                 config_.tool_id, serial::header_byte_text(config_.header),
@@ -82,6 +94,7 @@ core::Status GatewayService::start() {
 void GatewayService::stop() {
   // The subscription's destructor waits for a running callback: after it, nothing puts.
   subscription_.reset();
+  station_subscription_.reset();
   {
     const std::lock_guard<std::mutex> lock(mutex_);
     if (stop_ && !writer_.joinable()) return;
@@ -140,6 +153,7 @@ void GatewayService::on_attitude(const transport::AttitudeMsg& attitude,
   }
   in_stale_run_ = false;
   if (decision.suspect) ++frames_suspect_;
+  if (wits_ != nullptr) wits_->on_attitude(attitude);
   {
     const std::lock_guard<std::mutex> lock(mutex_);
     if (stop_) return;
@@ -247,6 +261,7 @@ GatewayStats GatewayService::stats() const {
   stats.stale = stale_.load();
   stats.other_tools = other_tools_.load();
   stats.qc_flagged = qc_flagged_.load();
+  stats.survey_stations = stations_received_.load();
   return stats;
 }
 
@@ -262,6 +277,7 @@ std::string GatewayService::stats_text() const {
          " rejected=" + std::to_string(s.rejected) + " stale=" + std::to_string(s.stale) +
          " other_tools=" + std::to_string(s.other_tools) +
          " qc_flagged=" + std::to_string(s.qc_flagged) +
+         " survey_stations=" + std::to_string(s.survey_stations) +
          " log_enqueued=" + std::to_string(log.enqueued) +
          " log_written=" + std::to_string(log.written) +
          " log_write_errors=" + std::to_string(log.write_errors) +

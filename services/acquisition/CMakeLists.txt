@@ -23,14 +23,14 @@ add_library(mwd_acquisition
 add_library(mwd::acquisition ALIAS mwd_acquisition)
 target_include_directories(mwd_acquisition PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(mwd_acquisition
-  PUBLIC mwd::core mwd::transport mwd::runtime spdlog::spdlog yaml-cpp
+  PUBLIC mwd::core mwd::transport mwd::runtime mwd::can_bridge spdlog::spdlog yaml-cpp
   PRIVATE mwd_warnings)
 
 # The executable needs the Fast DDS bus; without it the library and its tests still build.
 if(TARGET mwd::transport_fastdds)
   add_executable(mwd-acquisition source/main.cpp)
   target_link_libraries(mwd-acquisition PRIVATE
-    mwd::acquisition mwd::transport_fastdds mwd::runtime CLI11::CLI11 mwd_version mwd_warnings)
+    mwd::acquisition mwd::transport_fastdds mwd::socketcan mwd::runtime CLI11::CLI11 mwd_version mwd_warnings)
 else()
   message(STATUS "mwd-acquisition: mwd::transport_fastdds not available, executable not built")
 endif()

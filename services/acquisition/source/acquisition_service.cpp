@@ -120,13 +120,14 @@ core::Status AcquisitionService::run(const std::function<bool()>& stop_requested
   if (config_.wait_for_readers_s > 0.0) {
     const std::int64_t give_up_ns =
         clock_.now_ns() + static_cast<std::int64_t>(std::llround(config_.wait_for_readers_s * 1e9));
-    while (sample_writer_->matched_readers() == 0 && clock_.now_ns() < give_up_ns &&
+    const int wanted = std::max(config_.min_readers, 1);
+    while (sample_writer_->matched_readers() < wanted && clock_.now_ns() < give_up_ns &&
            !(stop_requested && stop_requested())) {
       clock_.sleep_until_ns(clock_.now_ns() + 10'000'000);
     }
-    if (sample_writer_->matched_readers() == 0) {
-      logger_->warn("no reader of the raw samples after {} s: publishing anyway",
-                    config_.wait_for_readers_s);
+    if (const int matched = sample_writer_->matched_readers(); matched < wanted) {
+      logger_->warn("{} of {} reader(s) of the raw samples after {} s: publishing anyway", matched,
+                    wanted, config_.wait_for_readers_s);
     }
   }
 

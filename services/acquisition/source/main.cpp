@@ -11,6 +11,8 @@
 #include "mwd/acquisition/scenario.hpp"
 #include "mwd/acquisition/service_config.hpp"
 #include "mwd/acquisition/simulator_source.hpp"
+#include "mwd/can/socketcan_port.hpp"
+#include "mwd/can_bridge/can_output_bus.hpp"
 #include "mwd/runtime/clock.hpp"
 #include "mwd/runtime/logging.hpp"
 #include "mwd/runtime/shutdown.hpp"
@@ -37,13 +39,17 @@ int main(int argc, char** argv) {
   CLI::App app{"Downhole acquisition: ADIS16209 + HMC5843 (or a simulated tool) to raw samples",
                kService};
   app.set_version_flag("--version", std::string(kService) + " " + MWD_VERSION);
-  std::string config_path, scenario_path, truth_csv, log_level, source;
+  std::string config_path, scenario_path, truth_csv, log_level, source, output, can_interface;
   double rate_hz = 0.0;
   std::uint64_t count = 0;
   double wait_for_readers_s = 0.0;
+  int min_readers = 1;
   app.add_option("--config", config_path, "YAML config file")->check(CLI::ExistingFile);
   app.add_option("--source", source, "simulator | hardware (overrides the config)")
       ->check(CLI::IsMember({"simulator", "hardware"}));
+  app.add_option("--output", output, "dds | can: where samples go (overrides the config)")
+      ->check(CLI::IsMember({"dds", "can"}));
+  app.add_option("--can-interface", can_interface, "SocketCAN interface for --output can");
   app.add_option("--scenario", scenario_path,
                  "simulator scenario YAML (default: the embedded demo scenario)");
   app.add_option("--rate-hz", rate_hz, "samples per second per tool")->check(CLI::PositiveNumber);
@@ -51,6 +57,9 @@ int main(int argc, char** argv) {
   app.add_option("--wait-for-readers-s", wait_for_readers_s,
                  "before the first sample, wait up to S s for a reader of the raw samples")
       ->check(CLI::NonNegativeNumber);
+  app.add_option("--min-readers", min_readers,
+                 "with --wait-for-readers-s: wait for this many readers (e.g. solver and recorder)")
+      ->check(CLI::PositiveNumber);
   app.add_option("--truth-csv", truth_csv,
                  "simulator: write tool,sequence,t_sample_ns,inc,az,tf of every sample");
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error, critical, off");
@@ -84,10 +93,16 @@ int main(int argc, char** argv) {
     bool known = false;
     config.source = acquisition::parse_source_kind(source, known);
   }
+  if (!output.empty()) {
+    bool known = false;
+    config.output = acquisition::parse_output_kind(output, known);
+  }
+  if (!can_interface.empty()) config.can.interface = can_interface;
   if (!scenario_path.empty()) config.scenario = scenario_path;
   if (app.count("--rate-hz") > 0) config.rate_hz = rate_hz;
   if (app.count("--count") > 0) config.max_samples = count;
   if (app.count("--wait-for-readers-s") > 0) config.wait_for_readers_s = wait_for_readers_s;
+  if (app.count("--min-readers") > 0) config.min_readers = min_readers;
   const std::string where = config_path.empty() ? std::string("config") : config_path;
   if (core::Status st = acquisition::validate_service_config(config, where); !st.ok()) {
     return fail(kExitBadConfig, st.message());
@@ -132,17 +147,43 @@ int main(int argc, char** argv) {
     truth << acquisition::truth_csv_header();
   }
 
-  auto bus = transport::make_fastdds_bus(bus_config);
-  if (!bus.ok()) return fail(kExitFailure, bus.status().message());
+  // The bus: the rig's DDS domain, or the downhole CAN bus (no DDS participant at all).
+  std::unique_ptr<transport::MessageBus> bus;
+  std::unique_ptr<can::SocketCanPort> can_port;
+  if (config.output == acquisition::OutputKind::kCan) {
+    std::vector<std::string> tool_ids;
+    for (const auto& s : sources) tool_ids.push_back(s->tool_id());
+    auto nodes = can_bridge::make_node_map(config.can, tool_ids);
+    if (!nodes.ok()) return fail(kExitBadConfig, nodes.status().message());
+    for (const std::string& tool : tool_ids) {
+      if (!nodes.value().node_of(tool)) {
+        return fail(kExitBadConfig, "tool " + tool + " has no node id in can.nodes");
+      }
+    }
+    can::SocketCanOptions port_options;
+    port_options.interface = config.can.interface;
+    port_options.receive_error_frames = false;  // the sender reads nothing
+    port_options.receive_data_frames = false;   // nor any frame of the bus
+    port_options.send_timeout = std::chrono::milliseconds(config.can.send_timeout_ms);
+    auto port = can::SocketCanPort::open(port_options);
+    if (!port.ok()) return fail(kExitFailure, port.status().message());
+    can_port = std::move(port).value();
+    bus = std::make_unique<can_bridge::CanOutputBus>(*can_port, nodes.value(), log);
+    log->info("output: CAN interface {}", config.can.interface);
+  } else {
+    auto dds = transport::make_fastdds_bus(bus_config);
+    if (!dds.ok()) return fail(kExitFailure, dds.status().message());
+    bus = std::move(dds).value();
+  }
 
   acquisition::AcquisitionConfig service_config;
   service_config.rate_hz = rate;
   service_config.max_samples = config.max_samples;
   service_config.health_interval_s = config.health_interval_s;
   service_config.wait_for_readers_s = config.wait_for_readers_s;
+  service_config.min_readers = config.min_readers;
   acquisition::SteadyPacingClock clock;
-  acquisition::AcquisitionService service(service_config, *bus.value(), std::move(sources), clock,
-                                          log);
+  acquisition::AcquisitionService service(service_config, *bus, std::move(sources), clock, log);
   if (truth.is_open()) {
     service.set_sample_observer([&](std::size_t, const transport::RawSampleMsg& sample) {
       truth << acquisition::truth_csv_row(*scenario, sample);

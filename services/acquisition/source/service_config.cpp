@@ -36,6 +36,11 @@ core::Status read_hardware(const YAML::Node& node, HardwareConfig& hw, const std
 
 }  // namespace
 
+OutputKind parse_output_kind(const std::string& text, bool& ok) {
+  ok = text == "dds" || text == "can";
+  return text == "can" ? OutputKind::kCan : OutputKind::kDds;
+}
+
 SourceKind parse_source_kind(const std::string& text, bool& ok) {
   ok = text == "simulator" || text == "hardware";
   return text == "hardware" ? SourceKind::kHardware : SourceKind::kSimulator;
@@ -48,27 +53,36 @@ core::Status read_service_config(const YAML::Node& root, ServiceConfig& config,
   if (core::Status st = runtime::reject_unknown_keys(
           root,
           {"log_level", "bus", "source", "scenario", "rate_hz", "tools", "max_samples",
-           "health_interval_s", "wait_for_readers_s", "hardware"},
+           "health_interval_s", "wait_for_readers_s", "min_readers", "hardware", "output", "can"},
           where);
       !st.ok()) {
     return st;
   }
   std::string source = "simulator";
+  std::string output = "dds";
   double rate_hz = 0.0;
   for (core::Status st :
        {runtime::read_optional(root, "log_level", config.log_level, where),
         runtime::read_optional(root, "source", source, where),
+        runtime::read_optional(root, "output", output, where),
         runtime::read_optional(root, "scenario", config.scenario, where),
         runtime::read_optional(root, "rate_hz", rate_hz, where),
         runtime::read_optional(root, "tools", config.tools, where),
         runtime::read_optional(root, "max_samples", config.max_samples, where),
         runtime::read_optional(root, "health_interval_s", config.health_interval_s, where),
-        runtime::read_optional(root, "wait_for_readers_s", config.wait_for_readers_s, where)}) {
+        runtime::read_optional(root, "wait_for_readers_s", config.wait_for_readers_s, where),
+        runtime::read_optional(root, "min_readers", config.min_readers, where)}) {
     if (!st.ok()) return st;
   }
   bool known = false;
   config.source = parse_source_kind(source, known);
   if (!known) return invalid(where + ".source: '" + source + "' is not simulator or hardware");
+  config.output = parse_output_kind(output, known);
+  if (!known) return invalid(where + ".output: '" + output + "' is not dds or can");
+  if (core::Status st = can_bridge::read_can_link_config(root["can"], config.can, where + ".can");
+      !st.ok()) {
+    return st;
+  }
   if (root["rate_hz"]) config.rate_hz = rate_hz;
   return read_hardware(root["hardware"], config.hardware, where + ".hardware");
 }
@@ -80,6 +94,7 @@ core::Status validate_service_config(const ServiceConfig& config, const std::str
   if (!(config.wait_for_readers_s >= 0.0) || !std::isfinite(config.wait_for_readers_s)) {
     return invalid(where + ".wait_for_readers_s: must be zero or positive");
   }
+  if (config.min_readers < 1) return invalid(where + ".min_readers: must be at least 1");
   if (!(config.health_interval_s > 0.0) || !std::isfinite(config.health_interval_s)) {
     return invalid(where + ".health_interval_s: must be positive");
   }

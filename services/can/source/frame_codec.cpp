@@ -191,4 +191,21 @@ void merge_fields(FrameKind kind, const CanSample& from, CanSample& into) {
   }
 }
 
+CanFrame bootup_frame(std::uint8_t node_id) {
+  CanFrame frame;
+  frame.id = kFunctionHeartbeat | (node_id & kNodeIdMask);
+  frame.dlc = 1;
+  frame.data[0] = kBootUpState;
+  return frame;
+}
+
+std::optional<std::uint8_t> bootup_node_of(const CanFrame& frame) {
+  const std::uint8_t node = node_id_of(frame.id);
+  if ((frame.id & ~kNodeIdMask) != kFunctionHeartbeat || node < kMinNodeId || frame.dlc != 1 ||
+      frame.data[0] != kBootUpState) {
+    return std::nullopt;
+  }
+  return node;
+}
+
 }  // namespace mwd::can

@@ -39,6 +39,15 @@ void LogWriter::enqueue(const transport::AttitudeMsg& attitude) {
   if (wake) work_cv_.notify_one();
 }
 
+void LogWriter::enqueue(const transport::SurveyStationMsg& station) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stations_.push_back(station);
+    ++enqueued_;
+  }
+  work_cv_.notify_one();  // stations are rare and wanted at once
+}
+
 LogWriterStats LogWriter::stats() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return {enqueued_, written_, write_errors_, enqueued_ - written_};
@@ -60,21 +69,47 @@ bool LogWriter::flush_for(std::chrono::milliseconds timeout) {
   return written_cv_.wait_for(lock, timeout, [&] { return written_ >= target; });
 }
 
-void LogWriter::take_batch(std::unique_lock<std::mutex>& lock,
-                           std::vector<transport::AttitudeMsg>& batch) {
+void LogWriter::take_batch(std::unique_lock<std::mutex>& lock, Batch& batch) {
   // A batch is full, or as full as flush_interval after its first row made it, or whatever
-  // is there when someone waits for it (flush, shutdown).
+  // is there when someone waits for it (flush, shutdown), or a station came.
   work_cv_.wait_for(lock, config_.flush_interval, [this] {
-    return stop_ || queue_.size() >= config_.batch_size || flush_target_ > written_;
+    return stop_ || queue_.size() >= config_.batch_size || flush_target_ > written_ ||
+           !stations_.empty();
   });
   const std::size_t n = std::min(config_.batch_size, queue_.size());
-  batch.assign(std::make_move_iterator(queue_.begin()),
-               std::make_move_iterator(queue_.begin() + static_cast<std::ptrdiff_t>(n)));
+  batch.attitudes.assign(std::make_move_iterator(queue_.begin()),
+                         std::make_move_iterator(queue_.begin() + static_cast<std::ptrdiff_t>(n)));
   queue_.erase(queue_.begin(), queue_.begin() + static_cast<std::ptrdiff_t>(n));
+  while (!stations_.empty()) {
+    batch.stations.push_back(std::move(stations_.front()));
+    stations_.pop_front();
+  }
+}
+
+core::Status LogWriter::write(Batch& batch, std::unique_lock<std::mutex>& lock) {
+  if (!batch.attitudes.empty()) {
+    lock.unlock();
+    const core::Status status = store_->append(batch.attitudes);
+    lock.lock();
+    if (!status.ok()) return status;
+    written_ += batch.attitudes.size();
+    batch.attitudes.clear();
+    written_cv_.notify_all();
+  }
+  while (!batch.stations.empty()) {
+    lock.unlock();
+    const core::Status status = store_->append_survey_station(batch.stations.front());
+    lock.lock();
+    if (!status.ok()) return status;
+    batch.stations.pop_front();
+    ++written_;
+    written_cv_.notify_all();
+  }
+  return {};
 }
 
 void LogWriter::run() {
-  std::vector<transport::AttitudeMsg> batch;
+  Batch batch;
   std::uint64_t consecutive_failures = 0;
   std::chrono::milliseconds backoff = config_.retry_backoff;
   std::chrono::steady_clock::time_point give_up_at{};
@@ -83,18 +118,13 @@ void LogWriter::run() {
   std::unique_lock<std::mutex> lock(mutex_);
   for (;;) {
     if (batch.empty()) {
-      work_cv_.wait(lock, [this] { return stop_ || !queue_.empty(); });
-      if (queue_.empty()) return;  // stopped and everything written
+      work_cv_.wait(lock, [this] { return stop_ || !queue_.empty() || !stations_.empty(); });
+      if (queue_.empty() && stations_.empty()) return;  // stopped and everything written
       take_batch(lock, batch);
     }
-    lock.unlock();
-    const core::Status status = store_->append(batch);
-    lock.lock();
+    const core::Status status = write(batch, lock);
 
     if (status.ok()) {
-      written_ += batch.size();
-      batch.clear();
-      written_cv_.notify_all();
       if (consecutive_failures > 0) {
         lock.unlock();
         logger_->info("log store {}: writing again after {} failed attempts", store_->path(),
@@ -121,7 +151,7 @@ void LogWriter::run() {
       // Never silent: the count of what is lost goes to the log as an error.
       logger_->error(
           "log store {}: giving up at shutdown after {} failed attempts; {} "
-          "attitudes were not written: {}",
+          "rows (attitudes and survey stations) were not written: {}",
           store_->path(), consecutive_failures, pending, status.message());
       return;
     }
@@ -138,7 +168,7 @@ void LogWriter::report_failure(const core::Status& status, std::uint64_t consecu
   if (consecutive != 1 && now - last_error_log_ < config_.error_log_interval) return;
   logger_->error(
       "log store {}: write failed, retrying ({} failures since the last report, {} "
-      "attitudes pending): {}",
+      "rows pending): {}",
       store_->path(), errors_since_log_, pending, status.message());
   errors_since_log_ = 0;
   last_error_log_ = now;

@@ -15,7 +15,7 @@ struct Migration {
   const char* sql;
 };
 
-inline constexpr std::array<Migration, 3> kMigrations{{
+inline constexpr std::array<Migration, 4> kMigrations{{
     {1, "attitude table",
      R"sql(
 CREATE TABLE attitude (
@@ -77,6 +77,29 @@ CREATE INDEX survey_station_tool_time ON survey_station (tool_id, t_last_ns);
 DELETE FROM attitude WHERE id NOT IN
   (SELECT MIN(id) FROM attitude GROUP BY tool_id, sequence, t_sample_ns);
 CREATE UNIQUE INDEX attitude_solution ON attitude (tool_id, sequence, t_sample_ns);
+)sql"},
+    // Survey stations get their measured depth, and can be excluded or given a depth by hand,
+    // never deleted; every such edit is kept in survey_station_edit with its reason. A station
+    // delivered twice (its topic is durable) is kept once.
+    {4, "survey depth and edits",
+     R"sql(
+ALTER TABLE survey_station ADD COLUMN measured_depth_m REAL;
+ALTER TABLE survey_station ADD COLUMN depth_source TEXT NOT NULL DEFAULT 'none';
+ALTER TABLE survey_station ADD COLUMN excluded INTEGER NOT NULL DEFAULT 0;
+ALTER TABLE survey_station ADD COLUMN exclude_reason TEXT;
+DELETE FROM survey_station WHERE id NOT IN
+  (SELECT MIN(id) FROM survey_station GROUP BY tool_id, t_first_ns, t_last_ns);
+CREATE UNIQUE INDEX survey_station_once ON survey_station (tool_id, t_first_ns, t_last_ns);
+CREATE TABLE survey_station_edit (
+  id INTEGER PRIMARY KEY,
+  station_id INTEGER NOT NULL REFERENCES survey_station (id),
+  t_edited_ns INTEGER NOT NULL,
+  what TEXT NOT NULL,
+  old_value TEXT,
+  new_value TEXT,
+  reason TEXT NOT NULL
+);
+CREATE INDEX survey_station_edit_station ON survey_station_edit (station_id);
 )sql"},
 }};
 

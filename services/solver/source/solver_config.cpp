@@ -143,9 +143,10 @@ Status read_calibrations_section(const YAML::Node& node, SolverServiceConfig& co
 
 Status read_survey_section(const YAML::Node& node, SolverServiceConfig& config,
                            const std::string& where) {
-  if (Status s = runtime::reject_unknown_keys(
-          node, {"enabled", "window_samples", "max_gravity_spread_g", "max_field_spread_nT"},
-          where);
+  if (Status s = runtime::reject_unknown_keys(node,
+                                              {"enabled", "window_samples", "max_gravity_spread_g",
+                                               "max_field_spread_nT", "well_id", "sensor_offset_m"},
+                                              where);
       !s.ok()) {
     return s;
   }
@@ -153,7 +154,9 @@ Status read_survey_section(const YAML::Node& node, SolverServiceConfig& config,
        {read_optional(node, "enabled", config.survey_enabled, where),
         read_optional(node, "window_samples", config.stillness.window_samples, where),
         read_optional(node, "max_gravity_spread_g", config.stillness.max_gravity_spread_g, where),
-        read_optional(node, "max_field_spread_nT", config.stillness.max_field_spread_nT, where)}) {
+        read_optional(node, "max_field_spread_nT", config.stillness.max_field_spread_nT, where),
+        read_optional(node, "well_id", config.well_id, where),
+        read_optional(node, "sensor_offset_m", config.sensor_offset_m, where)}) {
     if (!s.ok()) return s;
   }
   return {};
@@ -245,6 +248,12 @@ Status validate_solver_config(const SolverServiceConfig& config) {
   if (!positive(config.stillness.max_gravity_spread_g) ||
       !positive(config.stillness.max_field_spread_nT)) {
     return invalid("survey spreads must be positive");
+  }
+  if (!std::isfinite(config.sensor_offset_m) || config.sensor_offset_m < 0.0) {
+    return invalid("survey.sensor_offset_m must be a distance >= 0 (the sensor behind the bit)");
+  }
+  if (config.well_id.empty()) {
+    return invalid("survey.well_id must not be empty");
   }
   if (config.health_interval.count() <= 0) return invalid("solver.health_interval_ms must be > 0");
   for (const std::string& tool : config.tools) {

@@ -48,6 +48,15 @@ core::Status SolverService::start() {
                                          const transport::ReceiveInfo&) { on_calibration(msg); });
   if (!calibrations.ok()) return calibrations.status();
   calibration_subscription_ = std::move(calibrations).value();
+  // The rig's depth (durable: the current one arrives at once), to give stations their depth.
+  auto depth = bus_.subscribe_rig_depth(
+      [this](const transport::RigDepthMsg& msg, const transport::ReceiveInfo&) {
+        if (msg.well_id != config_.well_id) return;
+        const std::lock_guard<std::mutex> lock(mutex_);
+        depth_ = msg;
+      });
+  if (!depth.ok()) return depth.status();
+  depth_subscription_ = std::move(depth).value();
   auto samples =
       bus_.subscribe_raw_samples([this](const transport::RawSampleMsg& msg,
                                         const transport::ReceiveInfo&) { on_raw_sample(msg); });
@@ -71,6 +80,7 @@ void SolverService::stop() {
   // Subscriptions first: their destructors wait for a running handler.
   sample_subscription_.reset();
   calibration_subscription_.reset();
+  depth_subscription_.reset();
   if (health_thread_.joinable()) health_thread_.join();
   if (health_writer_) publish_health();
   // Solutions still in flight would leave with the writer.
@@ -187,6 +197,10 @@ void SolverService::on_raw_sample(const transport::RawSampleMsg& sample) {
       if (window) {
         station = to_survey_station_msg(core::make_survey_station(*window, config_.solver),
                                         sample.tool_id);
+        // The bit does not move while the tool is still: the newest depth is the station's.
+        if (depth_ && std::isfinite(depth_->bit_depth_m)) {
+          station->measured_depth_m = depth_->bit_depth_m - config_.sensor_offset_m;
+        }
         ++counters_.survey_stations;
       }
     }
@@ -208,9 +222,9 @@ void SolverService::on_raw_sample(const transport::RawSampleMsg& sample) {
       logger_->error("tool '{}': survey station not published: {}", sample.tool_id,
                      status.message());
     } else {
-      logger_->info("tool '{}': survey station of {} samples, inc {:.2f} az {:.2f}", sample.tool_id,
-                    station->sample_count, station->attitude.inclination_deg,
-                    station->attitude.azimuth_magnetic_deg);
+      logger_->info("tool '{}': survey station of {} samples, inc {:.2f} az {:.2f}, md {:.2f} m",
+                    sample.tool_id, station->sample_count, station->attitude.inclination_deg,
+                    station->attitude.azimuth_magnetic_deg, station->measured_depth_m);
     }
   }
 }

@@ -39,8 +39,10 @@ struct InProcessBus::State {
   Topic<MagCalibrationMsg> calibrations;
   Topic<SurveyStationMsg> survey_stations;
   Topic<ServiceHealthMsg> health;
+  Topic<RigDepthMsg> rig_depth;
   // The last calibration of each tool, replayed to late subscribers (TRANSIENT_LOCAL).
   std::map<std::string, MagCalibrationMsg> last_calibration;
+  std::map<std::string, RigDepthMsg> last_depth;  // of each well, likewise
 };
 
 namespace {
@@ -131,6 +133,15 @@ core::Result<std::unique_ptr<Writer<ServiceHealthMsg>>> InProcessBus::health_wri
       std::make_unique<TopicWriter<ServiceHealthMsg>>(state_, state_->health));
 }
 
+core::Result<std::unique_ptr<Writer<RigDepthMsg>>> InProcessBus::rig_depth_writer() {
+  auto remember = [state = state_.get()](const RigDepthMsg& message) {
+    const std::lock_guard<std::recursive_mutex> lock(state->rig_depth.mutex);
+    state->last_depth[message.well_id] = message;
+  };
+  return std::unique_ptr<Writer<RigDepthMsg>>(
+      std::make_unique<TopicWriter<RigDepthMsg>>(state_, state_->rig_depth, remember));
+}
+
 core::Result<std::unique_ptr<Subscription>> InProcessBus::subscribe_raw_samples(
     Handler<RawSampleMsg> handler) {
   return add_handler(state_, state_->raw_samples, std::move(handler));
@@ -159,6 +170,14 @@ core::Result<std::unique_ptr<Subscription>> InProcessBus::subscribe_survey_stati
 core::Result<std::unique_ptr<Subscription>> InProcessBus::subscribe_health(
     Handler<ServiceHealthMsg> handler) {
   return add_handler(state_, state_->health, std::move(handler));
+}
+
+core::Result<std::unique_ptr<Subscription>> InProcessBus::subscribe_rig_depth(
+    Handler<RigDepthMsg> handler) {
+  const std::lock_guard<std::recursive_mutex> lock(state_->rig_depth.mutex);
+  const std::int64_t now_ns = wall_clock_ns();
+  for (const auto& [well, depth] : state_->last_depth) handler(depth, ReceiveInfo{now_ns, now_ns});
+  return add_handler(state_, state_->rig_depth, std::move(handler));
 }
 
 }  // namespace mwd::transport

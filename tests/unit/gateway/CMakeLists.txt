@@ -20,3 +20,8 @@ if(MWD_WITH_FASTDDS)
     MWD_QOS_TEST_FILE="${PROJECT_SOURCE_DIR}/deploy/fastdds/mwd_test_loopback.xml")
   add_dependencies(test_mwd_gateway mwd-gateway)
 endif()
+
+# WITS level 0 output: the records, the heartbeat, the item map, a TCP client and a pty.
+mwd_add_unit_test(test_wits_output SOURCES test_wits_output.cpp LIBS mwd::gateway LABEL unit)
+target_link_libraries(test_wits_output PRIVATE util)
+target_include_directories(test_wits_output PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)

@@ -58,6 +58,14 @@ class AgedBus final : public transport::MessageBus {
       override {
     return inner_.health_writer();
   }
+  core::Result<std::unique_ptr<transport::Writer<transport::RigDepthMsg>>> rig_depth_writer()
+      override {
+    return inner_.rig_depth_writer();
+  }
+  core::Result<std::unique_ptr<transport::Subscription>> subscribe_rig_depth(
+      transport::Handler<transport::RigDepthMsg> handler) override {
+    return inner_.subscribe_rig_depth(std::move(handler));
+  }
   core::Result<std::unique_ptr<transport::Subscription>> subscribe_raw_samples(
       transport::Handler<transport::RawSampleMsg> handler) override {
     return inner_.subscribe_raw_samples(std::move(handler));

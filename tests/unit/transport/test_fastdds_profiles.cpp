@@ -1,6 +1,7 @@
 // The QoS of DESIGN.md, as the profiles under test give it to Fast DDS. Compiled twice: with
 // MWD_PROFILES_BUILTIN (the profiles built into the library) and without (the test loopback
 // file); each in its own process, because Fast DDS keeps one set of profile names per process.
+#include <iterator>
 #include <string>
 
 #include <fastrtps/xmlparser/XMLProfileManager.h>
@@ -41,6 +42,22 @@ constexpr Expected kExpected[] = {
     {"mwd/survey_station.reader", false, kReliable, kTransientLocal, 100},
     {"mwd/service_health.writer", true, kReliable, kVolatile, 5},
     {"mwd/service_health.reader", false, kReliable, kVolatile, 5},
+    {"mwd/rig_depth.writer", true, kReliable, kTransientLocal, 1},
+    {"mwd/rig_depth.reader", false, kReliable, kTransientLocal, 1},
+};
+
+// The recorder's readers keep everything (KEEP_ALL) with the topic's durability.
+struct RecorderExpected {
+  const char* profile;
+  dds::DurabilityQosPolicyKind durability;
+};
+constexpr RecorderExpected kRecorderExpected[] = {
+    {"mwd/raw_sample.recorder.reader", kVolatile},
+    {"mwd/attitude.recorder.reader", kTransientLocal},
+    {"mwd/mag_calibration.recorder.reader", kTransientLocal},
+    {"mwd/survey_station.recorder.reader", kTransientLocal},
+    {"mwd/service_health.recorder.reader", kVolatile},
+    {"mwd/rig_depth.recorder.reader", kTransientLocal},
 };
 
 class FastDdsProfilesTest : public ::testing::Test {
@@ -84,6 +101,22 @@ TEST_F(FastDdsProfilesTest, endpoint_profiles_carry_the_designed_qos) {
       EXPECT_EQ(attributes.topic.resourceLimitsQos.max_instances, 1000);
       EXPECT_EQ(attributes.topic.resourceLimitsQos.max_samples_per_instance, e.depth);
     }
+  }
+}
+
+TEST_F(FastDdsProfilesTest, recorder_readers_keep_every_sample_of_every_topic) {
+  ASSERT_EQ(std::size(kRecorderExpected), fastdds_topics().size());
+  for (const RecorderExpected& e : kRecorderExpected) {
+    SCOPED_TRACE(e.profile);
+    eprosima::fastrtps::SubscriberAttributes attributes;
+    ASSERT_EQ(XMLProfileManager::fillSubscriberAttributes(e.profile, attributes, false),
+              XMLP_ret::XML_OK);
+    EXPECT_EQ(attributes.qos.m_reliability.kind, kReliable);
+    EXPECT_EQ(attributes.qos.m_durability.kind, e.durability);
+    EXPECT_EQ(attributes.topic.historyQos.kind, dds::KEEP_ALL_HISTORY_QOS);
+    EXPECT_EQ(attributes.topic.resourceLimitsQos.max_instances, 1000);
+    EXPECT_EQ(attributes.topic.resourceLimitsQos.max_samples_per_instance, 1000);
+    EXPECT_EQ(attributes.topic.resourceLimitsQos.max_samples, 1000000);
   }
 }
 

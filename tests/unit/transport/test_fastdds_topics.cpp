@@ -38,12 +38,13 @@ void expect_topic_matches_generated_type() {
 }
 
 TEST_F(FastDdsTopicsTest, lists_every_topic_with_its_generated_type_name_and_idl) {
-  EXPECT_EQ(fastdds_topics().size(), 5U);
+  EXPECT_EQ(fastdds_topics().size(), 6U);
   expect_topic_matches_generated_type<RawSampleMsg>();
   expect_topic_matches_generated_type<AttitudeMsg>();
   expect_topic_matches_generated_type<MagCalibrationMsg>();
   expect_topic_matches_generated_type<SurveyStationMsg>();
   expect_topic_matches_generated_type<ServiceHealthMsg>();
+  expect_topic_matches_generated_type<RigDepthMsg>();
 }
 
 TEST_F(FastDdsTopicsTest, survey_station_idl_carries_the_attitude_it_nests) {

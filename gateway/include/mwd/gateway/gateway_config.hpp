@@ -8,6 +8,10 @@
 //            header: 0xFF, tool_id: tool-1, min_interval_ms: 0, reject_suspect: false,
 //            write_timeout_ms: 250, max_age_ms: 2000}
 //   log_store: {path: /var/lib/mwd/attitude.sqlite, batch_size: 256, flush_interval_ms: 200}
+//   wits: {enabled: false, device: "", baud: 9600, ... (serial keys), tcp_port: -1,
+//          tcp_bind: 0.0.0.0, decimals: 2, live_interval_ms: 1000,
+//          heartbeat_interval_ms: 30000, well_id: MWD,
+//          items: {survey_measured_depth: 708, ..., heartbeat: 101}}   (0: item not sent)
 //
 // Failures (kInvalidArgument, naming file and key): an unknown key in any section, a value of
 // the wrong type, an unsupported baud/parity/data or stop bits, a header that is not a byte or
@@ -20,6 +24,7 @@
 
 #include "mwd/core/status.hpp"
 #include "mwd/gateway/gateway_service.hpp"
+#include "mwd/gateway/wits_output.hpp"
 #include "mwd/log_store/log_store.hpp"
 #include "mwd/log_store/log_writer.hpp"
 
@@ -31,6 +36,7 @@ struct GatewayAppConfig {
   log_store::LogStoreConfig log_store;
   log_store::LogWriterConfig log_writer;
   std::chrono::milliseconds health_interval{1000};
+  WitsConfig wits;
 };
 
 // Reads the keys present (absent ones keep their values); `where` names the file in errors.

@@ -36,6 +36,7 @@
 #include "mwd/core/legacy_frame.hpp"
 #include "mwd/gateway/frame_policy.hpp"
 #include "mwd/gateway/latest_value.hpp"
+#include "mwd/gateway/wits_output.hpp"
 #include "mwd/log_store/log_writer.hpp"
 #include "mwd/serial/serial_config.hpp"
 #include "mwd/serial/serial_port.hpp"
@@ -70,6 +71,7 @@ struct GatewayStats {
   std::uint64_t stale = 0;              // valid attitudes of the line's tool older than max_age
   std::uint64_t other_tools = 0;        // attitudes of tools the line does not carry
   std::uint64_t qc_flagged = 0;         // attitudes with a QC flag other than geometry
+  std::uint64_t survey_stations = 0;    // survey stations received (all logged)
 };
 
 class GatewayService {
@@ -80,6 +82,10 @@ class GatewayService {
   ~GatewayService();  // stop()
   GatewayService(const GatewayService&) = delete;
   GatewayService& operator=(const GatewayService&) = delete;
+
+  // Optional, before start(): the WITS output also gets the line tool's attitudes and survey
+  // stations. Not owned.
+  void set_wits_output(WitsOutput* wits) { wits_ = wits; }
 
   // Opens the port, starts the writer thread, then subscribes. Call once.
   core::Status start();
@@ -113,6 +119,8 @@ class GatewayService {
 
   std::unique_ptr<transport::Writer<transport::ServiceHealthMsg>> health_writer_;
   std::unique_ptr<transport::Subscription> subscription_;
+  std::unique_ptr<transport::Subscription> station_subscription_;
+  WitsOutput* wits_ = nullptr;
 
   // Guards the mailbox and stop_; the writer waits on wake_.
   mutable std::mutex mutex_;
@@ -140,6 +148,7 @@ class GatewayService {
   std::atomic<std::uint64_t> stale_{0};
   std::atomic<std::uint64_t> other_tools_{0};
   std::atomic<std::uint64_t> qc_flagged_{0};
+  std::atomic<std::uint64_t> stations_received_{0};
 
   std::thread writer_;
 };

@@ -140,6 +140,7 @@ core::Status to_idl(const SurveyStationMsg& in, idl::SurveyStation& out) {
   out.inclination_spread_deg(in.inclination_spread_deg);
   out.azimuth_spread_deg(in.azimuth_spread_deg);
   out.toolface_spread_deg(in.toolface_spread_deg);
+  out.measured_depth_m(in.measured_depth_m);
   return {};
 }
 
@@ -152,6 +153,25 @@ core::Status from_idl(const idl::SurveyStation& in, SurveyStationMsg& out) {
   out.inclination_spread_deg = in.inclination_spread_deg();
   out.azimuth_spread_deg = in.azimuth_spread_deg();
   out.toolface_spread_deg = in.toolface_spread_deg();
+  out.measured_depth_m = in.measured_depth_m();
+  return {};
+}
+
+core::Status to_idl(const RigDepthMsg& in, idl::RigDepth& out) {
+  out.well_id(in.well_id);
+  out.t_ns(in.t_ns);
+  out.bit_depth_m(in.bit_depth_m);
+  out.hole_depth_m(in.hole_depth_m);
+  out.source(in.source);
+  return {};
+}
+
+core::Status from_idl(const idl::RigDepth& in, RigDepthMsg& out) {
+  out.well_id = in.well_id();
+  out.t_ns = in.t_ns();
+  out.bit_depth_m = in.bit_depth_m();
+  out.hole_depth_m = in.hole_depth_m();
+  out.source = in.source();
   return {};
 }
 

@@ -12,6 +12,8 @@
 #include "mwd/idl/mag_calibrationPubSubTypes.h"
 #include "mwd/idl/raw_sample.h"
 #include "mwd/idl/raw_samplePubSubTypes.h"
+#include "mwd/idl/rig_depth.h"
+#include "mwd/idl/rig_depthPubSubTypes.h"
 #include "mwd/idl/service_health.h"
 #include "mwd/idl/service_healthPubSubTypes.h"
 #include "mwd/idl/survey_station.h"
@@ -32,6 +34,9 @@ core::Status from_idl(const idl::MagCalibration& in, MagCalibrationMsg& out);
 
 core::Status to_idl(const SurveyStationMsg& in, idl::SurveyStation& out);
 core::Status from_idl(const idl::SurveyStation& in, SurveyStationMsg& out);
+
+core::Status to_idl(const RigDepthMsg& in, idl::RigDepth& out);
+core::Status from_idl(const idl::RigDepth& in, RigDepthMsg& out);
 
 core::Status to_idl(const ServiceHealthMsg& in, idl::ServiceHealth& out);
 core::Status from_idl(const idl::ServiceHealth& in, ServiceHealthMsg& out);
@@ -69,6 +74,12 @@ struct TopicTraits<ServiceHealthMsg> {
   using Idl = idl::ServiceHealth;
   using PubSubType = idl::ServiceHealthPubSubType;
   static constexpr const char* kTopic = kHealthTopic;
+};
+template <>
+struct TopicTraits<RigDepthMsg> {
+  using Idl = idl::RigDepth;
+  using PubSubType = idl::RigDepthPubSubType;
+  static constexpr const char* kTopic = kRigDepthTopic;
 };
 
 }  // namespace mwd::transport::fastdds

@@ -243,6 +243,9 @@ class FastDdsBus final : public MessageBus {
   core::Result<std::unique_ptr<Writer<ServiceHealthMsg>>> health_writer() override {
     return make_writer<ServiceHealthMsg>();
   }
+  core::Result<std::unique_ptr<Writer<RigDepthMsg>>> rig_depth_writer() override {
+    return make_writer<RigDepthMsg>();
+  }
 
   core::Result<std::unique_ptr<Subscription>> subscribe_raw_samples(
       Handler<RawSampleMsg> handler) override {
@@ -263,6 +266,10 @@ class FastDdsBus final : public MessageBus {
   core::Result<std::unique_ptr<Subscription>> subscribe_health(
       Handler<ServiceHealthMsg> handler) override {
     return subscribe<ServiceHealthMsg>(std::move(handler));
+  }
+  core::Result<std::unique_ptr<Subscription>> subscribe_rig_depth(
+      Handler<RigDepthMsg> handler) override {
+    return subscribe<RigDepthMsg>(std::move(handler));
   }
 
  private:
@@ -393,7 +400,7 @@ core::Result<std::unique_ptr<MessageBus>> make_fastdds_bus(const FastDdsBusConfi
   }
   for (auto status : {add_topic<RawSampleMsg>(*state), add_topic<AttitudeMsg>(*state),
                       add_topic<MagCalibrationMsg>(*state), add_topic<SurveyStationMsg>(*state),
-                      add_topic<ServiceHealthMsg>(*state)}) {
+                      add_topic<ServiceHealthMsg>(*state), add_topic<RigDepthMsg>(*state)}) {
     if (!status.ok()) return status;
   }
   return std::unique_ptr<MessageBus>(std::make_unique<FastDdsBus>(std::move(state)));

@@ -22,6 +22,7 @@ const std::vector<FastDdsTopic>& fastdds_topics() {
       describe(kCalibrationTopic, "mwd::idl::MagCalibration", idl::text::kMagCalibration),
       describe(kSurveyStationTopic, "mwd::idl::SurveyStation", idl::text::kSurveyStation),
       describe(kHealthTopic, "mwd::idl::ServiceHealth", idl::text::kServiceHealth),
+      describe(kRigDepthTopic, "mwd::idl::RigDepth", idl::text::kRigDepth),
   };
   return topics;
 }

@@ -35,6 +35,9 @@ struct AcquisitionConfig {
   // Before the first sample, wait up to this long for a reader of the raw-sample topic, so a
   // rig started all at once does not lose its first samples to discovery; 0: do not wait.
   double wait_for_readers_s = 0.0;
+  // How many readers to wait for: a rig with a solver and a recorder waits for both, or the
+  // one discovered later misses the first samples.
+  int min_readers = 1;
   std::string service_name = "mwd-acquisition";
 };
 

@@ -5,7 +5,8 @@
 //
 // Failures: kInvalidArgument naming `where.key` for an unknown key, a wrong type or a value
 // out of range (source not simulator|hardware, rate not positive, hardware rate above 50 Hz,
-// SPI speed above 1 MHz, I2C address outside 0x03..0x77, gain outside 0..7, empty tool id).
+// SPI speed above 1 MHz, output not dds|can, a bad `can:` section, I2C address outside 0x03..0x77,
+// gain outside 0..7, empty tool id).
 
 #include <cstdint>
 #include <optional>
@@ -15,11 +16,14 @@
 #include <yaml-cpp/yaml.h>
 
 #include "mwd/acquisition/hardware_source.hpp"
+#include "mwd/can_bridge/can_link_config.hpp"
 #include "mwd/core/status.hpp"
 
 namespace mwd::acquisition {
 
 enum class SourceKind { kSimulator, kHardware };
+// Where samples go: the rig's DDS bus, or the downhole CAN bus (docs/CAN.md).
+enum class OutputKind { kDds, kCan };
 
 struct ServiceConfig {
   std::string log_level = "info";
@@ -30,7 +34,10 @@ struct ServiceConfig {
   std::uint64_t max_samples = 0;   // per tool; 0: run until stopped
   double health_interval_s = 5.0;
   double wait_for_readers_s = 0.0;  // see AcquisitionConfig
+  int min_readers = 1;              // see AcquisitionConfig
   HardwareConfig hardware;
+  OutputKind output = OutputKind::kDds;
+  can_bridge::CanLinkConfig can;  // the `can:` section, for output: can
 };
 
 // The top-level keys this service knows (besides its own, `bus` for the transport).
@@ -41,5 +48,6 @@ core::Status read_service_config(const YAML::Node& root, ServiceConfig& config,
 core::Status validate_service_config(const ServiceConfig& config, const std::string& where);
 
 SourceKind parse_source_kind(const std::string& text, bool& ok);
+OutputKind parse_output_kind(const std::string& text, bool& ok);
 
 }  // namespace mwd::acquisition

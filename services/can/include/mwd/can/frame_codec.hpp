@@ -53,6 +53,10 @@ inline constexpr std::size_t kFrameKindCount = 3;
 inline constexpr std::uint32_t kFunctionInclinometer = 0x180;
 inline constexpr std::uint32_t kFunctionMagnetometer = 0x280;
 inline constexpr std::uint32_t kFunctionStatus = 0x380;
+// CANopen NMT error control (heartbeat / boot-up): a tool announces its start with a boot-up
+// frame, 0x700 + node, DLC 1, data 0x00, so a receiver restarts that node's sequence.
+inline constexpr std::uint32_t kFunctionHeartbeat = 0x700;
+inline constexpr std::uint8_t kBootUpState = 0x00;
 inline constexpr std::uint32_t kFunctionMask = 0x780;  // high 4 of the 11 id bits
 inline constexpr std::uint32_t kNodeIdMask = 0x07F;
 inline constexpr std::uint8_t kMinNodeId = 1;
@@ -121,6 +125,10 @@ constexpr std::uint8_t node_id_of(std::uint32_t id) {
 // The frame kind of an id, or nullopt for an id outside our three function codes (incl. any id
 // above 11 bits and node id 0, the CANopen broadcast address).
 std::optional<FrameKind> frame_kind_of(std::uint32_t id);
+
+// The boot-up frame of a node (1..127), and which node a frame announces, if it is one.
+CanFrame bootup_frame(std::uint8_t node_id);
+std::optional<std::uint8_t> bootup_node_of(const CanFrame& frame);
 
 // The three frames of a sample, in the order inclinometer, magnetometer, status.
 core::Result<std::array<CanFrame, kFrameKindCount>> encode_sample(const CanSample& sample);

@@ -30,8 +30,9 @@ struct sqlite3_stmt;
 namespace mwd::log_store {
 
 // The schema this build writes. Version 1: the attitude table and its (tool_id, t_sample_ns)
-// index. Version 2: the survey_station table.
-inline constexpr int kLatestSchemaVersion = 3;
+// index. Version 2: the survey_station table. Version 3: one row per solution. Version 4:
+// survey depth, exclusion and the edit trail.
+inline constexpr int kLatestSchemaVersion = 4;
 
 struct LogStoreConfig {
   std::string path;
@@ -48,11 +49,26 @@ struct StoredAttitude {
   transport::AttitudeMsg attitude;
 };
 
-// One logged survey station.
+// One logged survey station. station.measured_depth_m is its depth (NaN: none yet);
+// depth_source says where it came from: "rig" (the rig's depth topic), "manual" (entered by
+// hand), "none".
 struct StoredSurveyStation {
   std::int64_t row_id = 0;
   std::int64_t t_logged_ns = 0;
   transport::SurveyStationMsg station;
+  std::string depth_source = "none";
+  bool excluded = false;
+  std::string exclude_reason;
+};
+
+// One edit of a survey station, kept for good: what changed, from what to what, and why.
+struct SurveyStationEdit {
+  std::int64_t station_id = 0;
+  std::int64_t t_edited_ns = 0;
+  std::string what;  // "exclude", "include", "depth"
+  std::string old_value;
+  std::string new_value;
+  std::string reason;
 };
 
 // What the store holds for one tool.
@@ -78,7 +94,19 @@ class LogStore {
   // numbers are stored as their 64-bit pattern (values above 2^63 read back exactly but sort
   // as negative).
   core::Status append(const std::vector<transport::AttitudeMsg>& batch);
+  // A station already stored (same tool, t_first_ns and t_last_ns) is not stored again.
   core::Status append_survey_station(const transport::SurveyStationMsg& station);
+
+  // Survey edits: a bad survey is excluded (it stays, marked, with the reason), included again,
+  // or given its measured depth by hand. Each is recorded in the edit trail. Fail with
+  // kInvalidArgument for an unknown station id, an empty reason, a depth that is not a finite
+  // number >= 0, or a read-only store.
+  core::Status exclude_survey_station(std::int64_t station_id, const std::string& reason);
+  core::Status include_survey_station(std::int64_t station_id, const std::string& reason);
+  core::Status set_survey_station_depth(std::int64_t station_id, double measured_depth_m,
+                                        const std::string& reason);
+  // The edits of one station (0: of every station), oldest first.
+  core::Result<std::vector<SurveyStationEdit>> survey_station_edits(std::int64_t station_id) const;
 
   // Rows with t_from_ns <= t_sample_ns < t_to_ns (either bound optional), ordered by tool,
   // t_sample_ns, sequence (then row id), at most `limit` of them. NULL reads back as NaN.
@@ -108,6 +136,12 @@ class LogStore {
 
  private:
   LogStore(sqlite3* db, std::string path, bool read_only);
+  // One audited edit in one transaction: UPDATE ... SET set_sql WHERE id = ?1 (bind_new binds
+  // ?2...), and its line in survey_station_edit.
+  core::Status edit_survey_station(std::int64_t station_id, const std::string& what,
+                                   const std::string& set_sql,
+                                   const std::function<int(sqlite3_stmt*)>& bind_new,
+                                   const std::string& new_value, const std::string& reason);
 
   sqlite3* db_ = nullptr;
   sqlite3_stmt* insert_attitude_ = nullptr;  // prepared once, reused by every append

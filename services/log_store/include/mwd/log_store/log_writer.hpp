@@ -1,6 +1,6 @@
 #pragma once
-// Writes attitudes to a LogStore from a background thread, so that the caller (a bus callback)
-// never waits for SQLite.
+// Writes attitudes and survey stations to a LogStore from a background thread, so that the caller
+// (a bus callback) never waits for SQLite.
 //
 // The thread takes batches (up to batch_size, or what arrived within flush_interval of the
 // first) and writes each in one transaction. When a write fails (SQLITE_BUSY, disk full, I/O
@@ -56,6 +56,9 @@ class LogWriter {
 
   // O(1): copies the message into the queue. Never blocks on SQLite, never drops. Thread-safe.
   void enqueue(const transport::AttitudeMsg& attitude);
+  // The same for a survey station (written after the attitudes queued before it; a station
+  // delivered twice is kept once by the store).
+  void enqueue(const transport::SurveyStationMsg& station);
 
   LogWriterStats stats() const;
 
@@ -66,7 +69,14 @@ class LogWriter {
 
  private:
   void run();
-  void take_batch(std::unique_lock<std::mutex>& lock, std::vector<transport::AttitudeMsg>& batch);
+  struct Batch {
+    std::vector<transport::AttitudeMsg> attitudes;
+    std::deque<transport::SurveyStationMsg> stations;
+    bool empty() const { return attitudes.empty() && stations.empty(); }
+  };
+  void take_batch(std::unique_lock<std::mutex>& lock, Batch& batch);
+  // Writes what the batch holds, removing what was written; the first failure stops it.
+  core::Status write(Batch& batch, std::unique_lock<std::mutex>& lock);
   // Rate-limited: the first failure of a run, then at most one line per error_log_interval.
   void report_failure(const core::Status& status, std::uint64_t consecutive, std::uint64_t pending);
 
@@ -78,6 +88,7 @@ class LogWriter {
   std::condition_variable work_cv_;     // the writer waits for work, or for a stop
   std::condition_variable written_cv_;  // flush() waits for progress
   std::deque<transport::AttitudeMsg> queue_;
+  std::deque<transport::SurveyStationMsg> stations_;
   std::uint64_t enqueued_ = 0;
   std::uint64_t written_ = 0;
   std::uint64_t write_errors_ = 0;

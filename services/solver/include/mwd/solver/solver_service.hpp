@@ -41,6 +41,10 @@ struct SolverServiceConfig {
   std::map<std::string, core::MagCalibration> calibrations;
   bool survey_enabled = true;
   core::StillnessConfig stillness;
+  // Survey depth: a station's measured depth is the rig's bit depth (topic mwd/rig_depth, this
+  // well's) less the survey sensor's distance behind the bit. No depth yet: NaN.
+  std::string well_id = "well-1";
+  double sensor_offset_m = 0.0;
   std::chrono::milliseconds health_interval{1000};
   std::string instance_name = "mwd-solver";
 };
@@ -104,11 +108,13 @@ class SolverService {
   std::unique_ptr<transport::Writer<transport::ServiceHealthMsg>> health_writer_;
   std::unique_ptr<transport::Subscription> calibration_subscription_;
   std::unique_ptr<transport::Subscription> sample_subscription_;
+  std::unique_ptr<transport::Subscription> depth_subscription_;
 
   mutable std::mutex mutex_;  // guards tools_, counters_, unknown_logged_
   std::map<std::string, ToolState> tools_;
   std::set<std::string> unknown_logged_;
   SolverCounters counters_;
+  std::optional<transport::RigDepthMsg> depth_;  // the newest of config_.well_id
 
   std::mutex health_mutex_;
   std::condition_variable health_wakeup_;

@@ -53,6 +53,7 @@ class MessageBus {
   virtual core::Result<std::unique_ptr<Writer<MagCalibrationMsg>>> calibration_writer() = 0;
   virtual core::Result<std::unique_ptr<Writer<SurveyStationMsg>>> survey_station_writer() = 0;
   virtual core::Result<std::unique_ptr<Writer<ServiceHealthMsg>>> health_writer() = 0;
+  virtual core::Result<std::unique_ptr<Writer<RigDepthMsg>>> rig_depth_writer() = 0;
 
   virtual core::Result<std::unique_ptr<Subscription>> subscribe_raw_samples(
       Handler<RawSampleMsg> handler) = 0;
@@ -64,6 +65,8 @@ class MessageBus {
       Handler<SurveyStationMsg> handler) = 0;
   virtual core::Result<std::unique_ptr<Subscription>> subscribe_health(
       Handler<ServiceHealthMsg> handler) = 0;
+  virtual core::Result<std::unique_ptr<Subscription>> subscribe_rig_depth(
+      Handler<RigDepthMsg> handler) = 0;
 };
 
 // Topic and type names, shared by every backend and by the recorder.
@@ -72,5 +75,6 @@ inline constexpr const char* kAttitudeTopic = "mwd/attitude";
 inline constexpr const char* kCalibrationTopic = "mwd/mag_calibration";
 inline constexpr const char* kSurveyStationTopic = "mwd/survey_station";
 inline constexpr const char* kHealthTopic = "mwd/service_health";
+inline constexpr const char* kRigDepthTopic = "mwd/rig_depth";
 
 }  // namespace mwd::transport

@@ -23,11 +23,11 @@ struct RawSampleMsg {
   GravitySensor gravity_sensor = GravitySensor::kInclinometer;
   double alpha_x_deg = 0.0;  // inclinometer elevations (kInclinometer)
   double alpha_y_deg = 0.0;
-  std::uint32_t inclinometer_status = 0;  // core::SensorStatusBits of the gravity sensor
-  std::array<double, 3> accel_g{0.0, 0.0, 0.0};  // kAccelerometer
+  std::uint32_t inclinometer_status = 0;            // core::SensorStatusBits of the gravity sensor
+  std::array<double, 3> accel_g{0.0, 0.0, 0.0};     // kAccelerometer
   std::array<double, 3> mag_counts{0.0, 0.0, 0.0};  // raw magnetometer output
-  double mag_counts_per_gauss = 1300.0;              // the gain the counts were read at
-  std::uint32_t magnetometer_status = 0;             // core::SensorStatusBits of the magnetometer
+  double mag_counts_per_gauss = 1300.0;             // the gain the counts were read at
+  std::uint32_t magnetometer_status = 0;            // core::SensorStatusBits of the magnetometer
   double temperature_c = kUndefined;
 };
 
@@ -70,6 +70,19 @@ struct SurveyStationMsg {
   double inclination_spread_deg = kUndefined;
   double azimuth_spread_deg = kUndefined;
   double toolface_spread_deg = kUndefined;
+  // Measured depth of the survey sensor (the bit's depth less the sensor's distance behind the
+  // bit) when the station was taken; NaN when no depth was known.
+  double measured_depth_m = kUndefined;
+};
+
+// A depth reading of the rig (topic "mwd/rig_depth", keyed by well_id, durable): from the rig's
+// depth system, a simulator, or entered by hand. Measured depths in metres.
+struct RigDepthMsg {
+  std::string well_id;
+  std::int64_t t_ns = 0;
+  double bit_depth_m = kUndefined;
+  double hole_depth_m = kUndefined;
+  std::string source;
 };
 
 // Counters of a service (topic "mwd/service_health", keyed by service name).

@@ -19,7 +19,7 @@ struct FastDdsTopic {
   bool keyed = true;           // every rig topic is keyed (tool_id, or service for health)
 };
 
-// In a fixed order: raw sample, attitude, calibration, survey station, health.
+// In a fixed order: raw sample, attitude, calibration, survey station, health, rig depth.
 const std::vector<FastDdsTopic>& fastdds_topics();
 
 const FastDdsTopic* find_fastdds_topic(const std::string& topic);

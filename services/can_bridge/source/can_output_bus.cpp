@@ -1,0 +1,117 @@
+#include "mwd/can_bridge/can_output_bus.hpp"
+
+#include "mwd/can_bridge/sample_conversion.hpp"
+
+namespace mwd::can_bridge {
+namespace {
+
+core::Status not_on_can(const char* what) {
+  return {core::StatusCode::kInvalidArgument,
+          std::string(what) + " is not available on the CAN output (raw samples only)"};
+}
+
+// Health of a CAN-only tool: to the service log, since the bus carries samples only.
+class LoggedHealthWriter final : public transport::Writer<transport::ServiceHealthMsg> {
+ public:
+  explicit LoggedHealthWriter(std::shared_ptr<spdlog::logger> logger)
+      : logger_(std::move(logger)) {}
+  core::Status write(const transport::ServiceHealthMsg& h) override {
+    if (logger_) {
+      logger_->info("health: read {} rejected {} sent {} ({})", h.samples_received,
+                    h.samples_rejected, h.solutions_published, h.detail);
+    }
+    return {};
+  }
+  int matched_readers() const override { return 0; }
+  bool wait_for_acknowledgments(std::chrono::milliseconds) override { return true; }
+
+ private:
+  std::shared_ptr<spdlog::logger> logger_;
+};
+
+}  // namespace
+
+core::Status CanSampleWriter::write(const transport::RawSampleMsg& message) {
+  const auto node = nodes_.node_of(message.tool_id);
+  if (!node) {
+    ++counters_.samples_refused;
+    return {core::StatusCode::kInvalidArgument,
+            "tool " + message.tool_id + " has no CAN node id in the node map"};
+  }
+  auto sample = to_can_sample(message, *node);
+  if (!sample.ok()) {
+    ++counters_.samples_refused;
+    return sample.status();
+  }
+  auto frames = can::encode_sample(sample.value());
+  if (!frames.ok()) {
+    ++counters_.samples_refused;
+    return frames.status();
+  }
+  for (const can::CanFrame& frame : frames.value()) {
+    if (core::Status sent = port_.send(frame); !sent.ok()) {
+      // The frames already sent make an incomplete sample the receiver drops and counts.
+      ++counters_.send_failures;
+      return sent;
+    }
+  }
+  ++counters_.samples_sent;
+  return {};
+}
+
+core::Result<std::unique_ptr<transport::Writer<transport::RawSampleMsg>>>
+CanOutputBus::raw_sample_writer() {
+  // A CANopen device announces itself when it starts, so a receiver restarts its sequence.
+  for (std::uint8_t node : nodes_.node_ids()) {
+    if (core::Status sent = port_.send(can::bootup_frame(node)); !sent.ok()) return sent;
+  }
+  return std::unique_ptr<transport::Writer<transport::RawSampleMsg>>(
+      new CanSampleWriter(port_, nodes_));
+}
+core::Result<std::unique_ptr<transport::Writer<transport::AttitudeMsg>>>
+CanOutputBus::attitude_writer() {
+  return not_on_can("the attitude topic");
+}
+core::Result<std::unique_ptr<transport::Writer<transport::MagCalibrationMsg>>>
+CanOutputBus::calibration_writer() {
+  return not_on_can("the calibration topic");
+}
+core::Result<std::unique_ptr<transport::Writer<transport::SurveyStationMsg>>>
+CanOutputBus::survey_station_writer() {
+  return not_on_can("the survey station topic");
+}
+core::Result<std::unique_ptr<transport::Writer<transport::ServiceHealthMsg>>>
+CanOutputBus::health_writer() {
+  return std::unique_ptr<transport::Writer<transport::ServiceHealthMsg>>(
+      new LoggedHealthWriter(logger_));
+}
+core::Result<std::unique_ptr<transport::Writer<transport::RigDepthMsg>>>
+CanOutputBus::rig_depth_writer() {
+  return not_on_can("the rig depth topic");
+}
+core::Result<std::unique_ptr<transport::Subscription>> CanOutputBus::subscribe_rig_depth(
+    transport::Handler<transport::RigDepthMsg>) {
+  return not_on_can("subscribing");
+}
+core::Result<std::unique_ptr<transport::Subscription>> CanOutputBus::subscribe_raw_samples(
+    transport::Handler<transport::RawSampleMsg>) {
+  return not_on_can("subscribing");
+}
+core::Result<std::unique_ptr<transport::Subscription>> CanOutputBus::subscribe_attitude(
+    transport::Handler<transport::AttitudeMsg>) {
+  return not_on_can("subscribing");
+}
+core::Result<std::unique_ptr<transport::Subscription>> CanOutputBus::subscribe_calibrations(
+    transport::Handler<transport::MagCalibrationMsg>) {
+  return not_on_can("subscribing");
+}
+core::Result<std::unique_ptr<transport::Subscription>> CanOutputBus::subscribe_survey_stations(
+    transport::Handler<transport::SurveyStationMsg>) {
+  return not_on_can("subscribing");
+}
+core::Result<std::unique_ptr<transport::Subscription>> CanOutputBus::subscribe_health(
+    transport::Handler<transport::ServiceHealthMsg>) {
+  return not_on_can("subscribing");
+}
+
+}  // namespace mwd::can_bridge

@@ -1,0 +1,205 @@
+// mwd-rig-depth: the rig's depth on the bus (topic mwd/rig_depth, durable). Simulated from a
+// scenario tool's program (drilling while the attitude moves, still while it holds), or entered
+// by hand: --set M holds one depth, --manual reads depths typed on stdin, one per line.
+#include <poll.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cmath>
+#include <iostream>
+#include <optional>
+#include <string>
+
+#include "mwd/acquisition/scenario.hpp"
+#include "mwd/depth/drilling_profile.hpp"
+#include "mwd/runtime/clock.hpp"
+#include "mwd/runtime/logging.hpp"
+#include "mwd/runtime/shutdown.hpp"
+#include "mwd/runtime/yaml_config.hpp"
+#include "mwd/transport/fastdds_bus.hpp"
+
+namespace {
+
+constexpr const char* kService = "mwd-rig-depth";
+
+int fail(int code, const std::string& message) {
+  std::cerr << kService << ": error: " << message << '\n';
+  return code;
+}
+
+// A depth typed by hand: a finite number of metres >= 0, nothing else on the line.
+std::optional<double> parse_depth(const std::string& line) {
+  std::size_t used = 0;
+  double value = 0.0;
+  try {
+    value = std::stod(line, &used);
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+  if (line.find_first_not_of(" \t\r", used) != std::string::npos) return std::nullopt;
+  if (!std::isfinite(value) || value < 0.0) return std::nullopt;
+  return value;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace mwd;
+  runtime::ShutdownSignal shutdown;
+
+  CLI::App app{"The rig's depth on the bus: simulated from a scenario, or entered by hand",
+               kService};
+  app.set_version_flag("--version", std::string(kService) + " " + MWD_VERSION);
+  std::string config_path, scenario_path, tool, well_id = "well-1", log_level = "info";
+  depth::DrillingProfile profile;
+  double rate_hz = 1.0;
+  std::optional<double> set_depth;
+  bool manual = false;
+  std::uint64_t count = 0;
+  app.add_option("--config", config_path, "YAML config file")->check(CLI::ExistingFile);
+  app.add_option("--scenario", scenario_path,
+                 "simulate from this scenario (default: the embedded demo scenario)");
+  app.add_option("--tool", tool,
+                 "the scenario tool whose program drives the depth (default: first)");
+  app.add_option("--well-id", well_id, "the well the depth belongs to (default well-1)");
+  app.add_option("--start-depth-m", profile.start_depth_m, "simulated bit depth at the start");
+  app.add_option("--rop-m-per-h", profile.rop_m_per_h, "simulated rate of penetration");
+  app.add_option("--rate-hz", rate_hz, "simulated readings per second")->check(CLI::PositiveNumber);
+  app.add_option("--count", count, "simulate N readings, then exit (0: until stopped)");
+  auto* set_option = app.add_option("--set", set_depth, "hold this bit depth (m), entered by hand");
+  app.add_flag("--manual", manual, "read bit depths (m) from stdin, one per line")
+      ->excludes(set_option);
+  app.add_option("--log-level", log_level, "trace, debug, info, warn, error, critical, off");
+  transport::FastDdsBusConfig cli_bus;
+  transport::add_bus_options(app, cli_bus);
+  CLI11_PARSE(app, argc, argv);
+
+  transport::FastDdsBusConfig bus_config;
+  if (!config_path.empty()) {
+    auto root = runtime::load_yaml_file(config_path);
+    if (!root.ok()) return fail(2, root.status().message());
+    const YAML::Node& r = root.value();
+    if (r && !r.IsNull()) {
+      const YAML::Node d = r["depth"];
+      for (core::Status st :
+           {runtime::reject_unknown_keys(r, {"log_level", "bus", "depth"}, config_path),
+            runtime::read_optional(r, "log_level", log_level, config_path)}) {
+        if (!st.ok()) return fail(2, st.message());
+      }
+      if (d) {
+        const std::string where = config_path + ".depth";
+        for (core::Status st :
+             {runtime::reject_unknown_keys(
+                  d, {"well_id", "scenario", "tool", "start_depth_m", "rop_m_per_h", "rate_hz"},
+                  where),
+              runtime::read_optional(d, "well_id", well_id, where),
+              runtime::read_optional(d, "scenario", scenario_path, where),
+              runtime::read_optional(d, "tool", tool, where),
+              runtime::read_optional(d, "start_depth_m", profile.start_depth_m, where),
+              runtime::read_optional(d, "rop_m_per_h", profile.rop_m_per_h, where),
+              runtime::read_optional(d, "rate_hz", rate_hz, where)}) {
+          if (!st.ok()) return fail(2, st.message());
+        }
+      }
+      if (r["bus"]) {
+        if (auto st = transport::read_bus_config(r["bus"], bus_config, config_path + ".bus");
+            !st.ok()) {
+          return fail(2, st.message());
+        }
+      }
+    }
+  }
+  if (app.count("--domain-id") > 0) bus_config.domain_id = cli_bus.domain_id;
+  if (app.count("--qos-file") > 0) bus_config.qos_file = cli_bus.qos_file;
+  bus_config.participant_name = kService;
+  if (well_id.empty()) return fail(2, "the well id must not be empty");
+  if (auto st = depth::check_profile(profile); !st.ok()) return fail(2, st.message());
+  if (!(rate_hz > 0.0) || !std::isfinite(rate_hz)) return fail(2, "rate_hz must be positive");
+  if (set_depth && (!std::isfinite(*set_depth) || *set_depth < 0.0)) {
+    return fail(2, "--set: a depth is a finite number of metres >= 0");
+  }
+
+  auto logger = runtime::make_service_logger(kService, log_level);
+  if (!logger.ok()) return fail(2, logger.status().message());
+  auto log = logger.value();
+
+  // The simulated tool, before DDS starts: a bad scenario stops here.
+  std::optional<acquisition::Scenario> scenario;
+  const acquisition::ToolProgram* program = nullptr;
+  if (!set_depth && !manual) {
+    auto loaded = scenario_path.empty() ? acquisition::load_embedded_demo_scenario()
+                                        : acquisition::load_scenario_file(scenario_path);
+    if (!loaded.ok()) return fail(2, loaded.status().message());
+    scenario = std::move(loaded).value();
+    program = tool.empty() ? &scenario->tools.front() : scenario->find_tool(tool);
+    if (program == nullptr) return fail(2, "no tool '" + tool + "' in " + scenario->origin);
+  }
+
+  auto bus = transport::make_fastdds_bus(bus_config);
+  if (!bus.ok()) return fail(1, bus.status().message());
+  auto writer = bus.value()->rig_depth_writer();
+  if (!writer.ok()) return fail(1, writer.status().message());
+
+  const auto publish = [&](double bit_depth_m, const char* source) {
+    transport::RigDepthMsg msg;
+    msg.well_id = well_id;
+    msg.t_ns = runtime::wall_clock_ns();
+    msg.bit_depth_m = bit_depth_m;
+    msg.hole_depth_m = bit_depth_m;  // on bottom: the bit is at the hole's depth
+    msg.source = source;
+    if (auto st = writer.value()->write(msg); !st.ok()) {
+      log->warn("depth {:.2f} m not published: {}", bit_depth_m, st.message());
+      return false;
+    }
+    return true;
+  };
+
+  if (set_depth) {
+    // Held for late joiners (the topic is durable) until stopped.
+    publish(*set_depth, "manual");
+    log->info("holding bit depth {:.2f} m for well {}", *set_depth, well_id);
+    while (!shutdown.wait_for(std::chrono::milliseconds(500))) {
+    }
+  } else if (manual) {
+    log->info("well {}: type the bit depth in metres, one per line", well_id);
+    std::string line;
+    std::uint64_t line_number = 0;
+    while (!shutdown.wait_for(std::chrono::milliseconds(0))) {
+      pollfd in{STDIN_FILENO, POLLIN, 0};
+      if (poll(&in, 1, 200) <= 0) continue;
+      if (!std::getline(std::cin, line)) break;  // end of input: keep nothing running
+      ++line_number;
+      if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+      const auto depth = parse_depth(line);
+      if (!depth) {
+        std::cerr << kService << ": line " << line_number << ": '" << line
+                  << "' is not a depth in metres (>= 0); ignored\n";
+        continue;
+      }
+      if (publish(*depth, "manual")) log->info("bit depth {:.2f} m", *depth);
+    }
+  } else {
+    const auto period = std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / rate_hz));
+    const auto start = std::chrono::steady_clock::now();
+    log->info("simulating well {} from tool {} of {}: {:.1f} m, {:.1f} m/h while drilling", well_id,
+              program->tool_id, scenario->origin, profile.start_depth_m, profile.rop_m_per_h);
+    for (std::uint64_t n = 0; count == 0 || n < count; ++n) {
+      const auto due = start + n * period;
+      bool stopped = false;
+      while (std::chrono::steady_clock::now() < due) {
+        if (shutdown.wait_for(std::chrono::milliseconds(10))) {
+          stopped = true;
+          break;
+        }
+      }
+      if (stopped) break;
+      const double t_s = std::chrono::duration<double>(due - start).count();
+      publish(depth::bit_depth_at(*program, t_s, profile), "simulator");
+    }
+  }
+  if (!writer.value()->wait_for_acknowledgments(std::chrono::seconds(5))) {
+    log->warn("the last depth was not acknowledged by every reader within 5 s");
+  }
+  return 0;
+}

@@ -1,0 +1,274 @@
+// mwd-survey: the wellbore trajectory from survey stations (CSV on stdin), as CSV or as plots.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "mwd/common/csv.hpp"
+#ifdef MWD_SURVEY_WITH_LOG_STORE
+#include "log_store_commands.hpp"
+#endif
+#include "plot_svg.hpp"
+#include "png_converter.hpp"
+#include "survey_table.hpp"
+
+namespace {
+
+using namespace mwd;
+namespace cs = mwd::core::survey;
+
+constexpr const char* kDescription = R"(Wellbore trajectory by minimum curvature.
+
+Input (stdin): CSV with a header; the columns md, inc and azi (deg) are used, every other column
+passes through. Lengths are in the unit of md (--units only picks the DLS course length:
+30 m or 100 ft). A row with a bad value, or whose md does not increase, is reported on stderr
+with its line number and skipped; the rest continue from the last good station.
+Exit status: 0 when the input was usable (even with skipped rows), 2 when it was not (bad
+flags, no header, missing columns), 1 when an output file could not be written.)";
+
+struct CommonFlags {
+  std::string units;
+  double vs_azimuth_deg = 0.0;
+  std::string tie_on;
+  std::string azimuth_north = "true";
+  std::string output_north;
+  double declination_deg = 0.0;
+  double convergence_deg = 0.0;
+  double grid_scale_factor = 1.0;
+  std::optional<double> dls_course_length;
+};
+
+void add_common_flags(CLI::App& command, CommonFlags& flags) {
+  command.add_option("--units", flags.units, "m | ft (the unit of md)")->required();
+  command
+      .add_option("--vs-azimuth", flags.vs_azimuth_deg,
+                  "vertical section azimuth, deg, in the output north")
+      ->capture_default_str();
+  command.add_option("--tie-on", flags.tie_on,
+                     "MD,INC,AZI,TVD,N,E: the point the first station is joined to (AZI from "
+                     "--azimuth-north like the azi column, N and E in the output frame); "
+                     "without it the first station is the origin");
+  command
+      .add_option("--azimuth-north", flags.azimuth_north,
+                  "what the azi column is measured from: magnetic | true | grid")
+      ->capture_default_str();
+  command.add_option("--output-north", flags.output_north,
+                     "the north of the results: magnetic | true | grid (default: as "
+                     "--azimuth-north)");
+  command
+      .add_option("--declination", flags.declination_deg,
+                  "deg, east positive: true = magnetic + declination")
+      ->capture_default_str();
+  command.add_option("--convergence", flags.convergence_deg, "deg: grid = true - convergence")
+      ->capture_default_str();
+  command
+      .add_option("--grid-scale-factor", flags.grid_scale_factor,
+                  "grid distance / true distance, applied to north and east offsets (grid "
+                  "output only)")
+      ->capture_default_str();
+  command.add_option("--dls-course-length", flags.dls_course_length,
+                     "DLS per this many units of md (default 30 for m, 100 for ft)");
+}
+
+// The options the flags describe, or a message.
+core::Result<cs::TrajectoryOptions> options_from(const CommonFlags& flags) {
+  cs::TrajectoryOptions options;
+  auto units = cs::parse_length_unit(flags.units);
+  if (!units.ok()) return units.status();
+  options.units = *units;
+  options.dls_course_length = flags.dls_course_length;
+  options.vs_azimuth_deg = flags.vs_azimuth_deg;
+  auto station_north = cs::parse_north_kind(flags.azimuth_north);
+  if (!station_north.ok()) return station_north.status();
+  options.north.station_north = *station_north;
+  options.north.output_north = *station_north;
+  if (!flags.output_north.empty()) {
+    auto output_north = cs::parse_north_kind(flags.output_north);
+    if (!output_north.ok()) return output_north.status();
+    options.north.output_north = *output_north;
+  }
+  options.north.declination_deg = flags.declination_deg;
+  options.north.convergence_deg = flags.convergence_deg;
+  options.north.grid_scale_factor = flags.grid_scale_factor;
+  if (!flags.tie_on.empty()) {
+    const common::CsvRecord record = common::parse_csv_record(flags.tie_on);
+    if (!record.status.ok() || record.fields.size() != 6) {
+      return core::Status(
+          core::StatusCode::kInvalidArgument,
+          "--tie-on needs six numbers MD,INC,AZI,TVD,N,E, got '" + flags.tie_on + "'");
+    }
+    double values[6];
+    for (int i = 0; i < 6; ++i) {
+      auto value = common::parse_csv_number(record.fields[i]);
+      if (!value.ok()) {
+        return core::Status(
+            core::StatusCode::kInvalidArgument,
+            "--tie-on value " + std::to_string(i + 1) + ": " + value.status().message());
+      }
+      values[i] = *value;
+    }
+    options.tie_on = cs::TieOn{values[0], values[1], values[2], values[3], values[4], values[5]};
+  }
+  if (core::Status status = cs::validate_options(options); !status.ok()) return status;
+  return options;
+}
+
+// Written beside the target and renamed over it, so that an interrupted run never leaves half a
+// drawing under the final name.
+bool write_file(const std::string& path, const std::string& text) {
+  const std::string partial = path + ".partial";
+  std::ofstream file(partial, std::ios::binary);
+  file << text;
+  file.close();
+  if (!file || std::rename(partial.c_str(), path.c_str()) != 0) {
+    std::remove(partial.c_str());
+    std::cerr << "mwd-survey: cannot write " << path << "\n";
+    return false;
+  }
+  return true;
+}
+
+std::vector<std::string> reserved_columns(const cs::TrajectoryOptions& options) {
+  std::vector<std::string> reserved = survey::trajectory_columns(options, true);
+  reserved.push_back("status");
+  return reserved;
+}
+
+int run_trajectory(const cs::TrajectoryOptions& options, bool with_closure, std::istream& in) {
+  // Row by row: a survey piped in as it grows comes out as it grows.
+  const auto counts = survey::read_survey(
+      in, std::cerr, options, reserved_columns(options),
+      [&](const std::vector<std::string>& header) {
+        std::cout << common::format_csv_row(
+                         survey::trajectory_header(header, options, with_closure))
+                  << std::endl;
+      },
+      [&](const survey::SurveyRow& row) {
+        std::cout << common::format_csv_row(survey::trajectory_cells(row, options, with_closure))
+                  << std::endl;
+      });
+  if (!counts) return 2;
+  return std::cout ? 0 : 1;
+}
+
+int run_plot(const cs::TrajectoryOptions& options, const std::string& base,
+             const std::string& title, bool no_png) {
+  survey::PlotInput input;
+  const auto counts = survey::read_survey(
+      std::cin, std::cerr, options, {}, [](const std::vector<std::string>&) {},
+      [&](const survey::SurveyRow& row) {
+        if (row.point) input.points.push_back(*row.point);
+      });
+  if (!counts) return 2;
+  if (input.points.empty()) {
+    std::cerr << "mwd-survey: no station to plot\n";
+    return 2;
+  }
+  input.tie_on = options.tie_on;
+  input.unit = cs::to_string(options.units);
+  input.north_name = cs::to_string(options.north.output_north);
+  input.vs_azimuth_deg = options.vs_azimuth_deg;
+  input.origin_north = options.origin_north;
+  input.origin_east = options.origin_east;
+  input.title = title;
+  const std::vector<std::pair<std::string, std::string>> drawings{
+      {base + "-plan", survey::plan_view_svg(input)},
+      {base + "-section", survey::vertical_section_svg(input)}};
+  for (const auto& [stem, svg] : drawings) {
+    if (!write_file(stem + ".svg", svg)) return 1;
+    std::cout << "wrote " << stem << ".svg (" << input.points.size() << " stations)\n";
+  }
+  if (no_png) return 0;
+  const auto converter = survey::find_png_converter();
+  if (!converter) {
+    std::cout << "no PNG: " << survey::kPngConverter
+              << " is not installed (on PATH); the SVG files are the plots\n";
+    return 0;
+  }
+  for (const auto& drawing : drawings) {
+    const std::string& stem = drawing.first;
+    if (core::Status status = survey::convert_svg_to_png(*converter, stem + ".svg", stem + ".png");
+        !status.ok()) {
+      std::cerr << "mwd-survey: " << status.message() << "\n";
+      return 1;
+    }
+    std::cout << "wrote " << stem << ".png\n";
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{kDescription, "mwd-survey"};
+  app.set_version_flag("--version", std::string("mwd-survey ") + MWD_VERSION);
+  app.require_subcommand(1);
+
+  CommonFlags trajectory_flags;
+  bool with_closure = false;
+  auto* trajectory = app.add_subcommand(
+      "trajectory",
+      "CSV out: the input columns, then tvd,north,east,dogleg_deg,dls,vs (then "
+      "azi_<north>_deg when --output-north differs, closure_distance,closure_azi_deg with "
+      "--closure) and status (ok, or skipped: why)");
+  add_common_flags(*trajectory, trajectory_flags);
+  trajectory->add_flag("--closure", with_closure, "append closure distance and direction");
+#ifdef MWD_SURVEY_WITH_LOG_STORE
+  std::string trajectory_log_store, trajectory_tool = "tool-1";
+  trajectory->add_option("--log-store", trajectory_log_store,
+                         "read the stations of --tool from the gateway's log store instead of "
+                         "stdin (those with a depth, not excluded; --azimuth-north from them)");
+  trajectory->add_option("--tool", trajectory_tool, "tool id, with --log-store")
+      ->capture_default_str();
+  survey::LogStoreFlags log_store_flags;
+  survey::add_log_store_commands(app, log_store_flags);
+#endif
+
+  CommonFlags plot_flags;
+  std::string output_base;
+  std::string title;
+  bool no_png = false;
+  auto* plot = app.add_subcommand(
+      "plot",
+      "SVG plan view and vertical section, BASE-plan.svg and BASE-section.svg, one marker per "
+      "station; PNG beside them when rsvg-convert is installed");
+  add_common_flags(*plot, plot_flags);
+  plot->add_option("-o,--output", output_base, "BASE of the output file names")->required();
+  plot->add_option("--title", title, "printed above the plots");
+  plot->add_flag("--no-png", no_png, "SVG only, even when a converter is installed");
+
+  CLI11_PARSE(app, argc, argv);
+  std::ios::sync_with_stdio(false);
+#ifdef MWD_SURVEY_WITH_LOG_STORE
+  if (auto status = survey::run_log_store_command(app, log_store_flags, std::cout, std::cerr)) {
+    return *status;
+  }
+  std::istringstream from_store;
+  if (trajectory->parsed() && !trajectory_log_store.empty()) {
+    std::string north;
+    auto csv = survey::stations_csv(trajectory_log_store, trajectory_tool, false, north);
+    if (!csv.ok()) {
+      std::cerr << "mwd-survey: " << csv.status().message() << "\n";
+      return csv.status().code() == core::StatusCode::kInvalidArgument ? 2 : 1;
+    }
+    if (trajectory->count("--azimuth-north") == 0) trajectory_flags.azimuth_north = north;
+    from_store.str(csv.value());
+  }
+  std::istream& stations_in = from_store.str().empty() ? std::cin : from_store;
+#else
+  std::istream& stations_in = std::cin;
+#endif
+
+  const bool is_plot = plot->parsed();
+  const auto options = options_from(is_plot ? plot_flags : trajectory_flags);
+  if (!options.ok()) {
+    std::cerr << "mwd-survey: " << options.status().message() << "\n";
+    return 2;
+  }
+  return is_plot ? run_plot(*options, output_base, title, no_png)
+                 : run_trajectory(*options, with_closure, stations_in);
+}

@@ -1,0 +1,19 @@
+# mwd-record and mwd-replay: the file side without DDS (unit), and the rig recorded and replayed
+# as real processes on private DDS domains (integration).
+if(NOT TARGET mwd::recorder)
+  return()
+endif()
+
+mwd_add_unit_test(test_recording_unit
+  SOURCES test_record_writer.cpp test_replay_plan.cpp test_recorder_config.cpp
+  LIBS mwd::recorder mwd::mcap)
+
+set(MWD_RECORDING_EXECUTABLES
+  mwd-acquisition mwd-solver mwd-gateway mwd-record mwd-replay mwd-mcap)
+mwd_add_unit_test(test_recording
+  SOURCES test_recording.cpp test_replay.cpp
+  LIBS mwd::core mwd::log_store mwd::mcap mwd::recorder mwd::transport_fastdds mwd_version
+  LABEL integration)
+target_compile_definitions(test_recording PRIVATE
+  MWD_BIN_DIR="$<TARGET_FILE_DIR:mwd-record>" MWD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(test_recording ${MWD_RECORDING_EXECUTABLES})

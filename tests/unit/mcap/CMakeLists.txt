@@ -1,0 +1,14 @@
+# The MCAP library: round trips for every compression, byte layout against the spec, damaged and
+# truncated files, recovery; and mwd-mcap as a real process.
+mwd_add_unit_test(test_mcap
+  SOURCES test_mcap_roundtrip.cpp test_mcap_layout.cpp test_mcap_damage.cpp
+  LIBS mwd::mcap)
+
+if(TARGET mwd-mcap)
+  mwd_add_unit_test(test_mcap_cli
+    SOURCES test_mcap_cli.cpp
+    LIBS mwd::mcap nlohmann_json::nlohmann_json mwd_version)
+  target_include_directories(test_mcap_cli PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+  target_compile_definitions(test_mcap_cli PRIVATE MWD_MCAP_TOOL="$<TARGET_FILE:mwd-mcap>")
+  add_dependencies(test_mcap_cli mwd-mcap)
+endif()

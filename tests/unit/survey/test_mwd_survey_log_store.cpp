@@ -1,0 +1,141 @@
+// mwd-survey on the rig's log store, as a real process on a real SQLite file: the stations of a
+// tool as CSV, their trajectory, a bad survey excluded (never deleted) and a depth entered by
+// hand, each edit in the trail.
+#include <gtest/gtest.h>
+#include <stdlib.h>
+
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+
+#include "mwd/common/csv.hpp"
+#include "mwd/log_store/log_store.hpp"
+#include "subprocess.hpp"
+
+namespace mwd {
+namespace {
+
+test::ProcessResult survey(const std::vector<std::string>& args) {
+  std::vector<std::string> argv{MWD_SURVEY_BIN};
+  argv.insert(argv.end(), args.begin(), args.end());
+  return test::run_process(argv, "");
+}
+
+// The rows of a CSV text as maps column -> cell.
+std::vector<std::map<std::string, std::string>> rows_of(const std::string& text) {
+  std::istringstream in(text);
+  common::CsvReader reader(in);
+  std::vector<std::map<std::string, std::string>> rows;
+  const auto header = reader.next();
+  if (!header) return rows;
+  while (auto record = reader.next()) {
+    std::map<std::string, std::string> row;
+    for (std::size_t i = 0; i < header->fields.size() && i < record->fields.size(); ++i) {
+      row[header->fields[i]] = record->fields[i];
+    }
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+class SurveyLogStoreTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    std::string pattern = (std::filesystem::temp_directory_path() / "mwd-survey-XXXXXX").string();
+    ASSERT_NE(mkdtemp(pattern.data()), nullptr);
+    dir_ = pattern;
+    path_ = (dir_ / "log.sqlite").string();
+    log_store::LogStoreConfig config;
+    config.path = path_;
+    auto store = log_store::LogStore::open(config);
+    ASSERT_TRUE(store.ok()) << store.status().message();
+    // A vertical start, a build to 10 deg toward 45 deg true, a bad survey, one without depth.
+    const double md[] = {100.0, 130.0, 160.0, std::nan("")};
+    const double inc[] = {0.0, 10.0, 55.0, 11.0};
+    for (int i = 0; i < 4; ++i) {
+      transport::SurveyStationMsg s;
+      s.tool_id = "tool-1";
+      s.t_first_ns = 1000 * (i + 1);
+      s.t_last_ns = 1000 * (i + 1) + 500;
+      s.attitude.tool_id = "tool-1";
+      s.attitude.inclination_deg = inc[i];
+      s.attitude.azimuth_magnetic_deg = 41.0;
+      s.attitude.azimuth_true_deg = 45.0;
+      s.measured_depth_m = md[i];
+      ASSERT_TRUE(store.value()->append_survey_station(s).ok());
+    }
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+
+  std::filesystem::path dir_;
+  std::string path_;
+};
+
+TEST_F(SurveyLogStoreTest, lists_the_stations_with_a_depth_as_trajectory_input) {
+  const auto listed = survey({"stations", "--log-store", path_, "--tool", "tool-1"});
+  ASSERT_EQ(listed.exit_code, 0) << listed.err;
+  const auto rows = rows_of(listed.out);
+  ASSERT_EQ(rows.size(), 3u);  // the one without a depth is left out
+  EXPECT_EQ(rows[1].at("md"), "130.000000");
+  EXPECT_EQ(rows[1].at("azi"), "45.000000");
+  EXPECT_EQ(rows[1].at("azi_north"), "true");
+  EXPECT_EQ(rows[1].at("depth_source"), "rig");
+  const auto all = survey({"stations", "--log-store", path_, "--all"});
+  EXPECT_EQ(rows_of(all.out).size(), 4u);
+}
+
+TEST_F(SurveyLogStoreTest, an_excluded_survey_leaves_the_trajectory_but_stays_in_the_store) {
+  // GIVEN the trajectory with every station
+  const auto before = survey({"trajectory", "--log-store", path_, "--units", "m"});
+  ASSERT_EQ(before.exit_code, 0) << before.err;
+  ASSERT_EQ(rows_of(before.out).size(), 3u);
+  const std::string bad_id = rows_of(before.out)[2].at("id");
+  // WHEN the 55 deg survey is excluded
+  const auto excluded = survey(
+      {"exclude", "--log-store", path_, "--station", bad_id, "--reason", "magnetic interference"});
+  ASSERT_EQ(excluded.exit_code, 0) << excluded.err;
+  // THEN the trajectory has two stations, the second 30 m of a 0 -> 10 deg build
+  const auto after = survey({"trajectory", "--log-store", path_, "--units", "m"});
+  ASSERT_EQ(after.exit_code, 0) << after.err;
+  const auto rows = rows_of(after.out);
+  ASSERT_EQ(rows.size(), 2u);
+  const double r = M_PI / 180.0, beta = 10.0 * r, rf = 2.0 / beta * std::tan(beta / 2.0);
+  EXPECT_NEAR(std::stod(rows[1].at("tvd")), 15.0 * (1.0 + std::cos(beta)) * rf, 1e-6);
+  EXPECT_NEAR(std::stod(rows[1].at("north")), 15.0 * std::sin(beta) * rf * std::cos(45 * r), 1e-6);
+  EXPECT_NEAR(std::stod(rows[1].at("dls")), 10.0, 1e-6);  // 10 deg over 30 m
+  // AND the store still holds it, marked, with the reason, and the edit is in the trail
+  const auto all = rows_of(survey({"stations", "--log-store", path_, "--all"}).out);
+  ASSERT_EQ(all.size(), 4u);
+  EXPECT_EQ(all[2].at("excluded"), "1");
+  EXPECT_EQ(all[2].at("exclude_reason"), "magnetic interference");
+  const auto edits = rows_of(survey({"edits", "--log-store", path_}).out);
+  ASSERT_EQ(edits.size(), 1u);
+  EXPECT_EQ(edits[0].at("what"), "exclude");
+  EXPECT_EQ(edits[0].at("reason"), "magnetic interference");
+}
+
+TEST_F(SurveyLogStoreTest, a_depth_entered_by_hand_puts_a_station_into_the_trajectory) {
+  const auto all = rows_of(survey({"stations", "--log-store", path_, "--all"}).out);
+  const std::string no_depth_id = all[3].at("id");
+  const auto set = survey({"set-depth", "--log-store", path_, "--station", no_depth_id, "--md",
+                           "190", "--reason", "from the tally"});
+  ASSERT_EQ(set.exit_code, 0) << set.err;
+  const auto rows = rows_of(survey({"stations", "--log-store", path_}).out);
+  ASSERT_EQ(rows.size(), 4u);
+  EXPECT_EQ(rows[3].at("md"), "190.000000");
+  EXPECT_EQ(rows[3].at("depth_source"), "manual");
+}
+
+TEST_F(SurveyLogStoreTest, refuses_an_unknown_station_a_missing_reason_and_a_missing_store) {
+  const auto unknown =
+      survey({"exclude", "--log-store", path_, "--station", "999", "--reason", "x"});
+  EXPECT_EQ(unknown.exit_code, 2);
+  EXPECT_NE(unknown.err.find("no survey station 999"), std::string::npos) << unknown.err;
+  EXPECT_NE(survey({"exclude", "--log-store", path_, "--station", "1"}).exit_code, 0);
+  const auto missing = survey({"stations", "--log-store", (dir_ / "nowhere.sqlite").string()});
+  EXPECT_NE(missing.exit_code, 0);
+  EXPECT_FALSE(missing.err.empty());
+}
+
+}  // namespace
+}  // namespace mwd
