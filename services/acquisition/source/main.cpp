@@ -162,8 +162,8 @@ int main(int argc, char** argv) {
     }
     can::SocketCanOptions port_options;
     port_options.interface = config.can.interface;
-    port_options.receive_error_frames = false;  // the sender reads nothing
-    port_options.receive_data_frames = false;   // nor any frame of the bus
+    port_options.receive_error_frames = true;  // the controller's state: bus-off, passive
+    port_options.receive_data_frames = false;  // no other node's frames
     port_options.send_timeout = std::chrono::milliseconds(config.can.send_timeout_ms);
     auto port = can::SocketCanPort::open(port_options);
     if (!port.ok()) return fail(kExitFailure, port.status().message());

@@ -31,7 +31,26 @@ class LoggedHealthWriter final : public transport::Writer<transport::ServiceHeal
 
 }  // namespace
 
+void CanSampleWriter::take_error_frames() {
+  // Bounded: a flood of error frames must not stall the sample rate.
+  for (int i = 0; i < 16; ++i) {
+    auto received = port_.receive(std::chrono::milliseconds(0));
+    if (!received.ok() || !received.value()) return;
+    if (!received.value()->error) continue;
+    const can::BusError& error = *received.value()->error;
+    ++counters_.error_frames;
+    if (error.bus_off()) ++counters_.bus_off;
+    if (logger_ && (error.bus_off() || error.error_passive())) {
+      logger_->error("CAN controller {} ({} error frames so far): samples cannot go out",
+                     error.bus_off() ? "bus-off" : "error-passive", counters_.error_frames);
+    } else if (logger_ && error.restarted()) {
+      logger_->info("CAN controller restarted after bus-off");
+    }
+  }
+}
+
 core::Status CanSampleWriter::write(const transport::RawSampleMsg& message) {
+  take_error_frames();
   const auto node = nodes_.node_of(message.tool_id);
   if (!node) {
     ++counters_.samples_refused;
@@ -66,7 +85,7 @@ CanOutputBus::raw_sample_writer() {
     if (core::Status sent = port_.send(can::bootup_frame(node)); !sent.ok()) return sent;
   }
   return std::unique_ptr<transport::Writer<transport::RawSampleMsg>>(
-      new CanSampleWriter(port_, nodes_));
+      new CanSampleWriter(port_, nodes_, logger_));
 }
 core::Result<std::unique_ptr<transport::Writer<transport::AttitudeMsg>>>
 CanOutputBus::attitude_writer() {

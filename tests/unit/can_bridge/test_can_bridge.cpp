@@ -162,6 +162,17 @@ TEST_F(CanBridgeTest, a_tool_restart_keeps_the_published_sequence_increasing) {
   EXPECT_EQ(bridge_->reassembly().late_frames, 0u);
 }
 
+TEST_F(CanBridgeTest, the_sender_counts_the_controllers_error_frames) {
+  FakePort out;
+  CanSampleWriter writer(out, nodes(), nullptr);
+  out.push_error(CAN_ERR_BUSOFF);
+  out.push_error(CAN_ERR_CRTL, CAN_ERR_CRTL_TX_PASSIVE);
+  EXPECT_TRUE(writer.write(sample("tool-1", 0)).ok());
+  EXPECT_EQ(writer.counters().error_frames, 2u);
+  EXPECT_EQ(writer.counters().bus_off, 1u);
+  EXPECT_EQ(out.sent.size(), 3u);  // the sample still went to the port
+}
+
 TEST_F(CanBridgeTest, a_send_failure_leaves_a_sample_the_bridge_drops) {
   // GIVEN a port that takes only the first frame of the second sample
   FakePort out;

@@ -3,7 +3,9 @@
 // CAN bus as three frames (docs/CAN.md). A downhole tool on CAN has no DDS, so health reports
 // go to the service log, and the bus has nothing to subscribe to.
 //
-// Creating the raw-sample writer sends every node's boot-up frame (the tool started).
+// Creating the raw-sample writer sends every node's boot-up frame (the tool started). Error
+// frames the port receives (the sender enables them) are counted on each write; bus-off and
+// error-passive are logged as errors.
 //
 // What can fail: raw_sample_writer() fails (kIoError) when a boot-up frame cannot be sent;
 // the raw-sample writer refuses (kInvalidArgument) a tool that has no node id
@@ -25,11 +27,16 @@ struct CanWriterCounters {
   std::uint64_t samples_sent = 0;
   std::uint64_t samples_refused = 0;  // no node id, or the layout cannot carry the sample
   std::uint64_t send_failures = 0;    // a frame the port could not send
+  std::uint64_t error_frames = 0;     // the controller's error frames seen while sending
+  std::uint64_t bus_off = 0;          // of which bus-off: nothing goes out until it recovers
 };
 
 class CanSampleWriter final : public transport::Writer<transport::RawSampleMsg> {
  public:
-  CanSampleWriter(can::FramePort& port, NodeMap nodes) : port_(port), nodes_(std::move(nodes)) {}
+  // logger may be null.
+  CanSampleWriter(can::FramePort& port, NodeMap nodes,
+                  std::shared_ptr<spdlog::logger> logger = nullptr)
+      : port_(port), nodes_(std::move(nodes)), logger_(std::move(logger)) {}
   core::Status write(const transport::RawSampleMsg& message) override;
   // A CAN bus has no discovery: every node on it hears the frames. Reported as one reader so
   // a publisher that waits for readers does not wait.
@@ -39,8 +46,12 @@ class CanSampleWriter final : public transport::Writer<transport::RawSampleMsg> 
   const CanWriterCounters& counters() const { return counters_; }
 
  private:
+  // The port's error frames (a sender asks for them, not for data): counted, bus-off logged.
+  void take_error_frames();
+
   can::FramePort& port_;
   NodeMap nodes_;
+  std::shared_ptr<spdlog::logger> logger_;
   CanWriterCounters counters_;
 };
 
