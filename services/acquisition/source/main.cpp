@@ -70,24 +70,15 @@ int main(int argc, char** argv) {
   // The config file first, then the flags over it.
   acquisition::ServiceConfig config;
   transport::FastDdsBusConfig bus_config;
-  if (!config_path.empty()) {
-    auto root = runtime::load_yaml_file(config_path);
-    if (!root.ok()) return fail(kExitBadConfig, root.status().message());
-    if (core::Status st = acquisition::read_service_config(root.value(), config, config_path);
-        !st.ok()) {
-      return fail(kExitBadConfig, st.message());
-    }
-    if (root.value().IsMap() && root.value()["bus"]) {
-      if (core::Status st =
-              transport::read_bus_config(root.value()["bus"], bus_config, config_path + ".bus");
-          !st.ok()) {
-        return fail(kExitBadConfig, st.message());
-      }
-    }
+  if (core::Status st = transport::load_service_config(
+          config_path,
+          [&](const YAML::Node& root) {
+            return acquisition::read_service_config(root, config, config_path);
+          },
+          app, cli_bus, kService, bus_config);
+      !st.ok()) {
+    return fail(kExitBadConfig, st.message());
   }
-  if (app.count("--domain-id") > 0) bus_config.domain_id = cli_bus.domain_id;
-  if (app.count("--qos-file") > 0) bus_config.qos_file = cli_bus.qos_file;
-  bus_config.participant_name = kService;
   if (!log_level.empty()) config.log_level = log_level;
   if (!source.empty()) {
     bool known = false;

@@ -58,32 +58,26 @@ int main(int argc, char** argv) {
   transport::FastDdsBusConfig bus_config;
   std::string level = "info";
   int health_ms = 5000;
-  if (!config_path.empty()) {
-    auto root = runtime::load_yaml_file(config_path);
-    if (!root.ok()) return fail(kExitBadConfig, root.status().message());
-    const YAML::Node& r = root.value();
-    if (r && !r.IsNull()) {
-      if (!r.IsMap()) return fail(kExitBadConfig, config_path + ": a config file is a map of keys");
-      for (core::Status st :
-           {runtime::reject_unknown_keys(r, {"log_level", "bus", "can", "health_interval_ms"},
-                                         config_path),
-            runtime::read_optional(r, "log_level", level, config_path),
-            runtime::read_optional(r, "health_interval_ms", health_ms, config_path),
-            can_bridge::read_can_link_config(r["can"], link, config_path + ".can")}) {
-        if (!st.ok()) return fail(kExitBadConfig, st.message());
-      }
-      if (r["bus"]) {
-        if (core::Status st =
-                transport::read_bus_config(r["bus"], bus_config, config_path + ".bus");
-            !st.ok()) {
-          return fail(kExitBadConfig, st.message());
-        }
-      }
+  const auto read_bridge = [&](const YAML::Node& r) -> core::Status {
+    if (!r || r.IsNull()) return {};
+    if (!r.IsMap()) {
+      return {core::StatusCode::kInvalidArgument, config_path + ": a config file is a map of keys"};
     }
+    for (core::Status st :
+         {runtime::reject_unknown_keys(r, {"log_level", "bus", "can", "health_interval_ms"},
+                                       config_path),
+          runtime::read_optional(r, "log_level", level, config_path),
+          runtime::read_optional(r, "health_interval_ms", health_ms, config_path),
+          can_bridge::read_can_link_config(r["can"], link, config_path + ".can")}) {
+      if (!st.ok()) return st;
+    }
+    return {};
+  };
+  if (core::Status st = transport::load_service_config(config_path, read_bridge, app, cli_bus,
+                                                       kService, bus_config);
+      !st.ok()) {
+    return fail(kExitBadConfig, st.message());
   }
-  if (app.count("--domain-id") > 0) bus_config.domain_id = cli_bus.domain_id;
-  if (app.count("--qos-file") > 0) bus_config.qos_file = cli_bus.qos_file;
-  bus_config.participant_name = kService;
   if (!log_level.empty()) level = log_level;
   if (!interface.empty()) link.interface = interface;
   if (app.count("--health-interval-ms") > 0) health_ms = health_interval_ms;

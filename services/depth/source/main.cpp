@@ -76,43 +76,34 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   transport::FastDdsBusConfig bus_config;
-  if (!config_path.empty()) {
-    auto root = runtime::load_yaml_file(config_path);
-    if (!root.ok()) return fail(2, root.status().message());
-    const YAML::Node& r = root.value();
-    if (r && !r.IsNull()) {
-      const YAML::Node d = r["depth"];
-      for (core::Status st :
-           {runtime::reject_unknown_keys(r, {"log_level", "bus", "depth"}, config_path),
-            runtime::read_optional(r, "log_level", log_level, config_path)}) {
-        if (!st.ok()) return fail(2, st.message());
-      }
-      if (d) {
-        const std::string where = config_path + ".depth";
-        for (core::Status st :
-             {runtime::reject_unknown_keys(
-                  d, {"well_id", "scenario", "tool", "start_depth_m", "rop_m_per_h", "rate_hz"},
-                  where),
-              runtime::read_optional(d, "well_id", well_id, where),
-              runtime::read_optional(d, "scenario", scenario_path, where),
-              runtime::read_optional(d, "tool", tool, where),
-              runtime::read_optional(d, "start_depth_m", profile.start_depth_m, where),
-              runtime::read_optional(d, "rop_m_per_h", profile.rop_m_per_h, where),
-              runtime::read_optional(d, "rate_hz", rate_hz, where)}) {
-          if (!st.ok()) return fail(2, st.message());
-        }
-      }
-      if (r["bus"]) {
-        if (auto st = transport::read_bus_config(r["bus"], bus_config, config_path + ".bus");
-            !st.ok()) {
-          return fail(2, st.message());
-        }
-      }
+  const auto read_depth = [&](const YAML::Node& r) -> core::Status {
+    if (!r || r.IsNull()) return {};
+    for (core::Status st :
+         {runtime::reject_unknown_keys(r, {"log_level", "bus", "depth"}, config_path),
+          runtime::read_optional(r, "log_level", log_level, config_path)}) {
+      if (!st.ok()) return st;
     }
+    const YAML::Node d = r["depth"];
+    if (!d) return {};
+    const std::string where = config_path + ".depth";
+    for (core::Status st :
+         {runtime::reject_unknown_keys(
+              d, {"well_id", "scenario", "tool", "start_depth_m", "rop_m_per_h", "rate_hz"}, where),
+          runtime::read_optional(d, "well_id", well_id, where),
+          runtime::read_optional(d, "scenario", scenario_path, where),
+          runtime::read_optional(d, "tool", tool, where),
+          runtime::read_optional(d, "start_depth_m", profile.start_depth_m, where),
+          runtime::read_optional(d, "rop_m_per_h", profile.rop_m_per_h, where),
+          runtime::read_optional(d, "rate_hz", rate_hz, where)}) {
+      if (!st.ok()) return st;
+    }
+    return {};
+  };
+  if (auto st = transport::load_service_config(config_path, read_depth, app, cli_bus, kService,
+                                               bus_config);
+      !st.ok()) {
+    return fail(2, st.message());
   }
-  if (app.count("--domain-id") > 0) bus_config.domain_id = cli_bus.domain_id;
-  if (app.count("--qos-file") > 0) bus_config.qos_file = cli_bus.qos_file;
-  bus_config.participant_name = kService;
   if (well_id.empty()) return fail(2, "the well id must not be empty");
   if (auto st = depth::check_profile(profile); !st.ok()) return fail(2, st.message());
   if (!(rate_hz > 0.0) || !std::isfinite(rate_hz)) return fail(2, "rate_hz must be positive");

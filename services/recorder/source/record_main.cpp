@@ -77,22 +77,15 @@ int main(int argc, char** argv) {
   // The config file first, then the flags over it.
   recorder::RecordConfig config;
   transport::FastDdsBusConfig bus_config;
-  if (!config_path.empty()) {
-    auto root = runtime::load_yaml_file(config_path);
-    if (!root.ok()) return fail(kExitBadConfig, root.status().message());
-    if (auto s = recorder::read_record_config(*root, config, config_path); !s.ok()) {
-      return fail(kExitBadConfig, s.message());
-    }
-    if ((*root)["bus"]) {
-      if (auto s = transport::read_bus_config((*root)["bus"], bus_config, config_path + ".bus");
-          !s.ok()) {
-        return fail(kExitBadConfig, s.message());
-      }
-    }
+  if (auto s = transport::load_service_config(
+          config_path,
+          [&](const YAML::Node& root) {
+            return recorder::read_record_config(root, config, config_path);
+          },
+          app, cli_bus, kService, bus_config);
+      !s.ok()) {
+    return fail(kExitBadConfig, s.message());
   }
-  if (app.count("--domain-id") > 0) bus_config.domain_id = cli_bus.domain_id;
-  if (app.count("--qos-file") > 0) bus_config.qos_file = cli_bus.qos_file;
-  bus_config.participant_name = kService;
   if (log_level) config.log_level = *log_level;
   if (output) config.output = *output;
   if (!topics.empty()) config.topics = topics;

@@ -261,9 +261,10 @@ TEST_F(CanBridgeVmTest, kernel_filters_keep_cangen_traffic_of_other_ids_away) {
   ASSERT_TRUE(eventually([&] { return listener.samples().size() >= 10; }, 20s, 50ms));
   ASSERT_TRUE(eventually([&] { return listener.counter("frames") >= 3 * 10; }, 20s, 100ms));
   EXPECT_EQ(listener.counter("unknown_id"), 0);
-  // AND the unfiltered one accounted for every one of them, on stopping: counted as an unknown
-  // id, or (cangen sends without a gap) reported by the kernel as dropped from its full socket
-  // queue (SO_RXQ_OVFL); none lost in silence
+  // AND the unfiltered one accounted for every frame on the bus, on stopping: cangen's 300 and
+  // the three of each sample sent, each received (cangen's counted as unknown ids) or, since
+  // cangen sends without a gap, reported by the kernel as dropped from the full socket queue
+  // (SO_RXQ_OVFL); none lost in silence
   EXPECT_EQ(unfiltered.stop(), 0);
   const std::string report = unfiltered.err();
   const auto counter = [&report](const std::string& key) -> long long {
@@ -271,7 +272,9 @@ TEST_F(CanBridgeVmTest, kernel_filters_keep_cangen_traffic_of_other_ids_away) {
     return at == std::string::npos ? -1 : std::stoll(report.substr(at + key.size() + 2));
   };
   EXPECT_GT(counter("unknown_id"), 0) << report;
-  EXPECT_EQ(counter("unknown_id") + counter("kernel_rx_dropped"), 300) << report;
+  EXPECT_EQ(counter("frames") + counter("kernel_rx_dropped"),
+            300 + 3 * static_cast<long long>(next_))
+      << report;
 }
 
 TEST_F(CanBridgeVmTest, counts_each_fault_and_never_joins_two_samples) {

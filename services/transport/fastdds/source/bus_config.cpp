@@ -86,4 +86,24 @@ void add_bus_options(CLI::App& app, FastDdsBusConfig& config) {
       ->check(CLI::ExistingFile);
 }
 
+core::Status load_service_config(const std::string& path,
+                                 const std::function<core::Status(const YAML::Node&)>& read_service,
+                                 const CLI::App& app, const FastDdsBusConfig& flags,
+                                 const std::string& participant_name, FastDdsBusConfig& bus) {
+  if (!path.empty()) {
+    auto root = runtime::load_yaml_file(path);
+    if (!root.ok()) return root.status();
+    if (core::Status st = read_service(root.value()); !st.ok()) return st;
+    if (root.value().IsMap() && root.value()["bus"]) {
+      if (core::Status st = read_bus_config(root.value()["bus"], bus, path + ".bus"); !st.ok()) {
+        return st;
+      }
+    }
+  }
+  if (app.count("--domain-id") > 0) bus.domain_id = flags.domain_id;
+  if (app.count("--qos-file") > 0) bus.qos_file = flags.qos_file;
+  bus.participant_name = participant_name;
+  return {};
+}
+
 }  // namespace mwd::transport
