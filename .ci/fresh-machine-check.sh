@@ -248,6 +248,20 @@ mount_into /dev --bind /dev
 mount_into /dev/pts --bind /dev/pts
 mount_into /dev/shm --bind /dev/shm
 cp -L /etc/resolv.conf "$chroot_dir/etc/resolv.conf"
+# The host's local certificate authorities (/usr/local/share/ca-certificates, e.g. those of a
+# TLS-intercepting proxy), so that HTTPS from the chroot (the npm registry) is trusted as on the
+# host. Debian's ca-certificates (installed by install-deps) adds them to the system bundle;
+# node reads that bundle through NODE_EXTRA_CA_CERTS.
+host_cas=0
+if compgen -G "/usr/local/share/ca-certificates/*.crt" >/dev/null; then
+  mkdir -p "$chroot_dir/usr/local/share/ca-certificates"
+  cp /usr/local/share/ca-certificates/*.crt "$chroot_dir/usr/local/share/ca-certificates/"
+  if [[ -x "$chroot_dir/usr/sbin/update-ca-certificates" ]]; then
+    chroot "$chroot_dir" /usr/sbin/update-ca-certificates >/dev/null 2>&1 ||
+      warn "update-ca-certificates failed in the chroot"
+  fi
+  host_cas=1
+fi
 
 rm -rf "$chroot_dir$CHROOT_REPO"
 mkdir -p "$chroot_dir$CHROOT_REPO"
@@ -280,6 +294,7 @@ env_args=(HOME=/root PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbi
 while IFS='=' read -r name _; do
   [[ "$name" == MWD_* ]] && env_args+=("$name=${!name}")
 done < <(env)
+[[ $host_cas -eq 1 ]] && env_args+=(NODE_EXTRA_CA_CERTS=/etc/ssl/certs/ca-certificates.crt)
 
 in_chroot() { # in_chroot NAME COMMAND: run COMMAND with bash in the chroot's repository copy
   local name="$1" cmd="$2" t0 status logfile
