@@ -28,6 +28,11 @@ namespace {
 // A chunk that declares more than this is damaged, not large: refusing it keeps a flipped bit in
 // a size field from asking for terabytes.
 constexpr std::uint64_t kMaxUncompressedChunk = 4ULL << 30;
+// A compressed chunk is believed to expand at most this much before its buffer is allocated
+// (zstd and lz4 reach ~1000x only on runs of one byte), or to this size whatever it holds: a
+// damaged or hostile size field must not make the reader allocate gigabytes.
+constexpr std::uint64_t kMaxExpansion = 1024;
+constexpr std::uint64_t kAlwaysAllowedChunk = 64ULL << 20;
 
 std::string hex8(std::uint32_t v) {
   char b[16];
@@ -205,6 +210,14 @@ struct Reader::Impl {
     if (c.uncompressed_size > kMaxUncompressedChunk) {
       problem(where + ": declares " + std::to_string(c.uncompressed_size) +
               " uncompressed bytes (damaged size field); skipped");
+      c.bad = true;
+      return nullptr;
+    }
+    if (!c.compression.empty() && c.uncompressed_size > kAlwaysAllowedChunk &&
+        c.uncompressed_size / kMaxExpansion > c.data_size) {
+      problem(where + ": " + std::to_string(c.data_size) + " compressed bytes declare " +
+              std::to_string(c.uncompressed_size) +
+              " uncompressed (more than 1024 times as many: damaged size field); skipped");
       c.bad = true;
       return nullptr;
     }

@@ -29,6 +29,41 @@ class McapDamageTest : public ::testing::TestWithParam<Compression> {
   test::ScratchDir dir_;
 };
 
+TEST_P(McapDamageTest, a_chunk_declaring_an_implausible_size_is_skipped_not_allocated) {
+  // GIVEN a file of 10 chunks, cut after the 10th (no summary: the reader scans), whose first
+  // chunk claims 4 GB of records in a few hundred compressed bytes
+  const std::string path = dir_.file("whole.mcap");
+  std::vector<ReadMessage> expected;
+  const auto chunk_ends = test::write_sample(path, options(), 400, 40, &expected);
+  ASSERT_EQ(chunk_ends.size(), 10U);
+  Bytes bytes = test::read_bytes(path);
+  bytes.resize(static_cast<std::size_t>(chunk_ends.back()));
+  const auto records = test::walk_records(bytes, 8, bytes.size());
+  const auto chunk = std::find_if(records.begin(), records.end(),
+                                  [](const test::RawRecord& r) { return r.opcode == 0x06; });
+  ASSERT_NE(chunk, records.end());
+  const std::size_t size_field = chunk->offset + 9 + 16;  // after start and end time
+  const std::uint64_t claimed = 4000000000ULL;
+  for (int i = 0; i < 8; ++i) {
+    bytes[size_field + static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(claimed >> (8 * i));
+  }
+  const std::string damaged = dir_.file("damaged.mcap");
+  test::write_bytes(damaged, bytes);
+  // WHEN it is read
+  auto reader = Reader::open(damaged);
+  ASSERT_TRUE(reader.ok()) << reader.status().message();
+  const auto read = test::read_all(reader.value());
+  // THEN that chunk is reported and skipped, and the other nine are read (an uncompressed
+  // chunk's size must equal its data's; a compressed one may not claim 1024 times its data)
+  const std::string reason = GetParam() == Compression::kNone ? "declares" : "1024 times";
+  bool reported = false;
+  for (const auto& problem : reader.value().problems()) {
+    reported = reported || problem.find(reason) != std::string::npos;
+  }
+  EXPECT_TRUE(reported);
+  EXPECT_EQ(read.size(), expected.size() - 40);
+}
+
 TEST_P(McapDamageTest, truncated_file_keeps_every_chunk_completed_before_the_cut) {
   // GIVEN a file of 400 messages flushed every 40 (10 chunks), and the end offset of each chunk
   const std::string path = dir_.file("whole.mcap");
