@@ -17,6 +17,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -34,6 +35,20 @@ inline std::string bin(const std::string& name) {
 }
 inline std::string loopback_qos() {
   return std::string(MWD_SOURCE_DIR) + "/deploy/fastdds/mwd_test_loopback.xml";
+}
+
+// Noise-free sensors: what the rig reports is the model's, and the exact model is exact.
+inline std::string noise_free_scenario(const std::string& tools_yaml, double rate_hz = 50.0) {
+  std::ostringstream out;
+  out << "rate_hz: " << rate_hz << R"(
+seed: 3
+earth: {total_field_nT: 50000, dip_deg: 60, declination_deg: 0}
+errors:
+  inclinometer: {quantize: false, noise_deg: 0}
+  magnetometer: {gain: 1, quantize: false, noise_nT: 0}
+tools:
+)" << tools_yaml;
+  return out.str();
 }
 
 // The far end of the serial line: a pty whose slave the gateway opens; a thread reads the

@@ -53,20 +53,6 @@ std::map<std::string, std::map<std::uint64_t, Truth>> read_truth(const std::stri
   return truth;
 }
 
-// Noise-free sensors: what the rig reports is the model's, and the exact model is exact.
-std::string scenario(const std::string& tools_yaml, double rate_hz = 50.0) {
-  std::ostringstream out;
-  out << "rate_hz: " << rate_hz << R"(
-seed: 3
-earth: {total_field_nT: 50000, dip_deg: 60, declination_deg: 0}
-errors:
-  inclinometer: {quantize: false, noise_deg: 0}
-  magnetometer: {gain: 1, quantize: false, noise_nT: 0}
-tools:
-)" << tools_yaml;
-  return out.str();
-}
-
 const char* kOneTool = R"(  - id: tool-1
     at_end: loop
     program:
@@ -88,7 +74,7 @@ TEST_F(RigEndToEndTest, frames_and_log_store_match_the_simulated_truth) {
   // GIVEN the rig on a pty, a noise-free tool and a known scenario of 200 samples at 50 Hz
   LegacyLine line;
   ASSERT_TRUE(line.ok());
-  write_file("scenario.yaml", scenario(kOneTool));
+  write_file("scenario.yaml", noise_free_scenario(kOneTool));
   auto& gateway =
       start("gateway", "mwd-gateway",
             {"--device", line.device(), "--tool-id", "tool-1", "--log-store", path("log.sqlite")});
@@ -150,7 +136,7 @@ TEST_F(RigEndToEndTest, serves_several_tools_at_once) {
   // GIVEN three tools in one scenario and a gateway whose line carries tool-2
   LegacyLine line;
   ASSERT_TRUE(line.ok());
-  write_file("scenario.yaml", scenario(R"(  - id: tool-1
+  write_file("scenario.yaml", noise_free_scenario(R"(  - id: tool-1
     program: [{inclination_deg: 10, azimuth_deg: 10, toolface_deg: 10, hold_s: 10}]
   - id: tool-2
     program: [{inclination_deg: 20, azimuth_deg: 120, toolface_deg: 220, hold_s: 10}]
@@ -199,7 +185,7 @@ TEST_F(RigEndToEndTest, solver_and_gateway_that_start_late_join_the_running_rig)
   // GIVEN an acquisition already publishing (10 s of samples at 50 Hz)
   LegacyLine line;
   ASSERT_TRUE(line.ok());
-  write_file("scenario.yaml", scenario(kOneTool));
+  write_file("scenario.yaml", noise_free_scenario(kOneTool));
   auto& acquisition = start("acquisition", "mwd-acquisition",
                             {"--scenario", path("scenario.yaml"), "--count", "500"});
   std::this_thread::sleep_for(2s);
@@ -232,7 +218,7 @@ TEST_F(RigEndToEndTest, gateway_restarted_mid_run_logs_every_solution_once) {
   LegacyLine line;
   ASSERT_TRUE(line.ok());
   // 25 Hz: the gap while the gateway is down stays well inside the writer's kept history (100).
-  write_file("scenario.yaml", scenario(kOneTool, 25.0));
+  write_file("scenario.yaml", noise_free_scenario(kOneTool, 25.0));
   const std::vector<std::string> gateway_args{"--device", line.device(), "--tool-id",
                                               "tool-1",   "--log-store", path("log.sqlite")};
   auto* gateway = &start("gateway-1", "mwd-gateway", gateway_args);

@@ -42,19 +42,12 @@ class RigDepthTest : public RigTest {
 
 TEST_F(RigDepthTest, stations_get_the_sensor_depth_and_wits_sends_their_position) {
   // GIVEN a tool still at 30 deg, then built to 40 deg, still again; sensor 15 m behind the bit
-  write_file("scenario.yaml", R"(rate_hz: 50
-seed: 3
-earth: {total_field_nT: 50000, dip_deg: 60, declination_deg: 0}
-errors:
-  inclinometer: {quantize: false, noise_deg: 0}
-  magnetometer: {gain: 1, quantize: false, noise_nT: 0}
-tools:
-  - id: tool-1
+  write_file("scenario.yaml", noise_free_scenario(R"(  - id: tool-1
     at_end: hold
     program:
       - {inclination_deg: 30, azimuth_deg: 89.4, toolface_deg: 132.1, hold_s: 3}
       - {inclination_deg: 40, azimuth_deg: 95, toolface_deg: 132.1, ramp_s: 3, hold_s: 3}
-)");
+)"));
   write_file("solver.yaml", "survey: {sensor_offset_m: 15}\n");
   LegacyLine line;
   ASSERT_TRUE(line.ok());

@@ -16,18 +16,11 @@ class RigWitsTest : public RigTest {};
 
 TEST_F(RigWitsTest, gateway_sends_survey_live_toolface_and_heartbeat_records_over_tcp) {
   // GIVEN a noise-free tool that holds still twice (two survey stations), at 50 Hz
-  write_file("scenario.yaml", R"(rate_hz: 50
-seed: 3
-earth: {total_field_nT: 50000, dip_deg: 60, declination_deg: 0}
-errors:
-  inclinometer: {quantize: false, noise_deg: 0}
-  magnetometer: {gain: 1, quantize: false, noise_nT: 0}
-tools:
-  - id: tool-1
+  write_file("scenario.yaml", noise_free_scenario(R"(  - id: tool-1
     program:
       - {inclination_deg: 30, azimuth_deg: 89.4, toolface_deg: 132.1, hold_s: 2}
       - {inclination_deg: 45, azimuth_deg: 200, toolface_deg: 10, ramp_s: 1, hold_s: 2}
-)");
+)"));
   write_file("gateway.yaml",
              "wits: {well_id: RIG-1, live_interval_ms: 100, heartbeat_interval_ms: 1000}\n");
   LegacyLine line;
