@@ -7,5 +7,5 @@ if(MWD_BUILD_SERVICES AND MWD_WITH_FASTDDS)
   add_subdirectory(latency)
 endif()
 
-# MCAP file reading and writing (services/mcap).
+# MCAP file reading and writing (services/lib/mcap).
 add_subdirectory(mcap)

@@ -28,7 +28,7 @@ target_link_libraries(mwd_acquisition
 
 # The executable needs the Fast DDS bus; without it the library and its tests still build.
 if(TARGET mwd::transport_fastdds)
-  add_executable(mwd-acquisition source/main.cpp)
+  add_executable(mwd-acquisition main.cpp)
   target_link_libraries(mwd-acquisition PRIVATE
     mwd::acquisition mwd::transport_fastdds mwd::socketcan mwd::runtime CLI11::CLI11 mwd_version mwd_warnings)
 else()

@@ -15,7 +15,7 @@ target_link_libraries(mwd_can_bridge
   PRIVATE mwd_warnings)
 
 if(TARGET mwd::transport_fastdds)
-  add_executable(mwd-can-bridge source/main.cpp)
+  add_executable(mwd-can-bridge main.cpp)
   target_link_libraries(mwd-can-bridge PRIVATE
     mwd::can_bridge mwd::socketcan mwd::transport_fastdds mwd::runtime CLI11::CLI11 mwd_version
     mwd_warnings)

@@ -5,7 +5,7 @@ target_include_directories(mwd_depth PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(mwd_depth PUBLIC mwd::acquisition mwd::core PRIVATE mwd_warnings)
 
 if(TARGET mwd::transport_fastdds)
-  add_executable(mwd-rig-depth source/main.cpp)
+  add_executable(mwd-rig-depth main.cpp)
   target_link_libraries(mwd-rig-depth PRIVATE
     mwd::depth mwd::acquisition mwd::transport_fastdds mwd::runtime CLI11::CLI11 mwd_version
     mwd_warnings)

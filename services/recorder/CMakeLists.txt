@@ -32,10 +32,10 @@ target_link_libraries(mwd_recorder_dds
   PUBLIC mwd::recorder mwd::transport_fastdds
   PRIVATE mwd::idl fastrtps fastcdr mwd_warnings)
 
-add_executable(mwd-record source/record_main.cpp)
+add_executable(mwd-record record_main.cpp)
 target_link_libraries(mwd-record PRIVATE
   mwd::recorder mwd::recorder_dds mwd::runtime CLI11::CLI11 mwd_version mwd_warnings)
 
-add_executable(mwd-replay source/replay_main.cpp)
+add_executable(mwd-replay replay_main.cpp)
 target_link_libraries(mwd-replay PRIVATE
   mwd::recorder mwd::recorder_dds mwd::runtime CLI11::CLI11 mwd_version mwd_warnings)

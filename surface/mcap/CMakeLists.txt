@@ -1,4 +1,4 @@
-# mwd-mcap: inspect, print and recover MCAP recordings (services/mcap). A file tool: no
+# mwd-mcap: inspect, print and recover MCAP recordings (services/lib/mcap). A file tool: no
 # logging library, no config file.
 add_executable(mwd-mcap main.cpp)
 target_link_libraries(mwd-mcap PRIVATE mwd::mcap CLI11::CLI11 nlohmann_json::nlohmann_json

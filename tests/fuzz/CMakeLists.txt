@@ -41,6 +41,6 @@ else()
   message(WARNING "mwd::common is not built (MWD_BUILD_TOOLS=OFF): fuzz_csv_reader skipped")
 endif()
 
-# The MCAP reader and recover (services/mcap, built in every configuration).
+# The MCAP reader and recover (services/lib/mcap, built in every configuration).
 mwd_fuzz_instrument(mwd_mcap)
 mwd_add_fuzzer(fuzz_mcap_reader LIBS mwd::mcap)

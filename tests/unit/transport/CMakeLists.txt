@@ -1,7 +1,7 @@
 # The Fast DDS backend: conversion, config, profiles (unit) and real participants on a private
 # domain with the loopback profile (integration).
 set(_mwd_qos_test_file ${PROJECT_SOURCE_DIR}/deploy/fastdds/mwd_test_loopback.xml)
-set(_mwd_fastdds_private ${PROJECT_SOURCE_DIR}/services/transport/fastdds/source)
+set(_mwd_fastdds_private ${PROJECT_SOURCE_DIR}/services/lib/transport/fastdds/source)
 
 mwd_add_unit_test(test_transport_fastdds
   SOURCES test_convert.cpp test_bus_config.cpp test_fastdds_topics.cpp
