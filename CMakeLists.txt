@@ -58,6 +58,7 @@ if(MWD_BUILD_SERVICES)
 endif()
 
 if(MWD_BUILD_TOOLS)
+  add_subdirectory(services/lib/service)
   add_subdirectory(surface)
 endif()
 

@@ -17,6 +17,5 @@ target_link_libraries(mwd_gateway
 
 if(MWD_WITH_FASTDDS)
   add_executable(mwd-gateway main.cpp)
-  target_link_libraries(mwd-gateway PRIVATE mwd::gateway mwd::runtime mwd::transport_fastdds
-    CLI11::CLI11 mwd_version mwd_warnings)
+  target_link_libraries(mwd-gateway PRIVATE mwd::gateway mwd::service_bus mwd_version mwd_warnings)
 endif()

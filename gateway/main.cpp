@@ -1,6 +1,4 @@
 // mwd-gateway: attitude from the bus to the legacy 7-byte serial line and to the log store.
-#include <CLI/CLI.hpp>
-#include <iostream>
 #include <optional>
 #include <string>
 
@@ -8,13 +6,12 @@
 #include "mwd/gateway/gateway_service.hpp"
 #include "mwd/log_store/log_store.hpp"
 #include "mwd/log_store/log_writer.hpp"
-#include "mwd/runtime/logging.hpp"
-#include "mwd/runtime/shutdown.hpp"
 #include "mwd/runtime/yaml_config.hpp"
 #include "mwd/serial/serial_config.hpp"
 #include "mwd/serial/serial_flags.hpp"
 #include "mwd/serial/serial_port.hpp"
-#include "mwd/transport/fastdds_bus.hpp"
+#include "mwd/service/bus_options.hpp"
+#include "mwd/service/service_app.hpp"
 
 namespace {
 
@@ -22,28 +19,23 @@ constexpr const char* kDescription = R"(The gateway: subscribes attitude; writes
 attitude of one tool (serial.tool_id) as legacy 7-byte frames on a serial line, paced to the
 line (one frame per frame time, or min_interval_ms), never a backlog and never a repeat; logs
 every attitude of every tool to the SQLite log store; publishes its counters on the health
-topic. Flags override the config file. Exit status 2 on a bad config or a missing serial
-device, 1 when the bus or the log store cannot start.)";
-
-int fail(const std::string& message, int code = 2) {
-  std::cerr << "mwd-gateway: " << message << "\n";
-  return code;
-}
+topic. Flags override the config file.)";
 
 }  // namespace
 
 int main(int argc, char** argv) {
   using namespace mwd;
-  runtime::ShutdownSignal shutdown;
-
-  CLI::App app{kDescription, "mwd-gateway"};
-  app.set_version_flag("--version", std::string("mwd-gateway ") + MWD_VERSION);
-  std::string config_path;
-  std::optional<std::string> log_level, header, tool_id, log_store_path;
+  service::ServiceApp service_app{
+      "mwd-gateway",
+      kDescription,
+      {{service::kExitUnavailable, "the serial device, the WITS output or the log store"}}};
+  service::BusOptions bus_options{service_app};
+  CLI::App& app = service_app.cli();
+  const auto fail = [&service_app](const std::string& message, int code = service::kExitUsage) {
+    return service_app.fail(code, message);
+  };
+  std::optional<std::string> header, tool_id, log_store_path;
   std::optional<long long> min_interval_ms, health_interval_ms, max_age_ms;
-  transport::FastDdsBusConfig bus_flags;
-  app.add_option("--config", config_path, "YAML config file")->check(CLI::ExistingFile);
-  app.add_option("--log-level", log_level, "trace, debug, info, warn, error, critical, off");
   serial::SerialLineFlags line_flags;
   serial::add_serial_line_flags(app, line_flags);
   app.add_option("--header", header, "frame header byte, e.g. 0xFF (serial.header)");
@@ -65,36 +57,28 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 65535));
   app.add_option("--health-interval-ms", health_interval_ms, "health topic period")
       ->check(CLI::PositiveNumber);
-  transport::add_bus_options(app, bus_flags);
-  CLI11_PARSE(app, argc, argv);
+  if (auto code = service_app.parse(argc, argv)) return *code;
 
   // The file first, then the flags over it.
   gateway::GatewayAppConfig config;
-  transport::FastDdsBusConfig bus_config;
-  bus_config.participant_name = "mwd-gateway";
+  transport::FastDdsBusConfig& bus_config = bus_options.config();
   // On joining, the solver's kept history of each tool: a restarted gateway logs what it
   // missed (the log store keeps a solution delivered twice once). A file may name another.
   bus_config.reader_profiles[transport::kAttitudeTopic] = "mwd/attitude.history.reader";
-  if (!config_path.empty()) {
-    auto root = runtime::load_yaml_file(config_path);
-    if (!root.ok()) return fail(root.status().message());
-    if (auto s = gateway::read_gateway_config(*root, config, config_path); !s.ok()) {
-      return fail(s.message());
-    }
-    if ((*root)["bus"]) {
-      if (auto s = transport::read_bus_config((*root)["bus"], bus_config, config_path + ": bus");
-          !s.ok()) {
-        return fail(s.message());
-      }
-    }
-    // A relative log store path in the file is relative to the file.
-    const std::string& path = config.log_store.path;
-    if (!path.empty() && path.front() != '/') {
-      config.log_store.path = runtime::directory_of(config_path) + "/" + path;
-    }
+  const std::string& config_path = service_app.config_path();
+  if (auto s = service_app.load_config([&](const YAML::Node& root) -> core::Status {
+        if (auto st = gateway::read_gateway_config(root, config, config_path); !st.ok()) return st;
+        // A relative log store path in the file is relative to the file.
+        const std::string& path = config.log_store.path;
+        if (!path.empty() && path.front() != '/') {
+          config.log_store.path = runtime::directory_of(config_path) + "/" + path;
+        }
+        return {};
+      });
+      !s.ok()) {
+    return fail(s.message());
   }
   serial::SerialPortConfig& line = config.gateway.line;
-  if (log_level) config.log_level = *log_level;
   if (auto s = serial::apply_serial_line_flags(line_flags, line); !s.ok()) {
     return fail(s.message());
   }
@@ -120,37 +104,46 @@ int main(int argc, char** argv) {
     config.wits.tcp_port = *wits_tcp_port;
   }
   if (health_interval_ms) config.health_interval = std::chrono::milliseconds{*health_interval_ms};
-  if (app.count("--domain-id") > 0) bus_config.domain_id = bus_flags.domain_id;
-  if (app.count("--qos-file") > 0) bus_config.qos_file = bus_flags.qos_file;
   if (auto s = gateway::check_gateway_config(config); !s.ok()) return fail(s.message());
 
-  auto logger = runtime::make_service_logger("mwd-gateway", config.log_level);
+  auto logger = service_app.make_logger(config.log_level);
   if (!logger.ok()) return fail(logger.status().message());
 
   // The line first: a missing or wrong device is the likeliest start-up fault, and it should
   // not wait for DDS discovery to be reported.
   {
     auto probe = serial::SerialPort::open(line);
-    if (!probe.ok()) return fail(probe.status().message());
+    if (!probe.ok()) {
+      return fail(probe.status().message(), service::exit_code_for_open(probe.status()));
+    }
   }
   auto store = log_store::LogStore::open(config.log_store);
-  if (!store.ok()) return fail("log store: " + store.status().message(), 1);
+  if (!store.ok()) {
+    return fail("log store: " + store.status().message(), service::kExitUnavailable);
+  }
   log_store::LogWriter log_writer(std::move(store).value(), config.log_writer, *logger);
 
   auto bus = transport::make_fastdds_bus(bus_config);
-  if (!bus.ok()) return fail("bus: " + bus.status().message(), 1);
+  if (!bus.ok()) {
+    return fail("bus: " + bus.status().message(), service::exit_code_for_open(bus.status()));
+  }
   // WITS level 0 on a second serial device or a TCP port, when enabled.
   std::unique_ptr<gateway::WitsOutput> wits;
   if (config.wits.enabled) {
     std::unique_ptr<gateway::WitsSink> sink;
     if (!config.wits.line.device.empty()) {
       auto serial_sink = gateway::SerialWitsSink::open(config.wits.line);
-      if (!serial_sink.ok()) return fail(serial_sink.status().message());
+      if (!serial_sink.ok()) {
+        return fail(serial_sink.status().message(),
+                    service::exit_code_for_open(serial_sink.status()));
+      }
       sink = std::move(serial_sink).value();
     } else {
       auto server = gateway::TcpWitsServer::open(config.wits.tcp_bind,
                                                  static_cast<std::uint16_t>(config.wits.tcp_port));
-      if (!server.ok()) return fail(server.status().message());
+      if (!server.ok()) {
+        return fail(server.status().message(), service::exit_code_for_open(server.status()));
+      }
       sink = std::move(server).value();
     }
     (*logger)->info("WITS level 0 on {}", sink->describe());
@@ -181,15 +174,15 @@ int main(int argc, char** argv) {
   {
     gateway::GatewayService service(**bus, log_writer, config.gateway, *logger);
     service.set_wits_output(wits.get());
-    if (auto s = service.start(); !s.ok()) return fail(s.message());
+    if (auto s = service.start(); !s.ok()) return fail(s.message(), service::kExitUnavailable);
     (*logger)->info("running on domain {}, log store {}", bus_config.domain_id,
                     config.log_store.path);
-    while (!shutdown.wait_for(config.health_interval)) {
+    while (!service_app.shutdown().wait_for(config.health_interval)) {
       if (auto s = service.publish_health(); !s.ok()) {
         (*logger)->warn("health: {}", s.message());
       }
     }
-    (*logger)->info("signal {}: stopping", shutdown.signal_number());
+    (*logger)->info("signal {}: stopping", service_app.shutdown().signal_number());
     service.stop();
     (void)service.publish_health();
     (*logger)->info("at shutdown: {}", service.stats_text());
@@ -202,5 +195,5 @@ int main(int argc, char** argv) {
   }
   log_writer.flush();
   (*logger)->info("log store: {} attitudes written", log_writer.stats().written);
-  return 0;
+  return service::kExitOk;
 }

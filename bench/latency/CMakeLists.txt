@@ -6,7 +6,7 @@
 # The bare relay: raw sample in, an attitude of the solver's size out, with Fast DDS directly
 # and the generated types (no conversion, no solving): the floor the rig is compared with.
 add_executable(mwd-bare-relay bare_relay_main.cpp)
-target_link_libraries(mwd-bare-relay PRIVATE mwd::idl mwd::transport_fastdds mwd::runtime
+target_link_libraries(mwd-bare-relay PRIVATE mwd::idl mwd::service_bus
   fastrtps fastcdr CLI11::CLI11 mwd_version mwd_warnings)
 
 add_library(mwd_latency_support STATIC
@@ -20,7 +20,7 @@ target_link_libraries(mwd_latency_support
   PRIVATE mwd_warnings)
 
 add_executable(mwd-pipeline-latency pipeline_latency_main.cpp)
-target_link_libraries(mwd-pipeline-latency PRIVATE mwd_latency_support mwd::transport_fastdds
+target_link_libraries(mwd-pipeline-latency PRIVATE mwd_latency_support mwd::service_bus
   mwd::serial_test_support mwd::runtime nlohmann_json::nlohmann_json CLI11::CLI11 mwd_version
   mwd_warnings)
 # It starts these from its own directory: building it builds them.

@@ -4,12 +4,10 @@
 // the raw values, model "exact"), with no conversion to the message structs and no solving.
 // Same topics, type names and QoS profiles as the services, so only the work in the middle
 // differs from the rig.
-#include <CLI/CLI.hpp>
 #include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <fstream>
-#include <iostream>
 #include <optional>
 #include <string>
 
@@ -28,10 +26,9 @@
 #include "mwd/idl/attitudePubSubTypes.h"
 #include "mwd/idl/raw_sample.h"
 #include "mwd/idl/raw_samplePubSubTypes.h"
-#include "mwd/runtime/logging.hpp"
-#include "mwd/runtime/shutdown.hpp"
 #include "mwd/runtime/yaml_config.hpp"
-#include "mwd/transport/fastdds_bus.hpp"
+#include "mwd/service/bus_options.hpp"
+#include "mwd/service/service_app.hpp"
 #include "mwd/transport/fastdds_topics.hpp"
 #include "mwd/transport/message_bus.hpp"
 
@@ -41,11 +38,6 @@ namespace fdds = eprosima::fastdds::dds;
 using eprosima::fastrtps::types::ReturnCode_t;
 
 constexpr const char* kService = "mwd-bare-relay";
-
-int fail(const std::string& message, int code = 2) {
-  std::cerr << kService << ": " << message << "\n";
-  return code;
-}
 
 // Takes every raw sample and writes its attitude-shaped copy at once.
 class RelayListener final : public fdds::DataReaderListener {
@@ -92,48 +84,32 @@ class RelayListener final : public fdds::DataReaderListener {
 
 int main(int argc, char** argv) {
   using namespace mwd;
-  runtime::ShutdownSignal shutdown;
-
-  CLI::App app{
+  service::ServiceApp app{
+      kService,
       "A bare Fast DDS two-hop relay: mwd/raw_sample in, an attitude of the solver's size out "
       "on mwd/attitude, copied on the receive thread (no solving). The baseline of "
-      "mwd-pipeline-latency. Flags override the config file (keys log_level, bus).",
-      kService};
-  app.set_version_flag("--version", std::string(kService) + " " + MWD_VERSION);
-  std::string config_path;
-  std::optional<std::string> log_level;
-  transport::FastDdsBusConfig bus_flags;
-  app.add_option("--config", config_path, "YAML config file")->check(CLI::ExistingFile);
-  app.add_option("--log-level", log_level, "trace, debug, info, warn, error, critical, off");
-  transport::add_bus_options(app, bus_flags);
-  CLI11_PARSE(app, argc, argv);
+      "mwd-pipeline-latency. Flags override the config file (keys log_level, bus)."};
+  service::BusOptions bus_options{app};
+  const auto fail = [&app](const std::string& message, int code = service::kExitUsage) {
+    return app.fail(code, message);
+  };
+  runtime::ShutdownSignal& shutdown = app.shutdown();
+  if (auto code = app.parse(argc, argv)) return *code;
 
-  transport::FastDdsBusConfig bus_config;
+  const transport::FastDdsBusConfig& bus_config = bus_options.config();
   std::string level = "info";
-  if (!config_path.empty()) {
-    auto root = runtime::load_yaml_file(config_path);
-    if (!root.ok()) return fail(root.status().message());
-    if (auto s = runtime::reject_unknown_keys(*root, {"log_level", "bus"}, config_path); !s.ok()) {
-      return fail(s.message());
-    }
-    if (auto s = runtime::read_optional(*root, "log_level", level, config_path); !s.ok()) {
-      return fail(s.message());
-    }
-    if ((*root)["bus"]) {
-      if (auto s = transport::read_bus_config((*root)["bus"], bus_config, config_path + ": bus");
-          !s.ok()) {
-        return fail(s.message());
-      }
-    }
+  const std::string& config_path = app.config_path();
+  if (auto s = app.load_config([&](const YAML::Node& root) -> core::Status {
+        if (auto st = runtime::reject_unknown_keys(root, {"log_level", "bus"}, config_path);
+            !st.ok()) {
+          return st;
+        }
+        return runtime::read_optional(root, "log_level", level, config_path);
+      });
+      !s.ok()) {
+    return fail(s.message());
   }
-  if (log_level) level = *log_level;
-  if (app.count("--domain-id") > 0) bus_config.domain_id = bus_flags.domain_id;
-  if (app.count("--qos-file") > 0) bus_config.qos_file = bus_flags.qos_file;
-  if (bus_config.domain_id < 0 || bus_config.domain_id > transport::kMaxDomainId) {
-    return fail("--domain-id: " + std::to_string(bus_config.domain_id) + " is not in 0.." +
-                std::to_string(transport::kMaxDomainId));
-  }
-  auto logger = runtime::make_service_logger(kService, level);
+  auto logger = app.make_logger(level);
   if (!logger.ok()) return fail(logger.status().message());
   auto log = *logger;
 
@@ -142,7 +118,7 @@ int main(int argc, char** argv) {
   if (bus_config.qos_file.empty()) {
     const std::string xml = transport::embedded_qos_profiles();
     if (factory->load_XML_profiles_string(xml.c_str(), xml.size()) != ReturnCode_t::RETCODE_OK) {
-      return fail("Fast DDS cannot parse the built-in profiles", 1);
+      return fail("Fast DDS cannot parse the built-in profiles", service::kExitFailure);
     }
   } else {
     if (!std::ifstream(bus_config.qos_file).good()) {
@@ -163,11 +139,11 @@ int main(int argc, char** argv) {
   if (participant == nullptr) {
     return fail(
         "Fast DDS could not start a participant on domain " + std::to_string(bus_config.domain_id),
-        1);
+        service::kExitUnavailable);
   }
 
   // From here on every exit goes through the clean-up below.
-  int exit_code = 0;
+  int exit_code = service::kExitOk;
   RelayListener listener;
   fdds::DataReader* reader = nullptr;
   fdds::Subscriber* subscriber = nullptr;
@@ -176,7 +152,7 @@ int main(int argc, char** argv) {
     fdds::TypeSupport attitude_type(new idl::AttitudePubSubType());
     if (raw_type.register_type(participant) != ReturnCode_t::RETCODE_OK ||
         attitude_type.register_type(participant) != ReturnCode_t::RETCODE_OK) {
-      exit_code = fail("Fast DDS refused the types", 1);
+      exit_code = fail("Fast DDS refused the types", service::kExitUnavailable);
       return;
     }
     fdds::Topic* raw_topic = participant->create_topic(
@@ -187,7 +163,8 @@ int main(int argc, char** argv) {
     subscriber = participant->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
     if (raw_topic == nullptr || attitude_topic == nullptr || publisher == nullptr ||
         subscriber == nullptr) {
-      exit_code = fail("Fast DDS refused a topic, the publisher or the subscriber", 1);
+      exit_code = fail("Fast DDS refused a topic, the publisher or the subscriber",
+                       service::kExitUnavailable);
       return;
     }
     const std::string writer_profile = std::string(transport::kAttitudeTopic) + ".writer";
@@ -203,13 +180,13 @@ int main(int argc, char** argv) {
     }
     fdds::DataWriter* writer = publisher->create_datawriter(attitude_topic, writer_qos);
     if (writer == nullptr) {
-      exit_code = fail("Fast DDS refused the attitude writer", 1);
+      exit_code = fail("Fast DDS refused the attitude writer", service::kExitUnavailable);
       return;
     }
     listener.set_writer(writer);
     reader = subscriber->create_datareader(raw_topic, reader_qos, &listener);
     if (reader == nullptr) {
-      exit_code = fail("Fast DDS refused the raw sample reader", 1);
+      exit_code = fail("Fast DDS refused the raw sample reader", service::kExitUnavailable);
       return;
     }
     log->info("relaying {} -> {} on domain {}", transport::kRawSampleTopic,

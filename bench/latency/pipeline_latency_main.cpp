@@ -19,7 +19,6 @@
 #include <time.h>
 #include <unistd.h>
 
-#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <atomic>
 #include <cerrno>
@@ -45,11 +44,11 @@
 #include "latency_stats.hpp"
 #include "mwd/core/legacy_frame.hpp"
 #include "mwd/runtime/clock.hpp"
-#include "mwd/runtime/logging.hpp"
-#include "mwd/runtime/shutdown.hpp"
 #include "mwd/runtime/yaml_config.hpp"
 #include "mwd/serial/serial_config.hpp"
 #include "mwd/serial/test_support/pty_pair.hpp"
+#include "mwd/service/bus_options.hpp"
+#include "mwd/service/service_app.hpp"
 #include "mwd/transport/fastdds_bus.hpp"
 #include "tool_simulator.hpp"
 
@@ -64,8 +63,8 @@ using mwd::core::Status;
 using mwd::core::StatusCode;
 
 constexpr const char* kTool = "mwd-pipeline-latency";
-constexpr int kExitFailure = 1;
-constexpr int kExitBadConfig = 2;
+constexpr int kExitFailure = mwd::service::kExitFailure;
+constexpr int kExitBadConfig = mwd::service::kExitUsage;
 // Samples of tool 0 published after both ends first answered, before measuring starts.
 constexpr int kWarmupExtraSamples = 20;
 
@@ -772,7 +771,7 @@ Status read_config_file(const std::string& path, Options& o) {
     if (!s.ok()) return s;
   }
   if ((*root)["bus"]) {
-    if (auto s = mwd::transport::read_bus_config((*root)["bus"], o.bus, path + ": bus"); !s.ok()) {
+    if (auto s = mwd::service::read_bus_config((*root)["bus"], o.bus, path + ": bus"); !s.ok()) {
       return s;
     }
     o.domain_given = o.domain_given || static_cast<bool>((*root)["bus"]["domain_id"]);
@@ -832,23 +831,18 @@ Status validate(Options& o, int runs) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  mwd::runtime::ShutdownSignal shutdown;  // first, before any thread starts
-
-  CLI::App app{
+  // First, before any thread starts.
+  mwd::service::ServiceApp service_app{
+      kTool,
       "Pipeline latency of the rig's real processes. Publishes raw samples of N tools at the "
       "sample rate, runs mwd-solver and mwd-gateway (serial line on a pty) and measures "
       "publish -> attitude and publish -> legacy frame; then the same through mwd-bare-relay, a "
       "bare Fast DDS two-hop relay of the same message size. Prints p50/p99/p99.9/max, "
       "throughput and losses per N, resident memory of each service at the largest N (and of "
-      "mwd-acquisition with that many simulated tools). Flags override the config file.",
-      kTool};
-  app.set_version_flag("--version", std::string(kTool) + " " + MWD_VERSION);
+      "mwd-acquisition with that many simulated tools). Flags override the config file "
+      "(keys: the flags' long names with underscores, and bus)."};
+  CLI::App& app = service_app.cli();
   Options flags;
-  std::string config_path;
-  app.add_option("--config", config_path,
-                 "YAML config file (keys: the flags' long names with "
-                 "underscores, and bus)")
-      ->check(CLI::ExistingFile);
   app.add_option("--tools", flags.tools, "tool counts, one run pair each (default 1,10,100)")
       ->delimiter(',');
   app.add_option("--seconds", flags.seconds, "measured seconds per run (default 10)");
@@ -876,13 +870,12 @@ int main(int argc, char** argv) {
                  "for the services' logs and log stores (default: a new directory under "
                  "$TMPDIR, removed at the end unless --keep-work-dir or a failure)");
   app.add_flag("--keep-work-dir", flags.keep_work_dir, "keep the work directory");
-  app.add_option("--log-level", flags.log_level, "trace, debug, info, warn, error, critical, off");
-  mwd::transport::add_bus_options(app, flags.bus);
-  CLI11_PARSE(app, argc, argv);
+  mwd::service::add_bus_options(app, flags.bus);
+  if (auto code = service_app.parse(argc, argv)) return *code;
 
   // The file first, then the flags given over it.
   Options o;
-  if (!config_path.empty()) {
+  if (const std::string& config_path = service_app.config_path(); !config_path.empty()) {
     if (auto s = read_config_file(config_path, o); !s.ok())
       return fail(kExitBadConfig, s.message());
   }
@@ -901,7 +894,6 @@ int main(int argc, char** argv) {
   if (given("--csv-dir")) o.csv_dir = flags.csv_dir;
   if (given("--work-dir")) o.work_dir = flags.work_dir;
   if (given("--keep-work-dir")) o.keep_work_dir = true;
-  if (given("--log-level")) o.log_level = flags.log_level;
   if (given("--domain-id")) {
     o.bus.domain_id = flags.bus.domain_id;
     o.domain_given = true;
@@ -912,13 +904,13 @@ int main(int argc, char** argv) {
 
   // The publisher (this thread) wakes within 1 us of its deadlines, not the default 50 us.
   ::prctl(PR_SET_TIMERSLACK, 1000UL);
-  auto logger = mwd::runtime::make_service_logger(kTool, o.log_level);
+  auto logger = service_app.make_logger(o.log_level);
   if (!logger.ok()) return fail(kExitBadConfig, logger.status().message());
 
   Context ctx;
   ctx.options = o;
   ctx.logger = *logger;
-  ctx.shutdown = &shutdown;
+  ctx.shutdown = &service_app.shutdown();
   ctx.bin_dir = o.bin_dir.empty() ? own_directory() : o.bin_dir;
   for (const char* name : {"mwd-solver", "mwd-gateway", "mwd-bare-relay", "mwd-acquisition"}) {
     const std::string exe = ctx.bin_dir + "/" + name;

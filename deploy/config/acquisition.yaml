@@ -1,5 +1,6 @@
 # mwd-acquisition: every key with its default (flags override: --config, --source, --scenario,
-# --rate-hz, --count, --truth-csv, --log-level, --domain-id, --qos-file).
+# --rate-hz, --count, --output, --can-interface, --truth-csv, --log-level, --domain-id, --qos-file).
+# mwd-config: defaults  (a test compares every value below with the built-in defaults)
 log_level: info
 bus:
   domain_id: 0
@@ -11,6 +12,13 @@ scenario: ""                      # simulator scenario file; empty: the embedded
 tools: []                         # simulator: which of the scenario's tools; empty: all
 max_samples: 0                    # per tool, then exit; 0: run until stopped
 health_interval_s: 5
+wait_for_readers_s: 0             # before the first sample, wait up to S s for readers
+min_readers: 1                    # ... for this many (solver and recorder: 2)
+output: dds                       # dds: the rig's bus | can: the downhole CAN bus (docs/CAN.md)
+can:                              # for output: can (the same section as mwd-can-bridge's)
+  interface: vcan0
+  nodes: {}                       # tool id -> node id 1..127; empty: tool-<n> is node n
+  send_timeout_ms: 100            # how long a full transmit queue is waited for
 hardware:
   spi_device: /dev/spidev0.0      # ADIS16209, SPI mode 3
   spi_speed_hz: 1000000           # at most 1 MHz

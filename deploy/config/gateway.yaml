@@ -1,5 +1,6 @@
-# mwd-gateway: an example config (every key shown with its default, but the device).
-# Flags override the file (mwd-gateway --help). A unit test reads this file.
+# mwd-gateway: every key with its default, but the device and the log store, which have none.
+# Flags override the file (mwd-gateway --help).
+# mwd-config: defaults except serial.device, log_store.path  (a test compares the rest)
 log_level: info
 bus:
   domain_id: 0
@@ -22,3 +23,26 @@ log_store:
   path: attitude.sqlite       # required (or --log-store); relative to this file
   batch_size: 256
   flush_interval_ms: 200
+wits:                         # WITS level 0 (docs/WITS.md); --wits-device / --wits-tcp-port
+  enabled: false
+  device: ""                  # a second serial device (with baud, data_bits, parity, stop_bits)
+  tcp_port: -1                # or a TCP port WITS clients connect to (0: any free port)
+  tcp_bind: 0.0.0.0
+  decimals: 2
+  live_interval_ms: 1000      # live toolface at most this often
+  heartbeat_interval_ms: 30000  # at most 30000
+  well_id: MWD                # sent in the heartbeat (item 0101)
+  items:                      # WITS item numbers; 0: not sent
+    survey_measured_depth: 708
+    survey_vertical_depth: 709
+    survey_inclination: 713
+    survey_azimuth: 715
+    survey_magnetic_toolface: 716
+    survey_gravity_toolface: 717
+    survey_north: 718
+    survey_east: 719
+    survey_dogleg_severity: 720
+    live_gravity_toolface: 717
+    live_magnetic_toolface: 716
+    heartbeat: 101
+  tie_on: {md: 0, inc: 0, azi: 0, tvd: 0, north: 0, east: 0}  # where the trajectory starts

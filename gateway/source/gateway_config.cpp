@@ -4,6 +4,7 @@
 #include <utility>
 #include <vector>
 
+#include "mwd/runtime/peer_text.hpp"
 #include "mwd/runtime/yaml_config.hpp"
 #include "mwd/serial/serial_config_yaml.hpp"
 
@@ -197,6 +198,9 @@ core::Status check_gateway_config(const GatewayAppConfig& config) {
   }
   if (config.gateway.tool_id.empty()) {
     return invalid("empty tool id: set serial.tool_id or --tool-id (the line carries one tool)");
+  }
+  if (const core::Status valid = runtime::check_tool_id(config.gateway.tool_id); !valid.ok()) {
+    return invalid("serial.tool_id / --tool-id: " + valid.message());
   }
   if (config.log_store.path.empty()) {
     return invalid("no log store: set log_store.path or --log-store");

@@ -5,6 +5,7 @@
 
 #include "mwd/core/qc_flags.hpp"
 #include "mwd/gateway/line_pacer.hpp"
+#include "mwd/runtime/peer_text.hpp"
 
 namespace mwd::gateway {
 namespace {
@@ -14,6 +15,7 @@ constexpr std::uint32_t kQcGeometryMask = core::kQcAzimuthUndefined |
                                           core::kQcMagneticToolfaceUndefined;
 // Tool ids remembered for "first attitude of tool X" log lines; beyond this, no more lines.
 constexpr std::size_t kMaxToolsRemembered = 256;
+constexpr std::uint64_t kInvalidToolIdsLogged = 10;
 
 std::chrono::nanoseconds steady_now() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(
@@ -48,6 +50,9 @@ core::Status GatewayService::start() {
         core::StatusCode::kInvalidArgument,
         "no serial tool id configured (serial.tool_id or --tool-id): the line carries one tool"};
   }
+  if (core::Status valid = runtime::check_tool_id(config_.tool_id); !valid.ok()) {
+    return {core::StatusCode::kInvalidArgument, "serial.tool_id: " + valid.message()};
+  }
   if (!core::is_valid_legacy_header(config_.header)) {
     return {core::StatusCode::kInvalidArgument,
             "header " + serial::header_byte_text(config_.header) +
@@ -76,6 +81,7 @@ core::Status GatewayService::start() {
   auto stations = bus_.subscribe_survey_stations(
       [this](const transport::SurveyStationMsg& station, const transport::ReceiveInfo&) {
         ++stations_received_;
+        if (refuse_tool_id(station.tool_id, "a survey station")) return;
         log_writer_.enqueue(station);
         if (wits_ != nullptr) wits_->on_survey_station(station);
       });
@@ -109,6 +115,7 @@ void GatewayService::stop() {
 void GatewayService::on_attitude(const transport::AttitudeMsg& attitude,
                                  const transport::ReceiveInfo& info) {
   ++attitudes_received_;
+  if (refuse_tool_id(attitude.tool_id, "an attitude")) return;
   log_writer_.enqueue(attitude);
   if (attitude.qc & ~kQcGeometryMask) ++qc_flagged_;
 
@@ -249,6 +256,16 @@ void GatewayService::write_frame(const core::LegacyFrameBytes& frame) {
   }
 }
 
+bool GatewayService::refuse_tool_id(const std::string& tool_id, const char* what) {
+  const core::Status valid = runtime::check_tool_id(tool_id);
+  if (valid.ok()) return false;
+  // Counted always, logged for the first few: a hostile peer must not flood the log either.
+  if (++invalid_tool_ids_ <= kInvalidToolIdsLogged) {
+    logger_->warn("{} refused, not logged: {}", what, valid.message());
+  }
+  return true;
+}
+
 GatewayStats GatewayService::stats() const {
   GatewayStats stats;
   stats.attitudes_received = attitudes_received_.load();
@@ -262,6 +279,7 @@ GatewayStats GatewayService::stats() const {
   stats.other_tools = other_tools_.load();
   stats.qc_flagged = qc_flagged_.load();
   stats.survey_stations = stations_received_.load();
+  stats.invalid_tool_ids = invalid_tool_ids_.load();
   return stats;
 }
 
@@ -278,6 +296,7 @@ std::string GatewayService::stats_text() const {
          " other_tools=" + std::to_string(s.other_tools) +
          " qc_flagged=" + std::to_string(s.qc_flagged) +
          " survey_stations=" + std::to_string(s.survey_stations) +
+         " invalid_tool_ids=" + std::to_string(s.invalid_tool_ids) +
          " log_enqueued=" + std::to_string(log.enqueued) +
          " log_written=" + std::to_string(log.written) +
          " log_write_errors=" + std::to_string(log.write_errors) +

@@ -30,7 +30,7 @@ target_link_libraries(mwd_acquisition
 if(TARGET mwd::transport_fastdds)
   add_executable(mwd-acquisition main.cpp)
   target_link_libraries(mwd-acquisition PRIVATE
-    mwd::acquisition mwd::transport_fastdds mwd::socketcan mwd::runtime CLI11::CLI11 mwd_version mwd_warnings)
+    mwd::acquisition mwd::service_bus mwd::socketcan mwd_version mwd_warnings)
 else()
   message(STATUS "mwd-acquisition: mwd::transport_fastdds not available, executable not built")
 endif()

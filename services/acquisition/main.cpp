@@ -1,9 +1,7 @@
 // mwd-acquisition: reads the downhole tool's sensors (or simulates tools from a scenario) and
 // publishes raw samples at a steady rate, with periodic service health.
-#include <CLI/CLI.hpp>
 #include <chrono>
 #include <fstream>
-#include <iostream>
 #include <memory>
 
 #include "mwd/acquisition/acquisition_service.hpp"
@@ -14,37 +12,29 @@
 #include "mwd/can/socketcan_port.hpp"
 #include "mwd/can_bridge/can_output_bus.hpp"
 #include "mwd/runtime/clock.hpp"
-#include "mwd/runtime/logging.hpp"
-#include "mwd/runtime/shutdown.hpp"
-#include "mwd/runtime/yaml_config.hpp"
-#include "mwd/transport/fastdds_bus.hpp"
-
-namespace {
-
-constexpr const char* kService = "mwd-acquisition";
-constexpr int kExitBadConfig = 2;
-constexpr int kExitFailure = 1;
-
-int fail(int code, const std::string& message) {
-  std::cerr << kService << ": error: " << message << '\n';
-  return code;
-}
-
-}  // namespace
+#include "mwd/service/bus_options.hpp"
+#include "mwd/service/service_app.hpp"
 
 int main(int argc, char** argv) {
   using namespace mwd;
-  runtime::ShutdownSignal shutdown;  // first, before any thread starts
-
-  CLI::App app{"Downhole acquisition: ADIS16209 + HMC5843 (or a simulated tool) to raw samples",
-               kService};
-  app.set_version_flag("--version", std::string(kService) + " " + MWD_VERSION);
-  std::string config_path, scenario_path, truth_csv, log_level, source, output, can_interface;
+  using service::kExitFailure;
+  using service::kExitUnavailable;
+  using service::kExitUsage;
+  // First, before any thread starts.
+  service::ServiceApp service_app{
+      "mwd-acquisition",
+      "Downhole acquisition: ADIS16209 + HMC5843 (or a simulated tool) to raw samples",
+      {{kExitUnavailable, "the sensors, the CAN interface or the DDS bus"}}};
+  service::BusOptions bus_options{service_app};
+  CLI::App& app = service_app.cli();
+  const auto fail = [&service_app](int code, const std::string& message) {
+    return service_app.fail(code, message);
+  };
+  std::string scenario_path, truth_csv, source, output, can_interface;
   double rate_hz = 0.0;
   std::uint64_t count = 0;
   double wait_for_readers_s = 0.0;
   int min_readers = 1;
-  app.add_option("--config", config_path, "YAML config file")->check(CLI::ExistingFile);
   app.add_option("--source", source, "simulator | hardware (overrides the config)")
       ->check(CLI::IsMember({"simulator", "hardware"}));
   app.add_option("--output", output, "dds | can: where samples go (overrides the config)")
@@ -62,24 +52,16 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   app.add_option("--truth-csv", truth_csv,
                  "simulator: write tool,sequence,t_sample_ns,inc,az,tf of every sample");
-  app.add_option("--log-level", log_level, "trace, debug, info, warn, error, critical, off");
-  transport::FastDdsBusConfig cli_bus;
-  transport::add_bus_options(app, cli_bus);
-  CLI11_PARSE(app, argc, argv);
+  if (auto code = service_app.parse(argc, argv)) return *code;
 
   // The config file first, then the flags over it.
   acquisition::ServiceConfig config;
-  transport::FastDdsBusConfig bus_config;
-  if (core::Status st = transport::load_service_config(
-          config_path,
-          [&](const YAML::Node& root) {
-            return acquisition::read_service_config(root, config, config_path);
-          },
-          app, cli_bus, kService, bus_config);
+  if (core::Status st = service_app.load_config([&](const YAML::Node& root) {
+        return acquisition::read_service_config(root, config, service_app.config_path());
+      });
       !st.ok()) {
-    return fail(kExitBadConfig, st.message());
+    return fail(kExitUsage, st.message());
   }
-  if (!log_level.empty()) config.log_level = log_level;
   if (!source.empty()) {
     bool known = false;
     config.source = acquisition::parse_source_kind(source, known);
@@ -94,12 +76,12 @@ int main(int argc, char** argv) {
   if (app.count("--count") > 0) config.max_samples = count;
   if (app.count("--wait-for-readers-s") > 0) config.wait_for_readers_s = wait_for_readers_s;
   if (app.count("--min-readers") > 0) config.min_readers = min_readers;
-  const std::string where = config_path.empty() ? std::string("config") : config_path;
-  if (core::Status st = acquisition::validate_service_config(config, where); !st.ok()) {
-    return fail(kExitBadConfig, st.message());
+  if (core::Status st = acquisition::validate_service_config(config, service_app.config_where());
+      !st.ok()) {
+    return fail(kExitUsage, st.message());
   }
-  auto logger = runtime::make_service_logger(kService, config.log_level);
-  if (!logger.ok()) return fail(kExitBadConfig, logger.status().message());
+  auto logger = service_app.make_logger(config.log_level);
+  if (!logger.ok()) return fail(kExitUsage, logger.status().message());
   auto log = logger.value();
 
   // Sources before the bus: a missing device stops the service before DDS starts.
@@ -109,23 +91,25 @@ int main(int argc, char** argv) {
   if (config.source == acquisition::SourceKind::kSimulator) {
     auto loaded = config.scenario.empty() ? acquisition::load_embedded_demo_scenario()
                                           : acquisition::load_scenario_file(config.scenario);
-    if (!loaded.ok()) return fail(kExitBadConfig, loaded.status().message());
+    if (!loaded.ok()) return fail(kExitUsage, loaded.status().message());
     acquisition::Scenario s = std::move(loaded).value();
     if (config.rate_hz) s.rate_hz = *config.rate_hz;  // the truth follows the rate used
     rate = s.rate_hz;
     scenario = std::make_shared<const acquisition::Scenario>(std::move(s));
     auto made =
         acquisition::make_simulator_sources(scenario, config.tools, runtime::wall_clock_ns());
-    if (!made.ok()) return fail(kExitBadConfig, made.status().message());
+    if (!made.ok()) return fail(kExitUsage, made.status().message());
     sources = std::move(made).value();
     log->info("simulator: scenario {} ({} tool(s))", scenario->origin, sources.size());
   } else {
-    if (!truth_csv.empty()) return fail(kExitBadConfig, "--truth-csv needs the simulator source");
+    if (!truth_csv.empty()) return fail(kExitUsage, "--truth-csv needs the simulator source");
     acquisition::HardwareConfig hw = config.hardware;
     if (config.rate_hz) hw.rate_hz = *config.rate_hz;
     rate = hw.rate_hz;
     auto opened = acquisition::HardwareSource::open(hw);
-    if (!opened.ok()) return fail(kExitFailure, opened.status().message());
+    if (!opened.ok()) {
+      return fail(service::exit_code_for_open(opened.status()), opened.status().message());
+    }
     sources.push_back(std::move(opened).value());
     log->info("hardware: ADIS16209 on {}, HMC5843 on {} address 0x{:02X}, tool {}", hw.spi_device,
               hw.i2c_device, hw.i2c_address, hw.tool_id);
@@ -145,10 +129,10 @@ int main(int argc, char** argv) {
     std::vector<std::string> tool_ids;
     for (const auto& s : sources) tool_ids.push_back(s->tool_id());
     auto nodes = can_bridge::make_node_map(config.can, tool_ids);
-    if (!nodes.ok()) return fail(kExitBadConfig, nodes.status().message());
+    if (!nodes.ok()) return fail(kExitUsage, nodes.status().message());
     for (const std::string& tool : tool_ids) {
       if (!nodes.value().node_of(tool)) {
-        return fail(kExitBadConfig, "tool " + tool + " has no node id in can.nodes");
+        return fail(kExitUsage, "tool " + tool + " has no node id in can.nodes");
       }
     }
     can::SocketCanOptions port_options;
@@ -157,13 +141,14 @@ int main(int argc, char** argv) {
     port_options.receive_data_frames = false;  // no other node's frames
     port_options.send_timeout = std::chrono::milliseconds(config.can.send_timeout_ms);
     auto port = can::SocketCanPort::open(port_options);
-    if (!port.ok()) return fail(kExitFailure, port.status().message());
+    if (!port.ok())
+      return fail(service::exit_code_for_open(port.status()), port.status().message());
     can_port = std::move(port).value();
     bus = std::make_unique<can_bridge::CanOutputBus>(*can_port, nodes.value(), log);
     log->info("output: CAN interface {}", config.can.interface);
   } else {
-    auto dds = transport::make_fastdds_bus(bus_config);
-    if (!dds.ok()) return fail(kExitFailure, dds.status().message());
+    auto dds = transport::make_fastdds_bus(bus_options.config());
+    if (!dds.ok()) return fail(service::exit_code_for_open(dds.status()), dds.status().message());
     bus = std::move(dds).value();
   }
 
@@ -181,12 +166,14 @@ int main(int argc, char** argv) {
     });
   }
   // The signals are blocked; polling takes a pending one (the service asks every <= 100 ms).
-  core::Status ran = service.run([&] { return shutdown.wait_for(std::chrono::milliseconds(0)); });
+  core::Status ran =
+      service.run([&] { return service_app.shutdown().wait_for(std::chrono::milliseconds(0)); });
   if (!ran.ok()) return fail(kExitFailure, ran.message());
   if (truth.is_open()) {
     truth.flush();
     if (!truth) return fail(kExitFailure, "writing truth CSV " + truth_csv + " failed");
   }
-  if (shutdown.signal_number() != 0) log->info("stopped by signal {}", shutdown.signal_number());
-  return 0;
+  if (service_app.shutdown().signal_number() != 0)
+    log->info("stopped by signal {}", service_app.shutdown().signal_number());
+  return service::kExitOk;
 }

@@ -17,6 +17,6 @@ target_link_libraries(mwd_can_bridge
 if(TARGET mwd::transport_fastdds)
   add_executable(mwd-can-bridge main.cpp)
   target_link_libraries(mwd-can-bridge PRIVATE
-    mwd::can_bridge mwd::socketcan mwd::transport_fastdds mwd::runtime CLI11::CLI11 mwd_version
+    mwd::can_bridge mwd::socketcan mwd::service_bus mwd_version
     mwd_warnings)
 endif()

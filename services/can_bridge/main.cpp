@@ -1,44 +1,33 @@
 // mwd-can-bridge: reads the downhole CAN bus (SocketCAN) and publishes every reassembled raw
 // sample on the rig's DDS raw-sample topic, with its counters on the health topic.
-#include <CLI/CLI.hpp>
 #include <cmath>
-#include <iostream>
 #include <string>
 #include <vector>
 
 #include "mwd/can/socketcan_port.hpp"
 #include "mwd/can_bridge/can_bridge.hpp"
 #include "mwd/can_bridge/can_link_config.hpp"
-#include "mwd/runtime/logging.hpp"
-#include "mwd/runtime/shutdown.hpp"
 #include "mwd/runtime/yaml_config.hpp"
-#include "mwd/transport/fastdds_bus.hpp"
-
-namespace {
-
-constexpr const char* kService = "mwd-can-bridge";
-constexpr int kExitBadConfig = 2;
-constexpr int kExitFailure = 1;
-
-int fail(int code, const std::string& message) {
-  std::cerr << kService << ": error: " << message << '\n';
-  return code;
-}
-
-}  // namespace
+#include "mwd/service/bus_options.hpp"
+#include "mwd/service/service_app.hpp"
 
 int main(int argc, char** argv) {
   using namespace mwd;
-  runtime::ShutdownSignal shutdown;  // first, before any thread starts
-
-  CLI::App app{"CAN-to-DDS bridge: raw samples from a SocketCAN interface to the rig's bus",
-               kService};
-  app.set_version_flag("--version", std::string(kService) + " " + MWD_VERSION);
-  std::string config_path, log_level, interface;
+  using service::kExitUnavailable;
+  using service::kExitUsage;
+  // First, before any thread starts.
+  service::ServiceApp service_app{
+      "mwd-can-bridge",
+      "CAN-to-DDS bridge: raw samples from a SocketCAN interface to the rig's bus"};
+  service::BusOptions bus_options{service_app};
+  CLI::App& app = service_app.cli();
+  const auto fail = [&service_app](int code, const std::string& message) {
+    return service_app.fail(code, message);
+  };
+  std::string interface;
   std::vector<std::string> tools, node_flags;
   int health_interval_ms = 0;
   double wait_for_readers_s = 0.0;
-  app.add_option("--config", config_path, "YAML config file")->check(CLI::ExistingFile);
   app.add_option("--interface", interface, "SocketCAN interface (default vcan0)");
   app.add_option("--tool", tools,
                  "read this tool, node id from its name tool-<n> (repeatable; default tool-1)");
@@ -48,14 +37,11 @@ int main(int argc, char** argv) {
   app.add_option("--wait-for-readers-s", wait_for_readers_s,
                  "before reading the bus, wait up to S s for a reader of the raw samples")
       ->check(CLI::NonNegativeNumber);
-  app.add_option("--log-level", log_level, "trace, debug, info, warn, error, critical, off");
-  transport::FastDdsBusConfig cli_bus;
-  transport::add_bus_options(app, cli_bus);
-  CLI11_PARSE(app, argc, argv);
+  if (auto code = service_app.parse(argc, argv)) return *code;
 
   // The config file first, then the flags over it.
+  const std::string& config_path = service_app.config_path();
   can_bridge::CanLinkConfig link;
-  transport::FastDdsBusConfig bus_config;
   std::string level = "info";
   int health_ms = 5000;
   const auto read_bridge = [&](const YAML::Node& r) -> core::Status {
@@ -73,37 +59,34 @@ int main(int argc, char** argv) {
     }
     return {};
   };
-  if (core::Status st = transport::load_service_config(config_path, read_bridge, app, cli_bus,
-                                                       kService, bus_config);
-      !st.ok()) {
-    return fail(kExitBadConfig, st.message());
+  if (core::Status st = service_app.load_config(read_bridge); !st.ok()) {
+    return fail(kExitUsage, st.message());
   }
-  if (!log_level.empty()) level = log_level;
   if (!interface.empty()) link.interface = interface;
   if (app.count("--health-interval-ms") > 0) health_ms = health_interval_ms;
-  if (health_ms <= 0) return fail(kExitBadConfig, "health_interval_ms must be > 0");
+  if (health_ms <= 0) return fail(kExitUsage, "health_interval_ms must be > 0");
   if (!node_flags.empty()) {
     link.nodes.clear();
     for (const std::string& text : node_flags) {
       auto pair = can_bridge::parse_node_assignment(text);
-      if (!pair.ok()) return fail(kExitBadConfig, pair.status().message());
+      if (!pair.ok()) return fail(kExitUsage, pair.status().message());
       link.nodes.push_back(pair.value());
     }
   }
   if (tools.empty()) tools.push_back("tool-1");
   auto nodes = can_bridge::make_node_map(link, tools);
-  if (!nodes.ok()) return fail(kExitBadConfig, nodes.status().message());
+  if (!nodes.ok()) return fail(kExitUsage, nodes.status().message());
 
-  auto logger = runtime::make_service_logger(kService, level);
-  if (!logger.ok()) return fail(kExitBadConfig, logger.status().message());
+  auto logger = service_app.make_logger(level);
+  if (!logger.ok()) return fail(kExitUsage, logger.status().message());
   auto log = logger.value();
 
-  auto bus = transport::make_fastdds_bus(bus_config);
-  if (!bus.ok()) return fail(kExitFailure, bus.status().message());
+  auto bus = transport::make_fastdds_bus(bus_options.config());
+  if (!bus.ok()) return fail(service::exit_code_for_open(bus.status()), bus.status().message());
   auto sample_writer = bus.value()->raw_sample_writer();
-  if (!sample_writer.ok()) return fail(kExitFailure, sample_writer.status().message());
+  if (!sample_writer.ok()) return fail(kExitUnavailable, sample_writer.status().message());
   auto health_writer = bus.value()->health_writer();
-  if (!health_writer.ok()) return fail(kExitFailure, health_writer.status().message());
+  if (!health_writer.ok()) return fail(kExitUnavailable, health_writer.status().message());
 
   can::SocketCanOptions port_options;
   port_options.interface = link.interface;
@@ -132,7 +115,7 @@ int main(int argc, char** argv) {
   config.health_interval = std::chrono::milliseconds(health_ms);
   auto bridge = can_bridge::CanBridge::create(config, open_port, *sample_writer.value(),
                                               health_writer.value().get(), log);
-  if (!bridge.ok()) return fail(kExitBadConfig, bridge.status().message());
+  if (!bridge.ok()) return fail(kExitUsage, bridge.status().message());
 
   std::string node_list;
   for (std::uint8_t node : config.nodes.node_ids()) {
@@ -146,7 +129,7 @@ int main(int argc, char** argv) {
                          std::chrono::milliseconds(std::llround(wait_for_readers_s * 1000.0));
     while (sample_writer.value()->matched_readers() == 0 &&
            std::chrono::steady_clock::now() < give_up &&
-           !shutdown.wait_for(std::chrono::milliseconds(10))) {
+           !service_app.shutdown().wait_for(std::chrono::milliseconds(10))) {
     }
     if (sample_writer.value()->matched_readers() == 0) {
       log->warn("no reader of the raw samples after {} s: reading the bus anyway",
@@ -155,10 +138,12 @@ int main(int argc, char** argv) {
   }
   log->info("reading {} for {} (kernel filters {})", link.interface, node_list,
             link.kernel_filters ? "on" : "off");
-  bridge.value()->run([&] { return shutdown.wait_for(std::chrono::milliseconds(0)); });
+  bridge.value()->run(
+      [&] { return service_app.shutdown().wait_for(std::chrono::milliseconds(0)); });
   if (!sample_writer.value()->wait_for_acknowledgments(std::chrono::seconds(5))) {
     log->warn("the last samples were not acknowledged by every reader within 5 s");
   }
-  if (shutdown.signal_number() != 0) log->info("stopped by signal {}", shutdown.signal_number());
-  return 0;
+  if (service_app.shutdown().signal_number() != 0)
+    log->info("stopped by signal {}", service_app.shutdown().signal_number());
+  return service::kExitOk;
 }

@@ -7,6 +7,6 @@ target_link_libraries(mwd_depth PUBLIC mwd::acquisition mwd::core PRIVATE mwd_wa
 if(TARGET mwd::transport_fastdds)
   add_executable(mwd-rig-depth main.cpp)
   target_link_libraries(mwd-rig-depth PRIVATE
-    mwd::depth mwd::acquisition mwd::transport_fastdds mwd::runtime CLI11::CLI11 mwd_version
+    mwd::depth mwd::acquisition mwd::service_bus mwd_version
     mwd_warnings)
 endif()

@@ -4,7 +4,6 @@
 #include <poll.h>
 #include <unistd.h>
 
-#include <CLI/CLI.hpp>
 #include <chrono>
 #include <cmath>
 #include <iostream>
@@ -14,19 +13,12 @@
 #include "mwd/acquisition/scenario.hpp"
 #include "mwd/depth/drilling_profile.hpp"
 #include "mwd/runtime/clock.hpp"
-#include "mwd/runtime/logging.hpp"
-#include "mwd/runtime/shutdown.hpp"
+#include "mwd/runtime/peer_text.hpp"
 #include "mwd/runtime/yaml_config.hpp"
-#include "mwd/transport/fastdds_bus.hpp"
+#include "mwd/service/bus_options.hpp"
+#include "mwd/service/service_app.hpp"
 
 namespace {
-
-constexpr const char* kService = "mwd-rig-depth";
-
-int fail(int code, const std::string& message) {
-  std::cerr << kService << ": error: " << message << '\n';
-  return code;
-}
 
 // A depth typed by hand: a finite number of metres >= 0, nothing else on the line.
 std::optional<double> parse_depth(const std::string& line) {
@@ -46,18 +38,20 @@ std::optional<double> parse_depth(const std::string& line) {
 
 int main(int argc, char** argv) {
   using namespace mwd;
-  runtime::ShutdownSignal shutdown;
-
-  CLI::App app{"The rig's depth on the bus: simulated from a scenario, or entered by hand",
-               kService};
-  app.set_version_flag("--version", std::string(kService) + " " + MWD_VERSION);
-  std::string config_path, scenario_path, tool, well_id = "well-1", log_level = "info";
+  using service::kExitUsage;
+  service::ServiceApp service_app{
+      "mwd-rig-depth", "The rig's depth on the bus: simulated from a scenario, or entered by hand"};
+  service::BusOptions bus_options{service_app};
+  CLI::App& app = service_app.cli();
+  const auto fail = [&service_app](int code, const std::string& message) {
+    return service_app.fail(code, message);
+  };
+  std::string scenario_path, tool, well_id = "well-1", log_level = "info";
   depth::DrillingProfile profile;
   double rate_hz = 1.0;
   std::optional<double> set_depth;
   bool manual = false;
   std::uint64_t count = 0;
-  app.add_option("--config", config_path, "YAML config file")->check(CLI::ExistingFile);
   app.add_option("--scenario", scenario_path,
                  "simulate from this scenario (default: the embedded demo scenario)");
   app.add_option("--tool", tool,
@@ -70,12 +64,9 @@ int main(int argc, char** argv) {
   auto* set_option = app.add_option("--set", set_depth, "hold this bit depth (m), entered by hand");
   app.add_flag("--manual", manual, "read bit depths (m) from stdin, one per line")
       ->excludes(set_option);
-  app.add_option("--log-level", log_level, "trace, debug, info, warn, error, critical, off");
-  transport::FastDdsBusConfig cli_bus;
-  transport::add_bus_options(app, cli_bus);
-  CLI11_PARSE(app, argc, argv);
+  if (auto code = service_app.parse(argc, argv)) return *code;
 
-  transport::FastDdsBusConfig bus_config;
+  const std::string& config_path = service_app.config_path();
   const auto read_depth = [&](const YAML::Node& r) -> core::Status {
     if (!r || r.IsNull()) return {};
     for (core::Status st :
@@ -99,20 +90,18 @@ int main(int argc, char** argv) {
     }
     return {};
   };
-  if (auto st = transport::load_service_config(config_path, read_depth, app, cli_bus, kService,
-                                               bus_config);
-      !st.ok()) {
-    return fail(2, st.message());
-  }
-  if (well_id.empty()) return fail(2, "the well id must not be empty");
-  if (auto st = depth::check_profile(profile); !st.ok()) return fail(2, st.message());
-  if (!(rate_hz > 0.0) || !std::isfinite(rate_hz)) return fail(2, "rate_hz must be positive");
+  if (auto st = service_app.load_config(read_depth); !st.ok())
+    return fail(kExitUsage, st.message());
+  if (well_id.empty()) return fail(kExitUsage, "the well id must not be empty");
+  if (auto st = depth::check_profile(profile); !st.ok()) return fail(kExitUsage, st.message());
+  if (!(rate_hz > 0.0) || !std::isfinite(rate_hz))
+    return fail(kExitUsage, "rate_hz must be positive");
   if (set_depth && (!std::isfinite(*set_depth) || *set_depth < 0.0)) {
-    return fail(2, "--set: a depth is a finite number of metres >= 0");
+    return fail(kExitUsage, "--set: a depth is a finite number of metres >= 0");
   }
 
-  auto logger = runtime::make_service_logger(kService, log_level);
-  if (!logger.ok()) return fail(2, logger.status().message());
+  auto logger = service_app.make_logger(log_level);
+  if (!logger.ok()) return fail(kExitUsage, logger.status().message());
   auto log = logger.value();
 
   // The simulated tool, before DDS starts: a bad scenario stops here.
@@ -121,16 +110,17 @@ int main(int argc, char** argv) {
   if (!set_depth && !manual) {
     auto loaded = scenario_path.empty() ? acquisition::load_embedded_demo_scenario()
                                         : acquisition::load_scenario_file(scenario_path);
-    if (!loaded.ok()) return fail(2, loaded.status().message());
+    if (!loaded.ok()) return fail(kExitUsage, loaded.status().message());
     scenario = std::move(loaded).value();
     program = tool.empty() ? &scenario->tools.front() : scenario->find_tool(tool);
-    if (program == nullptr) return fail(2, "no tool '" + tool + "' in " + scenario->origin);
+    if (program == nullptr)
+      return fail(kExitUsage, "no tool '" + tool + "' in " + scenario->origin);
   }
 
-  auto bus = transport::make_fastdds_bus(bus_config);
-  if (!bus.ok()) return fail(1, bus.status().message());
+  auto bus = transport::make_fastdds_bus(bus_options.config());
+  if (!bus.ok()) return fail(service::exit_code_for_open(bus.status()), bus.status().message());
   auto writer = bus.value()->rig_depth_writer();
-  if (!writer.ok()) return fail(1, writer.status().message());
+  if (!writer.ok()) return fail(service::kExitUnavailable, writer.status().message());
 
   const auto publish = [&](double bit_depth_m, const char* source) {
     transport::RigDepthMsg msg;
@@ -150,13 +140,13 @@ int main(int argc, char** argv) {
     // Held for late joiners (the topic is durable) until stopped.
     publish(*set_depth, "manual");
     log->info("holding bit depth {:.2f} m for well {}", *set_depth, well_id);
-    while (!shutdown.wait_for(std::chrono::milliseconds(500))) {
+    while (!service_app.shutdown().wait_for(std::chrono::milliseconds(500))) {
     }
   } else if (manual) {
     log->info("well {}: type the bit depth in metres, one per line", well_id);
     std::string line;
     std::uint64_t line_number = 0;
-    while (!shutdown.wait_for(std::chrono::milliseconds(0))) {
+    while (!service_app.shutdown().wait_for(std::chrono::milliseconds(0))) {
       pollfd in{STDIN_FILENO, POLLIN, 0};
       if (poll(&in, 1, 200) <= 0) continue;
       if (!std::getline(std::cin, line)) break;  // end of input: keep nothing running
@@ -164,8 +154,8 @@ int main(int argc, char** argv) {
       if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
       const auto depth = parse_depth(line);
       if (!depth) {
-        std::cerr << kService << ": line " << line_number << ": '" << line
-                  << "' is not a depth in metres (>= 0); ignored\n";
+        log->warn("line {}: '{}' is not a depth in metres (>= 0); ignored", line_number,
+                  runtime::escape_for_log(line));
         continue;
       }
       if (publish(*depth, "manual")) log->info("bit depth {:.2f} m", *depth);
@@ -179,7 +169,7 @@ int main(int argc, char** argv) {
       const auto due = start + n * period;
       bool stopped = false;
       while (std::chrono::steady_clock::now() < due) {
-        if (shutdown.wait_for(std::chrono::milliseconds(10))) {
+        if (service_app.shutdown().wait_for(std::chrono::milliseconds(10))) {
           stopped = true;
           break;
         }
@@ -192,5 +182,5 @@ int main(int argc, char** argv) {
   if (!writer.value()->wait_for_acknowledgments(std::chrono::seconds(5))) {
     log->warn("the last depth was not acknowledged by every reader within 5 s");
   }
-  return 0;
+  return service::kExitOk;
 }

@@ -34,8 +34,8 @@ target_link_libraries(mwd_recorder_dds
 
 add_executable(mwd-record record_main.cpp)
 target_link_libraries(mwd-record PRIVATE
-  mwd::recorder mwd::recorder_dds mwd::runtime CLI11::CLI11 mwd_version mwd_warnings)
+  mwd::recorder mwd::recorder_dds mwd::service_bus mwd_version mwd_warnings)
 
 add_executable(mwd-replay replay_main.cpp)
 target_link_libraries(mwd-replay PRIVATE
-  mwd::recorder mwd::recorder_dds mwd::runtime CLI11::CLI11 mwd_version mwd_warnings)
+  mwd::recorder mwd::recorder_dds mwd::service_bus mwd_version mwd_warnings)

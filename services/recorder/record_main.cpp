@@ -1,10 +1,8 @@
 // mwd-record: records rig topics from the DDS bus to MCAP files (schema omgidl + IDL text,
 // message encoding cdr, the payload as received), flushing a chunk at least every second so
 // that a recorder killed without warning leaves its complete chunks readable.
-#include <CLI/CLI.hpp>
 #include <chrono>
 #include <cmath>
-#include <iostream>
 #include <memory>
 #include <string>
 #include <vector>
@@ -15,45 +13,38 @@
 #include "mwd/recorder/record_writer.hpp"
 #include "mwd/recorder/recorder_config.hpp"
 #include "mwd/runtime/clock.hpp"
-#include "mwd/runtime/logging.hpp"
-#include "mwd/runtime/shutdown.hpp"
-#include "mwd/runtime/yaml_config.hpp"
-#include "mwd/transport/fastdds_bus.hpp"
+#include "mwd/service/bus_options.hpp"
+#include "mwd/service/service_app.hpp"
 #include "mwd/transport/fastdds_topics.hpp"
 
 namespace {
-
-constexpr const char* kService = "mwd-record";
-constexpr int kExitBadConfig = 2;
-constexpr int kExitFailure = 1;
 
 constexpr const char* kDescription = R"(Records rig topics to an MCAP file (eProsima DDS Record &
 Replay's layout: schema = DDS type name with the IDL text, channel = DDS topic with its QoS,
 messages = CDR payloads as received, log time = reception, publish time = source timestamp).
 Chunks reach the disk at least every flush interval; SIGINT/SIGTERM close the file with its
-summary. Flags override the config file. Exit status 2 on a bad config, 1 when the bus or the
-file fails or a sample was dropped.)";
+summary. Flags override the config file.)";
 
-int fail(int code, const std::string& message) {
-  std::cerr << kService << ": error: " << message << '\n';
-  return code;
-}
+const std::vector<mwd::service::ExitCodeNote> kNotes{
+    {mwd::service::kExitFailure, "the file failed or a received sample was not written"}};
 
 }  // namespace
 
 int main(int argc, char** argv) {
   using namespace mwd;
-  runtime::ShutdownSignal shutdown;  // first, before any thread starts
-
-  CLI::App app{kDescription, kService};
-  app.set_version_flag("--version", std::string(kService) + " " + MWD_VERSION);
-  std::string config_path;
-  std::optional<std::string> log_level, output, compression;
+  using service::kExitFailure;
+  using service::kExitUsage;
+  // First, before any thread starts.
+  service::ServiceApp service_app{"mwd-record", kDescription, kNotes};
+  service::BusOptions bus_options{service_app};
+  CLI::App& app = service_app.cli();
+  const auto fail = [&service_app](int code, const std::string& message) {
+    return service_app.fail(code, message);
+  };
+  std::optional<std::string> output, compression;
   std::vector<std::string> topics;
   std::optional<std::uint64_t> chunk_size;
   std::optional<double> split_size_mb, split_duration_s, duration_s, flush_interval_s;
-  app.add_option("--config", config_path, "YAML config file")->check(CLI::ExistingFile);
-  app.add_option("--log-level", log_level, "trace, debug, info, warn, error, critical, off");
   app.add_option("--output,-o", output, "output file (default rig-<UTC timestamp>.mcap)");
   app.add_option("--topic", topics, "record this topic (repeatable; default every rig topic)");
   app.add_option("--compression", compression, "zstd | lz4 | none (default zstd)")
@@ -70,23 +61,17 @@ int main(int argc, char** argv) {
   app.add_option("--flush-interval-s", flush_interval_s,
                  "a chunk reaches the disk at least this often (default 1)")
       ->check(CLI::PositiveNumber);
-  transport::FastDdsBusConfig cli_bus;
-  transport::add_bus_options(app, cli_bus);
-  CLI11_PARSE(app, argc, argv);
+  if (auto code = service_app.parse(argc, argv)) return *code;
 
   // The config file first, then the flags over it.
   recorder::RecordConfig config;
-  transport::FastDdsBusConfig bus_config;
-  if (auto s = transport::load_service_config(
-          config_path,
-          [&](const YAML::Node& root) {
-            return recorder::read_record_config(root, config, config_path);
-          },
-          app, cli_bus, kService, bus_config);
+  transport::FastDdsBusConfig& bus_config = bus_options.config();
+  if (auto s = service_app.load_config([&](const YAML::Node& root) {
+        return recorder::read_record_config(root, config, service_app.config_path());
+      });
       !s.ok()) {
-    return fail(kExitBadConfig, s.message());
+    return fail(kExitUsage, s.message());
   }
-  if (log_level) config.log_level = *log_level;
   if (output) config.output = *output;
   if (!topics.empty()) config.topics = topics;
   if (compression) config.compression = *compression;
@@ -96,7 +81,7 @@ int main(int argc, char** argv) {
   if (duration_s) config.duration_s = *duration_s;
   if (flush_interval_s) config.flush_interval_s = *flush_interval_s;
   if (auto s = recorder::validate_record_config(config); !s.ok()) {
-    return fail(kExitBadConfig, s.message());
+    return fail(kExitUsage, s.message());
   }
   if (config.topics.empty()) {
     for (const auto& t : transport::fastdds_topics()) config.topics.push_back(t.topic);
@@ -104,13 +89,12 @@ int main(int argc, char** argv) {
   if (config.output.empty())
     config.output = recorder::default_output_name(runtime::wall_clock_ns());
 
-  auto logger = runtime::make_service_logger(kService, config.log_level);
-  if (!logger.ok()) return fail(kExitBadConfig, logger.status().message());
+  auto logger = service_app.make_logger(config.log_level);
+  if (!logger.ok()) return fail(kExitUsage, logger.status().message());
   auto log = logger.value();
-  bus_config.logger = log;
 
   auto dds = recorder::DdsRecorder::create(bus_config, config.topics);
-  if (!dds.ok()) return fail(kExitFailure, dds.status().message());
+  if (!dds.ok()) return fail(service::exit_code_for_open(dds.status()), dds.status().message());
   recorder::DdsRecorder& rec = **dds;
 
   recorder::RecordWriterOptions options;
@@ -122,21 +106,22 @@ int main(int argc, char** argv) {
       static_cast<std::int64_t>(std::llround(config.split_duration_s * 1e9));
   options.flush_interval_ns =
       static_cast<std::int64_t>(std::llround(config.flush_interval_s * 1e9));
-  options.library = std::string(kService) + " " + MWD_VERSION;
+  options.library = service_app.name() + " " + MWD_VERSION;
   auto writer = recorder::RecordWriter::open(options, rec.topics(), runtime::monotonic_ns());
   if (!writer.ok()) return fail(kExitFailure, writer.status().message());
   recorder::RecordQueue queue(std::move(writer).value(), log);
 
-  if (auto s = rec.start(queue); !s.ok()) return fail(kExitFailure, s.message());
+  if (auto s = rec.start(queue); !s.ok()) return fail(service::kExitUnavailable, s.message());
   log->info("recording {} topic(s) on domain {} to {}", config.topics.size(), bus_config.domain_id,
             config.output);
 
   const auto started = std::chrono::steady_clock::now();
   const auto limit = std::chrono::nanoseconds(static_cast<std::int64_t>(config.duration_s * 1e9));
-  while (!shutdown.wait_for(std::chrono::milliseconds(100))) {
+  while (!service_app.shutdown().wait_for(std::chrono::milliseconds(100))) {
     if (config.duration_s > 0.0 && std::chrono::steady_clock::now() - started >= limit) break;
   }
-  if (shutdown.signal_number() != 0) log->info("signal {}: stopping", shutdown.signal_number());
+  if (service_app.shutdown().signal_number() != 0)
+    log->info("signal {}: stopping", service_app.shutdown().signal_number());
 
   // No more samples, then everything queued to disk, then the summary.
   rec.stop();
@@ -161,5 +146,5 @@ int main(int argc, char** argv) {
     return fail(kExitFailure,
                 std::to_string(received - written) + " received sample(s) not written");
   }
-  return 0;
+  return service::kExitOk;
 }

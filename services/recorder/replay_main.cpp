@@ -3,12 +3,9 @@
 // replayed as far as they can be read, and the damage is reported.
 #include <time.h>
 
-#include <CLI/CLI.hpp>
 #include <cerrno>
 #include <chrono>
-#include <cstdio>
 #include <fstream>
-#include <iostream>
 #include <map>
 #include <set>
 #include <string>
@@ -19,30 +16,24 @@
 #include "mwd/recorder/recorder_config.hpp"
 #include "mwd/recorder/replay_plan.hpp"
 #include "mwd/runtime/clock.hpp"
-#include "mwd/runtime/logging.hpp"
-#include "mwd/runtime/shutdown.hpp"
-#include "mwd/runtime/yaml_config.hpp"
-#include "mwd/transport/fastdds_bus.hpp"
+#include "mwd/runtime/peer_text.hpp"
+#include "mwd/service/bus_options.hpp"
+#include "mwd/service/service_app.hpp"
 
 namespace {
-
-constexpr const char* kService = "mwd-replay";
-constexpr int kExitFailure = 1;
-constexpr int kExitBadConfig = 2;
-constexpr int kExitIncomplete = 3;
 
 constexpr const char* kDescription = R"(Replays an MCAP file onto the rig's DDS topics: each
 channel of a rig topic is published with the rig's type and writer QoS profile; send times
 follow the recorded log times (t0 + (log_time - first log_time) / rate, from absolute
 deadlines, so pacing does not drift). A channel of an unknown schema is refused and the rest
-replayed; a truncated or damaged file is replayed as far as it can be read. Exit status 0 when
-everything was replayed, 3 when some of it could not be (damage, refused channels, failed
-sends: all reported), 2 on a bad config, 1 when the file is not MCAP or the bus fails.)";
+replayed; a truncated or damaged file is replayed as far as it can be read.)";
 
-int fail(int code, const std::string& message) {
-  std::cerr << kService << ": error: " << message << '\n';
-  return code;
-}
+const std::vector<mwd::service::ExitCodeNote> kNotes{
+    {mwd::service::kExitOk, "everything was replayed"},
+    {mwd::service::kExitFailure, "the file is not MCAP or nothing in it can be replayed"},
+    {mwd::service::kExitIncomplete,
+     "some of the file could not be replayed (damage, refused channels, failed sends: all "
+     "reported)"}};
 
 // Sleeps until a monotonic deadline, waking every 100 ms to notice a stop; false on a stop.
 bool sleep_until(std::int64_t deadline_ns, mwd::runtime::ShutdownSignal& shutdown) {
@@ -67,18 +58,21 @@ bool sleep_until(std::int64_t deadline_ns, mwd::runtime::ShutdownSignal& shutdow
 
 int main(int argc, char** argv) {
   using namespace mwd;
-  runtime::ShutdownSignal shutdown;  // first, before any thread starts
-
-  CLI::App app{kDescription, kService};
-  app.set_version_flag("--version", std::string(kService) + " " + MWD_VERSION);
-  std::string input, config_path, timing_report;
-  std::optional<std::string> log_level;
+  using service::kExitFailure;
+  using service::kExitIncomplete;
+  using service::kExitUsage;
+  // First, before any thread starts.
+  service::ServiceApp service_app{"mwd-replay", kDescription, kNotes};
+  service::BusOptions bus_options{service_app};
+  CLI::App& app = service_app.cli();
+  const auto fail = [&service_app](int code, const std::string& message) {
+    return service_app.fail(code, message);
+  };
+  std::string input, timing_report;
   std::vector<std::string> topics;
   std::optional<double> rate, start_offset_s, duration_s, wait_for_readers_s, ack_timeout_s;
   bool as_fast_as_possible = false, loop = false, progress = false;
   app.add_option("input", input, "the MCAP file")->required();
-  app.add_option("--config", config_path, "YAML config file")->check(CLI::ExistingFile);
-  app.add_option("--log-level", log_level, "trace, debug, info, warn, error, critical, off");
   app.add_option("--topic", topics, "replay only this topic (repeatable)");
   app.add_option("--rate", rate, "time scale: 2 = twice as fast; 0 = as fast as possible")
       ->check(CLI::NonNegativeNumber);
@@ -97,22 +91,16 @@ int main(int argc, char** argv) {
   app.add_flag("--progress", progress, "a line per second on stderr: sent, position / duration");
   app.add_option("--timing-report", timing_report,
                  "write log_time_ns,scheduled_ns,actual_ns per message (CSV; ns from the start)");
-  transport::FastDdsBusConfig cli_bus;
-  transport::add_bus_options(app, cli_bus);
-  CLI11_PARSE(app, argc, argv);
+  if (auto code = service_app.parse(argc, argv)) return *code;
 
   recorder::ReplayConfig config;
-  transport::FastDdsBusConfig bus_config;
-  if (auto s = transport::load_service_config(
-          config_path,
-          [&](const YAML::Node& root) {
-            return recorder::read_replay_config(root, config, config_path);
-          },
-          app, cli_bus, kService, bus_config);
+  transport::FastDdsBusConfig& bus_config = bus_options.config();
+  if (auto s = service_app.load_config([&](const YAML::Node& root) {
+        return recorder::read_replay_config(root, config, service_app.config_path());
+      });
       !s.ok()) {
-    return fail(kExitBadConfig, s.message());
+    return fail(kExitUsage, s.message());
   }
-  if (log_level) config.log_level = *log_level;
   if (!topics.empty()) config.topics = topics;
   if (rate) config.rate = *rate;
   if (as_fast_as_possible) config.rate = 0.0;
@@ -123,12 +111,11 @@ int main(int argc, char** argv) {
   if (ack_timeout_s) config.ack_timeout_s = *ack_timeout_s;
   if (progress) config.progress = true;
   if (auto s = recorder::validate_replay_config(config); !s.ok()) {
-    return fail(kExitBadConfig, s.message());
+    return fail(kExitUsage, s.message());
   }
-  auto logger = runtime::make_service_logger(kService, config.log_level);
-  if (!logger.ok()) return fail(kExitBadConfig, logger.status().message());
+  auto logger = service_app.make_logger(config.log_level);
+  if (!logger.ok()) return fail(kExitUsage, logger.status().message());
   auto log = logger.value();
-  bus_config.logger = log;
 
   auto opened = mcap::Reader::open(input);
   if (!opened.ok()) return fail(kExitFailure, opened.status().message());
@@ -139,7 +126,7 @@ int main(int argc, char** argv) {
   const auto report_problems = [&] {
     const auto& problems = reader.problems();
     for (; problems_reported < problems.size(); ++problems_reported) {
-      log->error("{}: {}", input, problems[problems_reported]);
+      log->error("{}: {}", input, runtime::escape_for_log(problems[problems_reported]));
       incomplete = true;
     }
   };
@@ -151,29 +138,34 @@ int main(int argc, char** argv) {
   if (auto missing = recorder::unmatched_topics(info, filter); !missing.empty()) {
     std::string names;
     for (const auto& m : missing) names += " " + m;
-    return fail(kExitBadConfig, "--topic names no channel of " + input + ":" + names);
+    return fail(kExitUsage, "--topic names no channel of " + input + ":" + names);
   }
 
   const recorder::ReplayWindow window =
       recorder::replay_window(info, config.start_offset_s, config.duration_s);
   if (info.message_count > 0 && window.start_ns > info.end_time_ns) {
-    return fail(kExitBadConfig, "--start-offset-s " + std::to_string(config.start_offset_s) +
-                                    " is past the end of " + input);
+    return fail(kExitUsage, "--start-offset-s " + std::to_string(config.start_offset_s) +
+                                " is past the end of " + input);
   }
   auto replayer = recorder::DdsReplayer::create(bus_config);
-  if (!replayer.ok()) return fail(kExitFailure, replayer.status().message());
+  if (!replayer.ok()) {
+    return fail(service::exit_code_for_open(replayer.status()), replayer.status().message());
+  }
   recorder::DdsReplayer& out = **replayer;
   std::set<std::string> replayed_topics;
   std::map<std::uint16_t, std::string> channel_topic;
   for (const recorder::ChannelDecision& d : recorder::plan_channels(info, filter)) {
     if (d.kind == recorder::ChannelDecision::Kind::kFilteredOut) continue;
     if (d.kind == recorder::ChannelDecision::Kind::kRefused) {
-      log->error("channel {} ({}): not replayed: {}", d.channel_id, d.topic, d.reason);
+      // Topic and reason quote the file: escaped.
+      log->error("channel {} ({}): not replayed: {}", d.channel_id,
+                 runtime::escape_for_log(d.topic), runtime::escape_for_log(d.reason));
       incomplete = true;
       continue;
     }
     if (auto s = out.add_channel(d.channel_id, d.topic, d.type_name); !s.ok()) {
-      log->error("channel {} ({}): not replayed: {}", d.channel_id, d.topic, s.message());
+      log->error("channel {} ({}): not replayed: {}", d.channel_id,
+                 runtime::escape_for_log(d.topic), runtime::escape_for_log(s.message()));
       incomplete = true;
       continue;
     }
@@ -185,7 +177,7 @@ int main(int argc, char** argv) {
 
   const auto missing = out.wait_for_readers(
       std::chrono::milliseconds(static_cast<std::int64_t>(config.wait_for_readers_s * 1000)),
-      [&] { return shutdown.stop_requested(); });
+      [&] { return service_app.shutdown().stop_requested(); });
   for (const auto& topic : missing) log->warn("{}: no reader matched; publishing anyway", topic);
 
   std::ofstream timing;
@@ -224,7 +216,7 @@ int main(int argc, char** argv) {
             first_log = m.log_time_ns;
           }
           const std::int64_t deadline = pacer.deadline_ns(m.log_time_ns, now);
-          if (!sleep_until(deadline, shutdown)) {
+          if (!sleep_until(deadline, service_app.shutdown())) {
             stopped = true;
             return false;
           }
@@ -242,15 +234,14 @@ int main(int argc, char** argv) {
           }
           if (config.progress && actual >= next_progress) {
             next_progress = actual + 1'000'000'000;
-            std::fprintf(stderr, "%s: %llu sent, %.1f s / %.1f s\n", kService,
-                         static_cast<unsigned long long>(sent),
-                         static_cast<double>(m.log_time_ns - window.start_ns) / 1e9, span_s);
+            log->info("{} sent, {:.1f} s / {:.1f} s", sent,
+                      static_cast<double>(m.log_time_ns - window.start_ns) / 1e9, span_s);
           }
           return true;
         });
     if (!read_status.ok()) return fail(kExitFailure, read_status.message());
     report_problems();
-    if (shutdown.stop_requested()) stopped = true;
+    if (service_app.shutdown().stop_requested()) stopped = true;
   } while (config.loop && !stopped);
 
   if (!out.wait_for_acknowledgments(
@@ -260,12 +251,12 @@ int main(int argc, char** argv) {
   for (const auto& [topic, count] : sent_per_topic) log->info("{}: {} sent", topic, count);
   log->info("total: {} sent, {} failed{}", sent, failed, stopped ? " (stopped)" : "");
   if (stats.count() > 0) {
-    std::fprintf(stderr,
-                 "%s: timing (actual - scheduled) over %zu messages: p50 %.3f ms, p99 %.3f ms, "
-                 "max %.3f ms\n",
-                 kService, stats.count(), static_cast<double>(stats.quantile_ns(0.5)) / 1e6,
-                 static_cast<double>(stats.quantile_ns(0.99)) / 1e6,
-                 static_cast<double>(stats.max_ns()) / 1e6);
+    log->info(
+        "timing (actual - scheduled) over {} messages: p50 {:.3f} ms, p99 {:.3f} ms, "
+        "max {:.3f} ms",
+        stats.count(), static_cast<double>(stats.quantile_ns(0.5)) / 1e6,
+        static_cast<double>(stats.quantile_ns(0.99)) / 1e6,
+        static_cast<double>(stats.max_ns()) / 1e6);
   }
   if (timing.is_open()) {
     timing.flush();
@@ -273,8 +264,7 @@ int main(int argc, char** argv) {
   }
   if (failed > 0) incomplete = true;
   if (incomplete) {
-    std::cerr << kService << ": replayed what could be read; see the errors above\n";
-    return kExitIncomplete;
+    return fail(kExitIncomplete, "replayed what could be read; see the errors above");
   }
-  return 0;
+  return service::kExitOk;
 }

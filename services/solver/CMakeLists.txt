@@ -12,6 +12,5 @@ target_link_libraries(mwd_solver
 
 if(MWD_WITH_FASTDDS)
   add_executable(mwd-solver main.cpp)
-  target_link_libraries(mwd-solver PRIVATE mwd::solver mwd::runtime mwd::transport_fastdds
-    CLI11::CLI11 mwd_version mwd_warnings)
+  target_link_libraries(mwd-solver PRIVATE mwd::solver mwd::service_bus mwd_version mwd_warnings)
 endif()

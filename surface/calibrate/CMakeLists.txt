@@ -11,9 +11,8 @@ add_library(mwd_calibrate_lib
 add_library(mwd::calibrate_lib ALIAS mwd_calibrate_lib)
 target_include_directories(mwd_calibrate_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(mwd_calibrate_lib
-  PUBLIC mwd::core mwd::transport spdlog::spdlog yaml-cpp
+  PUBLIC mwd::core mwd::transport mwd::service_cli spdlog::spdlog yaml-cpp
   PRIVATE mwd::common mwd::solver mwd::runtime nlohmann_json::nlohmann_json mwd_warnings)
 
 add_executable(mwd-calibrate main.cpp)
-target_link_libraries(mwd-calibrate PRIVATE mwd::calibrate_lib mwd::runtime
-  mwd::transport_fastdds CLI11::CLI11 mwd_version mwd_warnings)
+target_link_libraries(mwd-calibrate PRIVATE mwd::calibrate_lib mwd::service_bus mwd_version mwd_warnings)

@@ -14,15 +14,17 @@
 #include <yaml-cpp/yaml.h>
 
 #include "mwd/core/status.hpp"
+#include "mwd/service/exit_codes.hpp"
 
 namespace mwd::calibrate {
 
-// Exit status of mwd-calibrate.
-inline constexpr int kExitOk = 0;
-inline constexpr int kExitFailure = 1;        // the bus, the output file or publishing failed
-inline constexpr int kExitUsage = 2;          // bad flags, config or input data
-inline constexpr int kExitRefused = 3;        // too few or too poorly spread samples
-inline constexpr int kExitInterrupted = 130;  // SIGINT/SIGTERM or 'q' before a calibration
+// Exit status of mwd-calibrate: the standard codes (mwd/service/exit_codes.hpp).
+inline constexpr int kExitOk = service::kExitOk;
+inline constexpr int kExitFailure = service::kExitFailure;  // the output file or publishing failed
+inline constexpr int kExitUsage = service::kExitUsage;      // bad flags, config or input data
+inline constexpr int kExitUnavailable = service::kExitUnavailable;  // the bus could not start
+inline constexpr int kExitRefused = service::kExitIncomplete;  // too few or poorly spread samples
+inline constexpr int kExitInterrupted = service::kExitInterrupted;  // SIGINT/SIGTERM or 'q' first
 
 enum class Method { kEllipsoid, kTurntable };
 core::Result<Method> parse_method(const std::string& name);

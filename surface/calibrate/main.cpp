@@ -1,19 +1,19 @@
 // mwd-calibrate: magnetometer calibration of one tool, from the bus or a CSV file.
 #include <unistd.h>
 
-#include <CLI/CLI.hpp>
 #include <cstdint>
 #include <iostream>
 #include <optional>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "calibrate_config.hpp"
 #include "calibrate_run.hpp"
-#include "mwd/runtime/logging.hpp"
-#include "mwd/runtime/shutdown.hpp"
+#include "mwd/runtime/peer_text.hpp"
 #include "mwd/runtime/yaml_config.hpp"
-#include "mwd/transport/fastdds_bus.hpp"
+#include "mwd/service/bus_options.hpp"
+#include "mwd/service/service_app.hpp"
 #include "sample_sources.hpp"
 
 namespace {
@@ -26,7 +26,7 @@ hx,hy,hz raw counts; other columns such as ax_deg,ay_deg are ignored).
 --method ellipsoid (default): turn the tool freely through every orientation while --samples
   (default 300) or --seconds of samples are collected; the progress line shows the coverage of
   the 26 orientation sectors and names the sensor directions not yet seen along the Earth's
-  field. Enter (on a terminal) stops early. The fit is refused (exit 3, with the reason) when
+  field. Enter (on a terminal) stops early. The fit is refused (exit 4, with the reason) when
   there are too few samples or they cover too little of the sphere. The report gives the
   residual RMS (nT), the field, the coverage and the sample count; with --ref-field-nt the
   calibration is scaled to it and the field the sensor gain gives is shown beside it.
@@ -48,34 +48,31 @@ also save the file with --output and configure it in the solver's `calibrations:
 Prompts and progress go to stderr, the report (text, or JSON with --json) to stdout.
 Config file keys (flags override): log_level, bus (domain_id, qos_file, participant_profile,
 ...), calibrate (tool, method, samples, seconds, per_step, ref_field_nt, ref_dip_deg,
-counts_per_gauss, min_samples, min_coverage_pct, output, publish_wait_s).
-Exit status: 0 done, 1 the bus, the output file or publishing failed, 2 bad arguments, config
-or input, 3 calibration refused (insufficient or poorly spread data), 130 interrupted.)";
+counts_per_gauss, min_samples, min_coverage_pct, output, publish_wait_s).)";
 
-int fail(int code, const std::string& message) {
-  std::cerr << "mwd-calibrate: " << message << "\n";
-  return code;
-}
+const std::vector<mwd::service::ExitCodeNote> kNotes{
+    {mwd::calibrate::kExitFailure, "the output file or publishing failed"},
+    {mwd::calibrate::kExitRefused, "calibration refused (insufficient or poorly spread data)"},
+    {mwd::calibrate::kExitInterrupted, "interrupted before a calibration"}};
 
 }  // namespace
 
 int main(int argc, char** argv) {
   using namespace mwd;
-  runtime::ShutdownSignal shutdown;
+  service::ServiceApp service_app{"mwd-calibrate", kDescription, kNotes};
+  service::BusOptions bus_options{service_app};
+  CLI::App& app = service_app.cli();
+  const auto fail = [&service_app](int code, const std::string& message) {
+    return service_app.fail(code, message);
+  };
+  runtime::ShutdownSignal& shutdown = service_app.shutdown();
 
-  CLI::App app{kDescription, "mwd-calibrate"};
-  app.set_version_flag("--version", std::string("mwd-calibrate ") + MWD_VERSION);
-
-  std::string config_path;
-  std::optional<std::string> log_level, tool, method, output;
+  std::optional<std::string> tool, method, output;
   // Signed, so that a negative count is an error rather than a huge number.
   std::optional<std::int64_t> samples, per_step, min_samples;
   std::optional<double> seconds, ref_field_nT, ref_dip_deg, counts_per_gauss, min_coverage_pct,
       publish_wait_s;
   calibrate::CalibrateConfig config;
-  transport::FastDdsBusConfig bus_flags;
-  app.add_option("--config", config_path, "YAML config file")->check(CLI::ExistingFile);
-  app.add_option("--log-level", log_level, "trace, debug, info, warn, error, critical, off");
   app.add_option("--tool", tool, "the tool's id (required for the bus and for --publish)");
   app.add_option("--method", method, "ellipsoid (default) | turntable");
   app.add_option("--csv", config.csv_path, "read samples from this CSV instead of the bus")
@@ -96,47 +93,28 @@ int main(int argc, char** argv) {
   app.add_option("--publish-wait-s", publish_wait_s,
                  "stay up this long after publishing (default 5; 0 = until Ctrl-C)");
   app.add_flag("--json", config.json, "print the report as JSON");
-  transport::add_bus_options(app, bus_flags);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    // --help and --version exit 0; every bad flag is a usage error (2), as documented.
-    return app.exit(e) == 0 ? calibrate::kExitOk : calibrate::kExitUsage;
-  }
+  if (auto code = service_app.parse(argc, argv)) return *code;
 
   // The file first, then the flags over it.
-  transport::FastDdsBusConfig bus_config;
-  bus_config.participant_name = "mwd-calibrate";
+  transport::FastDdsBusConfig& bus_config = bus_options.config();
   std::string level = "info";
-  if (!config_path.empty()) {
-    auto root = runtime::load_yaml_file(config_path);
-    if (!root.ok()) return fail(calibrate::kExitUsage, root.status().message());
-    if (!root->IsMap()) return fail(calibrate::kExitUsage, config_path + ": must be a map");
-    if (auto s =
-            runtime::reject_unknown_keys(*root, {"log_level", "bus", "calibrate"}, config_path);
-        !s.ok()) {
-      return fail(calibrate::kExitUsage, s.message());
-    }
-    if (auto s = runtime::read_optional(*root, "log_level", level, config_path); !s.ok()) {
-      return fail(calibrate::kExitUsage, s.message());
-    }
-    if ((*root)["bus"]) {
-      if (auto s = transport::read_bus_config((*root)["bus"], bus_config, config_path + ": bus");
-          !s.ok()) {
-        return fail(calibrate::kExitUsage, s.message());
-      }
-    }
-    if ((*root)["calibrate"]) {
-      if (auto s = calibrate::read_calibrate_config((*root)["calibrate"], config,
-                                                    config_path + ": calibrate");
-          !s.ok()) {
-        return fail(calibrate::kExitUsage, s.message());
-      }
-    }
+  const std::string& config_path = service_app.config_path();
+  if (auto s = service_app.load_config([&](const YAML::Node& root) -> core::Status {
+        if (!root.IsMap()) {
+          return {core::StatusCode::kInvalidArgument, config_path + ": must be a map"};
+        }
+        for (core::Status st :
+             {runtime::reject_unknown_keys(root, {"log_level", "bus", "calibrate"}, config_path),
+              runtime::read_optional(root, "log_level", level, config_path)}) {
+          if (!st.ok()) return st;
+        }
+        if (!root["calibrate"]) return {};
+        return calibrate::read_calibrate_config(root["calibrate"], config,
+                                                config_path + ": calibrate");
+      });
+      !s.ok()) {
+    return fail(calibrate::kExitUsage, s.message());
   }
-  if (log_level) level = *log_level;
-  if (app.count("--domain-id") > 0) bus_config.domain_id = bus_flags.domain_id;
-  if (app.count("--qos-file") > 0) bus_config.qos_file = bus_flags.qos_file;
   if (tool) config.tool_id = *tool;
   if (method) {
     auto parsed = calibrate::parse_method(*method);
@@ -166,9 +144,8 @@ int main(int argc, char** argv) {
     return fail(calibrate::kExitUsage, s.message());
   }
 
-  auto logger = runtime::make_service_logger("mwd-calibrate", level);
+  auto logger = service_app.make_logger(level);
   if (!logger.ok()) return fail(calibrate::kExitUsage, logger.status().message());
-  bus_config.logger = *logger;
 
   const bool from_bus = config.csv_path.empty();
   std::unique_ptr<transport::MessageBus> bus;
@@ -176,16 +153,14 @@ int main(int argc, char** argv) {
   if (from_bus || config.publish) {
     auto made = transport::make_fastdds_bus(bus_config);
     if (!made.ok()) {
-      const int code = made.status().code() == core::StatusCode::kIoError ? calibrate::kExitFailure
-                                                                          : calibrate::kExitUsage;
-      return fail(code, "bus: " + made.status().message());
+      return fail(service::exit_code_for_open(made.status()), "bus: " + made.status().message());
     }
     bus = std::move(made).value();
   }
   if (from_bus) {
     auto subscribed = calibrate::BusSampleSource::subscribe(*bus, config.tool_id, *logger);
     if (!subscribed.ok()) {
-      return fail(calibrate::kExitFailure, "bus: " + subscribed.status().message());
+      return fail(calibrate::kExitUnavailable, "bus: " + subscribed.status().message());
     }
     source = std::move(subscribed).value();
     (*logger)->info("waiting for raw samples of tool {} on domain {}", config.tool_id,
@@ -214,7 +189,10 @@ int main(int argc, char** argv) {
     const auto counters = source->counters();
     if (counters.other_tools > 0) {
       std::string ids;
-      for (const auto& id : counters.other_tool_ids) ids += (ids.empty() ? "" : ", ") + id;
+      // The ids came from the bus: escaped, so none can forge a log line.
+      for (const auto& id : counters.other_tool_ids) {
+        ids += (ids.empty() ? "" : ", ") + runtime::escape_for_log(id);
+      }
       (*logger)->info("ignored {} samples of other tools ({})", counters.other_tools, ids);
     }
   }

@@ -8,5 +8,5 @@ target_link_libraries(mwd_log_export
   PRIVATE mwd::common nlohmann_json::nlohmann_json mwd_warnings)
 
 add_executable(mwd-log main.cpp)
-target_link_libraries(mwd-log PRIVATE mwd::log_export mwd::log_store mwd::runtime CLI11::CLI11
+target_link_libraries(mwd-log PRIVATE mwd::log_export mwd::log_store mwd::service
                                       mwd_version mwd_warnings)

@@ -1,5 +1,4 @@
 // mwd-log: queries an attitude log store by tool and time range; exports CSV or JSON.
-#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -11,9 +10,8 @@
 #include "export.hpp"
 #include "iso_time.hpp"
 #include "mwd/log_store/log_store.hpp"
-#include "mwd/runtime/logging.hpp"
-#include "mwd/runtime/shutdown.hpp"
 #include "mwd/runtime/yaml_config.hpp"
+#include "mwd/service/service_app.hpp"
 
 namespace {
 
@@ -24,30 +22,29 @@ Rows are ordered by tool, sample time and sequence. Times (--from inclusive, --t
 are ns since the Unix epoch or ISO-8601 UTC, e.g. 2026-12-14T10:00:00Z or 2026-12-14.
 CSV has a header row and an empty cell for an undefined value; JSON is an array of objects
 with null for an undefined value. The store is opened read-only and never created.
-Config file keys (flags override): log_level, store, format, busy_timeout_ms.
-Exit status: 0 done, 1 the store or the output failed while exporting, 2 bad arguments, a bad
-config, or a store that is missing or not a log store, 130 interrupted.)";
+Config file keys (flags override): log_level, store, format, busy_timeout_ms.)";
 
-constexpr int kExitFailure = 1;
-constexpr int kExitUsage = 2;
-constexpr int kExitInterrupted = 130;
-
-int fail(int code, const std::string& message) {
-  std::cerr << "mwd-log: " << message << "\n";
-  return code;
-}
+const std::vector<mwd::service::ExitCodeNote> kNotes{
+    {mwd::service::kExitFailure, "the store or the output failed while exporting"},
+    {mwd::service::kExitUsage, "or a store that is missing or not a log store"},
+    {mwd::service::kExitInterrupted, "interrupted before the export was done"}};
 
 }  // namespace
 
 int main(int argc, char** argv) {
   using namespace mwd;
-  runtime::ShutdownSignal shutdown;
+  using service::kExitFailure;
+  using service::kExitInterrupted;
+  using service::kExitUsage;
+  service::ServiceApp service_app{"mwd-log", kDescription, kNotes};
+  CLI::App& app = service_app.cli();
+  const auto fail = [&service_app](int code, const std::string& message) {
+    return service_app.fail(code, message);
+  };
+  runtime::ShutdownSignal& shutdown = service_app.shutdown();
 
-  CLI::App app{kDescription, "mwd-log"};
-  app.set_version_flag("--version", std::string("mwd-log ") + MWD_VERSION);
-
-  std::string config_path, store_positional, store_flag, tool_id, from_text, to_text;
-  std::string format_name, output_path, log_level;
+  std::string store_positional, store_flag, tool_id, from_text, to_text;
+  std::string format_name, output_path;
   std::optional<std::int64_t> limit;
   std::optional<int> busy_timeout_ms;
   bool list_tools = false;
@@ -55,7 +52,6 @@ int main(int argc, char** argv) {
   app.add_option("store", store_positional, "the log store file")->type_name("FILE");
   app.add_option("--store", store_flag, "the log store file (instead of the positional)")
       ->type_name("FILE");
-  app.add_option("--config", config_path, "YAML config file")->type_name("FILE");
   app.add_option("--tool", tool_id, "only this tool (default: all tools)");
   auto* from =
       app.add_option("--from", from_text, "first sample time (inclusive)")->type_name("TIME");
@@ -63,7 +59,6 @@ int main(int argc, char** argv) {
   auto* limit_option = app.add_option("--limit", limit, "at most this many rows")->type_name("N");
   app.add_option("--format", format_name, "csv | json (default csv)");
   app.add_option("--output", output_path, "write here instead of stdout")->type_name("FILE");
-  app.add_option("--log-level", log_level, "trace, debug, info, warn (default), error, off");
   app.add_option("--busy-timeout-ms", busy_timeout_ms,
                  "how long to wait for a writer's lock (default 5000)");
   app.add_flag("--tools", list_tools,
@@ -71,33 +66,31 @@ int main(int argc, char** argv) {
       ->excludes(from)
       ->excludes(to)
       ->excludes(limit_option);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : kExitUsage;
-  }
+  if (auto code = service_app.parse(argc, argv)) return *code;
 
   // Config first; flags given on the command line override it.
   std::string store_path;
   std::string config_level = "warn";
   std::string config_format = "csv";
   int config_busy_ms = 5000;
-  if (!config_path.empty()) {
-    auto yaml = runtime::load_yaml_file(config_path);
-    if (!yaml.ok()) return fail(kExitUsage, yaml.status().message());
-    const YAML::Node& node = *yaml;
-    if (node && !node.IsNull() && !node.IsMap()) {
-      return fail(kExitUsage, config_path + ": expected a map of settings");
-    }
-    for (const core::Status& status :
-         {runtime::reject_unknown_keys(node, {"log_level", "store", "format", "busy_timeout_ms"},
-                                       config_path),
-          runtime::read_optional(node, "log_level", config_level, config_path),
-          runtime::read_optional(node, "store", store_path, config_path),
-          runtime::read_optional(node, "format", config_format, config_path),
-          runtime::read_optional(node, "busy_timeout_ms", config_busy_ms, config_path)}) {
-      if (!status.ok()) return fail(kExitUsage, status.message());
-    }
+  const std::string& config_path = service_app.config_path();
+  if (auto st = service_app.load_config([&](const YAML::Node& node) -> core::Status {
+        if (node && !node.IsNull() && !node.IsMap()) {
+          return {core::StatusCode::kInvalidArgument, config_path + ": expected a map of settings"};
+        }
+        for (const core::Status& status :
+             {runtime::reject_unknown_keys(
+                  node, {"log_level", "store", "format", "busy_timeout_ms"}, config_path),
+              runtime::read_optional(node, "log_level", config_level, config_path),
+              runtime::read_optional(node, "store", store_path, config_path),
+              runtime::read_optional(node, "format", config_format, config_path),
+              runtime::read_optional(node, "busy_timeout_ms", config_busy_ms, config_path)}) {
+          if (!status.ok()) return status;
+        }
+        return {};
+      });
+      !st.ok()) {
+    return fail(kExitUsage, st.message());
   }
   if (!store_positional.empty() && !store_flag.empty() && store_positional != store_flag) {
     return fail(kExitUsage,
@@ -107,8 +100,7 @@ int main(int argc, char** argv) {
   if (!store_flag.empty()) store_path = store_flag;
   if (store_path.empty()) return fail(kExitUsage, "no log store given (see --help)");
 
-  auto logger =
-      runtime::make_service_logger("mwd-log", log_level.empty() ? config_level : log_level);
+  auto logger = service_app.make_logger(config_level);
   if (!logger.ok()) return fail(kExitUsage, logger.status().message());
   auto format = log_export::parse_export_format(format_name.empty() ? config_format : format_name);
   if (!format.ok()) return fail(kExitUsage, format.status().message());
@@ -206,5 +198,5 @@ int main(int argc, char** argv) {
     }
   }
   logger.value()->debug("{}: {} rows exported", store_path, rows);
-  return 0;
+  return service::kExitOk;
 }

@@ -1,6 +1,5 @@
 // mwd-mcap: information about an MCAP recording, its messages one per line, and recovery of a
 // truncated or damaged file into a valid indexed one.
-#include <CLI/CLI.hpp>
 #include <cinttypes>
 #include <cstdio>
 #include <ctime>
@@ -12,6 +11,7 @@
 
 #include "mwd/mcap/mcap_reader.hpp"
 #include "mwd/mcap/mcap_recover.hpp"
+#include "mwd/service/cli_app.hpp"
 
 namespace {
 
@@ -24,20 +24,16 @@ constexpr const char* kDescription =
   recover IN OUT [--compression zstd|lz4|none]
                                  rewrites every readable message into a valid indexed file
 
-A truncated or damaged file is still read: what cannot be read is listed under problems.
-Exit status: 0 done (also when problems were found), 1 a file could not be read or written,
-2 bad arguments or a file that is not MCAP.)";
+A truncated or damaged file is still read: what cannot be read is listed under problems.)";
 
-constexpr int kExitIo = 1;
-constexpr int kExitUsage = 2;
+const std::vector<mwd::service::ExitCodeNote> kNotes{
+    {mwd::service::kExitOk, "also when problems were found"},
+    {mwd::service::kExitFailure, "a file could not be read or written"},
+    {mwd::service::kExitUsage, "or a file that is not MCAP"}};
 
 int exit_code_for(const mwd::core::Status& s) {
-  return s.code() == mwd::core::StatusCode::kIoError ? kExitIo : kExitUsage;
-}
-
-int fail(const mwd::core::Status& s) {
-  std::cerr << "mwd-mcap: " << s.message() << "\n";
-  return exit_code_for(s);
+  return s.code() == mwd::core::StatusCode::kIoError ? mwd::service::kExitFailure
+                                                     : mwd::service::kExitUsage;
 }
 
 // ns since the Unix epoch as ISO-8601 UTC with nanoseconds.
@@ -168,8 +164,11 @@ nlohmann::json info_json(const std::string& path, const mwd::mcap::FileInfo& inf
 
 int main(int argc, char** argv) {
   using namespace mwd;
-  CLI::App app{kDescription, "mwd-mcap"};
-  app.set_version_flag("--version", std::string("mwd-mcap ") + MWD_VERSION);
+  service::CliApp cli_app{"mwd-mcap", kDescription, kNotes};
+  CLI::App& app = cli_app.cli();
+  const auto fail = [&cli_app](const core::Status& s) {
+    return cli_app.fail(exit_code_for(s), s.message());
+  };
   app.require_subcommand(1);
 
   std::string info_path;
@@ -193,11 +192,7 @@ int main(int argc, char** argv) {
   recover_cmd->add_option("--compression", compression_text, "zstd (default), lz4 or none")
       ->check(CLI::IsMember({"zstd", "lz4", "none"}));
 
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : kExitUsage;
-  }
+  if (auto code = cli_app.parse(argc, argv)) return *code;
 
   if (info_cmd->parsed()) {
     auto reader = mcap::Reader::open(info_path);

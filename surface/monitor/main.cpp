@@ -5,27 +5,24 @@
 #include <sys/stat.h>
 #include <termios.h>
 #include <unistd.h>
-#include <CLI/CLI.hpp>
 
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
-#include <iostream>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "mwd/core/legacy_frame.hpp"
 #include "mwd/runtime/clock.hpp"
-#include "mwd/runtime/logging.hpp"
-#include "mwd/runtime/shutdown.hpp"
 #include "mwd/runtime/yaml_config.hpp"
 #include "mwd/serial/serial_config.hpp"
 #include "mwd/serial/serial_config_yaml.hpp"
 #include "mwd/serial/serial_flags.hpp"
 #include "mwd/serial/serial_port.hpp"
+#include "mwd/service/service_app.hpp"
 
 namespace {
 
@@ -36,15 +33,13 @@ stderr. Config file: log_level, and a serial section (device, baud, data_bits, p
 stop_bits, header); flags override it. With --pty-link PATH instead of a device, the monitor
 makes a pseudo-terminal pair, reads its master end and links PATH to the slave end for the
 gateway to open as its serial device (the link is removed on exit; the line survives the
-gateway closing and reopening it).
-Exit status: 0 done (SIGINT/SIGTERM, --count reached or --seconds over), 1 the line failed,
-2 bad arguments or config, or a device that does not exist or cannot be opened, 3 --seconds
-ran out before --count frames.)";
+gateway closing and reopening it).)";
 
-int fail(const std::string& message, int code = 2) {
-  std::cerr << "mwd-monitor: " << message << "\n";
-  return code;
-}
+const std::vector<mwd::service::ExitCodeNote> kNotes{
+    {mwd::service::kExitOk, "SIGINT/SIGTERM, --count reached or --seconds over"},
+    {mwd::service::kExitFailure, "the line failed"},
+    {mwd::service::kExitUnavailable, "the serial device or the pseudo-terminal"},
+    {mwd::service::kExitIncomplete, "--seconds ran out before --count frames"}};
 
 // A pseudo-terminal the monitor owns: the slave stays open here as long as the monitor runs, so
 // the master never reads a hang-up when the writer on the slave side closes or restarts.
@@ -126,19 +121,18 @@ void print_stats(const mwd::core::LegacyFrameDecoder& decoder) {
 
 int main(int argc, char** argv) {
   using namespace mwd;
-  runtime::ShutdownSignal shutdown;
-
-  CLI::App app{kDescription, "mwd-monitor"};
-  app.set_version_flag("--version", std::string("mwd-monitor ") + MWD_VERSION);
-  std::string config_path;
+  service::ServiceApp service_app{"mwd-monitor", kDescription, kNotes};
+  CLI::App& app = service_app.cli();
+  const auto fail = [&service_app](const std::string& message, int code = service::kExitUsage) {
+    return service_app.fail(code, message);
+  };
+  runtime::ShutdownSignal& shutdown = service_app.shutdown();
   std::string pty_link;
-  std::optional<std::string> log_level, header;
+  std::optional<std::string> header;
   std::optional<std::uint64_t> count;
   std::optional<double> seconds;
   bool csv = false;
   bool stats = false;
-  app.add_option("--config", config_path, "YAML config file")->check(CLI::ExistingFile);
-  app.add_option("--log-level", log_level, "trace, debug, info, warn (default), error, off");
   serial::SerialLineFlags line_flags;
   CLI::Option* device_option = serial::add_serial_line_flags(app, line_flags);
   app.add_option("--pty-link", pty_link,
@@ -149,41 +143,38 @@ int main(int argc, char** argv) {
   app.add_option("--count", count, "exit after N frames")->check(CLI::PositiveNumber);
   app.add_option("--seconds", seconds, "exit after S seconds")->check(CLI::PositiveNumber);
   app.add_flag("--stats", stats, "print the decoder's counts to stderr on exit");
-  CLI11_PARSE(app, argc, argv);
+  if (auto code = service_app.parse(argc, argv)) return *code;
 
   serial::SerialPortConfig line;
   std::string level = "warn";
   std::string header_text = serial::header_byte_text(core::kDefaultLegacyHeader);
-  if (!config_path.empty()) {
-    auto root = runtime::load_yaml_file(config_path);
-    if (!root.ok()) return fail(root.status().message());
-    if (root->IsDefined() && !root->IsNull()) {
-      if (!root->IsMap()) return fail(config_path + ": the config must be a map of sections");
-      if (auto s = runtime::reject_unknown_keys(*root, {"log_level", "serial"}, config_path);
-          !s.ok()) {
-        return fail(s.message());
-      }
-      if (auto s = runtime::read_optional(*root, "log_level", level, config_path); !s.ok()) {
-        return fail(s.message());
-      }
-      const YAML::Node section = (*root)["serial"];
-      const std::string where = config_path + ".serial";
-      if (section) {
+  const std::string& config_path = service_app.config_path();
+  if (auto s = service_app.load_config([&](const YAML::Node& root) -> core::Status {
+        if (!root.IsDefined() || root.IsNull()) return {};
+        if (!root.IsMap()) {
+          return {core::StatusCode::kInvalidArgument,
+                  config_path + ": the config must be a map of sections"};
+        }
+        for (core::Status st :
+             {runtime::reject_unknown_keys(root, {"log_level", "serial"}, config_path),
+              runtime::read_optional(root, "log_level", level, config_path)}) {
+          if (!st.ok()) return st;
+        }
+        const YAML::Node section = root["serial"];
+        if (!section) return {};
+        const std::string where = config_path + ".serial";
         std::vector<std::string> known = serial::serial_port_keys();
         known.push_back("header");
-        if (auto s = runtime::reject_unknown_keys(section, known, where); !s.ok()) {
-          return fail(s.message());
+        for (core::Status st : {runtime::reject_unknown_keys(section, known, where),
+                                serial::read_serial_port_config(section, line, where),
+                                runtime::read_optional(section, "header", header_text, where)}) {
+          if (!st.ok()) return st;
         }
-        if (auto s = serial::read_serial_port_config(section, line, where); !s.ok()) {
-          return fail(s.message());
-        }
-        if (auto s = runtime::read_optional(section, "header", header_text, where); !s.ok()) {
-          return fail(s.message());
-        }
-      }
-    }
+        return {};
+      });
+      !s.ok()) {
+    return fail(s.message());
   }
-  if (log_level) level = *log_level;
   if (auto s = serial::apply_serial_line_flags(line_flags, line); !s.ok()) {
     return fail(s.message());
   }
@@ -198,24 +189,28 @@ int main(int argc, char** argv) {
     return fail("no serial device: give --device, serial.device or --pty-link");
   }
 
-  auto logger = runtime::make_service_logger("mwd-monitor", level);
+  auto logger = service_app.make_logger(level);
   if (!logger.ok()) return fail(logger.status().message());
 
   OwnedPty pty;
   std::optional<serial::SerialPort> opened;
   if (!pty_link.empty()) {
     auto master = pty.open(pty_link);
-    if (!master.ok()) return fail(master.status().message());
+    if (!master.ok()) {
+      return fail(master.status().message(), service::exit_code_for_open(master.status()));
+    }
     serial::SerialPortConfig master_line = line;
     master_line.device = "pty master of " + pty.slave_path();
     auto port = serial::SerialPort::adopt(*master, master_line);
-    if (!port.ok()) return fail(port.status().message());
+    if (!port.ok()) return fail(port.status().message(), service::kExitUnavailable);
     opened.emplace(std::move(port).value());
     (*logger)->info("reading pseudo-terminal {} (linked from {}), header {}", pty.slave_path(),
                     pty_link, serial::header_byte_text(*header_byte));
   } else {
     auto port = serial::SerialPort::open(line);
-    if (!port.ok()) return fail(port.status().message());
+    if (!port.ok()) {
+      return fail(port.status().message(), service::exit_code_for_open(port.status()));
+    }
     opened.emplace(std::move(port).value());
     (*logger)->info("reading {} at {} {}, header {}", line.device, line.baud,
                     serial::framing_name(line), serial::header_byte_text(*header_byte));
@@ -234,14 +229,14 @@ int main(int argc, char** argv) {
       seconds ? std::optional(start + std::chrono::duration_cast<std::chrono::nanoseconds>(
                                           std::chrono::duration<double>(*seconds)))
               : std::nullopt;
-  int exit_code = 0;
+  int exit_code = service::kExitOk;
   std::uint8_t buffer[512];
   while (!shutdown.wait_for(std::chrono::milliseconds(0))) {
     std::chrono::milliseconds timeout{100};
     if (deadline) {
       const auto now = std::chrono::steady_clock::now();
       if (now >= *deadline) {
-        if (count && printed < *count) exit_code = 3;
+        if (count && printed < *count) exit_code = service::kExitIncomplete;
         break;
       }
       timeout = std::min(timeout, std::chrono::duration_cast<std::chrono::milliseconds>(
@@ -249,8 +244,7 @@ int main(int argc, char** argv) {
     }
     const auto got = port.read(buffer, sizeof buffer, timeout);
     if (!got.ok()) {
-      std::cerr << "mwd-monitor: " << got.status().message() << "\n";
-      exit_code = 1;
+      exit_code = fail(got.status().message(), service::kExitFailure);
       break;
     }
     if (*got == 0) continue;

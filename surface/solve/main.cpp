@@ -1,10 +1,10 @@
 // mwd-solve: attitude from CSV sensor readings, one row at a time (stdin to stdout).
-#include <CLI/CLI.hpp>
 #include <iostream>
 #include <optional>
 #include <string>
 
 #include "mwd/common/calibration_file.hpp"
+#include "mwd/service/cli_app.hpp"
 #include "solve_csv.hpp"
 
 namespace {
@@ -14,15 +14,17 @@ constexpr const char* kDescription = R"(Solves tool attitude from CSV sensor rea
 Input columns (header required): ax_deg,ay_deg (dual-axis inclinometer, elevations in deg)
 or gx,gy,gz (accelerometer, g), and hx,hy,hz (field in nT, or raw counts with --calibration).
 Every input column passes through; appended: inc_deg,azi_mag_deg,azi_true_deg,azi_grid_deg,
-tf_deg,tf_kind,gtf_deg,mtf_deg,btotal,dip_deg,qc. An undefined value is an empty cell.
-Exit status 2 when the input is unusable (no header, missing columns).)";
+tf_deg,tf_kind,gtf_deg,mtf_deg,btotal,dip_deg,qc. An undefined value is an empty cell.)";
 
 }  // namespace
 
 int main(int argc, char** argv) {
   using namespace mwd;
-  CLI::App app{kDescription, "mwd-solve"};
-  app.set_version_flag("--version", std::string("mwd-solve ") + MWD_VERSION);
+  service::CliApp cli_app{
+      "mwd-solve",
+      kDescription,
+      {{service::kExitUsage, "or input that is unusable (no header, missing columns)"}}};
+  CLI::App& app = cli_app.cli();
 
   std::string model_name = "exact";
   std::string hemisphere_name = "upper";
@@ -58,7 +60,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--calibration", calibration_path,
                  "magnetometer calibration file: hx,hy,hz are raw counts");
-  CLI11_PARSE(app, argc, argv);
+  if (auto code = cli_app.parse(argc, argv)) return *code;
 
   auto model = core::parse_attitude_model(model_name);
   auto hemisphere = core::parse_hemisphere(hemisphere_name);
@@ -66,10 +68,7 @@ int main(int argc, char** argv) {
   auto mag = core::AxisMounting::parse(mag_mounting);
   for (const core::Status& status :
        {model.status(), hemisphere.status(), incl.status(), mag.status()}) {
-    if (!status.ok()) {
-      std::cerr << "mwd-solve: " << status.message() << "\n";
-      return 2;
-    }
+    if (!status.ok()) return cli_app.fail(service::kExitUsage, status.message());
   }
   options.solver.model = *model;
   options.solver.hemisphere = *hemisphere;
@@ -80,8 +79,7 @@ int main(int argc, char** argv) {
   if (!calibration_path.empty()) {
     auto calibration = common::load_calibration_file(calibration_path);
     if (!calibration.ok()) {
-      std::cerr << "mwd-solve: " << calibration.status().message() << "\n";
-      return 2;
+      return cli_app.fail(service::kExitUsage, calibration.status().message());
     }
     options.calibration = *calibration;
   }

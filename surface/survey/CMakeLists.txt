@@ -2,7 +2,7 @@
 # built, also the survey stations of the rig's log store (list, exclude, include, set depth).
 add_executable(mwd-survey main.cpp survey_table.cpp plot_svg.cpp png_converter.cpp)
 target_include_directories(mwd-survey PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(mwd-survey PRIVATE mwd::core mwd::common CLI11::CLI11 mwd_version mwd_warnings)
+target_link_libraries(mwd-survey PRIVATE mwd::core mwd::common mwd::service_cli mwd_version mwd_warnings)
 if(TARGET mwd::log_store)
   target_sources(mwd-survey PRIVATE log_store_commands.cpp)
   target_link_libraries(mwd-survey PRIVATE mwd::log_store)

@@ -1,5 +1,4 @@
 // mwd-survey: the wellbore trajectory from survey stations (CSV on stdin), as CSV or as plots.
-#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -9,6 +8,7 @@
 #include <vector>
 
 #include "mwd/common/csv.hpp"
+#include "mwd/service/cli_app.hpp"
 #ifdef MWD_SURVEY_WITH_LOG_STORE
 #include "log_store_commands.hpp"
 #endif
@@ -26,9 +26,12 @@ constexpr const char* kDescription = R"(Wellbore trajectory by minimum curvature
 Input (stdin): CSV with a header; the columns md, inc and azi (deg) are used, every other column
 passes through. Lengths are in the unit of md (--units only picks the DLS course length:
 30 m or 100 ft). A row with a bad value, or whose md does not increase, is reported on stderr
-with its line number and skipped; the rest continue from the last good station.
-Exit status: 0 when the input was usable (even with skipped rows), 2 when it was not (bad
-flags, no header, missing columns), 1 when an output file could not be written.)";
+with its line number and skipped; the rest continue from the last good station.)";
+
+const std::vector<service::ExitCodeNote> kNotes{
+    {service::kExitOk, "the input was usable (even with skipped rows)"},
+    {service::kExitFailure, "an output file could not be written"},
+    {service::kExitUsage, "or input that is unusable (no header, missing columns)"}};
 
 struct CommonFlags {
   std::string units;
@@ -204,8 +207,8 @@ int run_plot(const cs::TrajectoryOptions& options, const std::string& base,
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{kDescription, "mwd-survey"};
-  app.set_version_flag("--version", std::string("mwd-survey ") + MWD_VERSION);
+  service::CliApp cli_app{"mwd-survey", kDescription, kNotes};
+  CLI::App& app = cli_app.cli();
   app.require_subcommand(1);
 
   CommonFlags trajectory_flags;
@@ -241,7 +244,7 @@ int main(int argc, char** argv) {
   plot->add_option("--title", title, "printed above the plots");
   plot->add_flag("--no-png", no_png, "SVG only, even when a converter is installed");
 
-  CLI11_PARSE(app, argc, argv);
+  if (auto code = cli_app.parse(argc, argv)) return *code;
   std::ios::sync_with_stdio(false);
 #ifdef MWD_SURVEY_WITH_LOG_STORE
   if (auto status = survey::run_log_store_command(app, log_store_flags, std::cout, std::cerr)) {
@@ -252,8 +255,10 @@ int main(int argc, char** argv) {
     std::string north;
     auto csv = survey::stations_csv(trajectory_log_store, trajectory_tool, false, north);
     if (!csv.ok()) {
-      std::cerr << "mwd-survey: " << csv.status().message() << "\n";
-      return csv.status().code() == core::StatusCode::kInvalidArgument ? 2 : 1;
+      return cli_app.fail(csv.status().code() == core::StatusCode::kInvalidArgument
+                              ? service::kExitUsage
+                              : service::kExitFailure,
+                          csv.status().message());
     }
     if (trajectory->count("--azimuth-north") == 0) trajectory_flags.azimuth_north = north;
     from_store.str(csv.value());
@@ -265,10 +270,7 @@ int main(int argc, char** argv) {
 
   const bool is_plot = plot->parsed();
   const auto options = options_from(is_plot ? plot_flags : trajectory_flags);
-  if (!options.ok()) {
-    std::cerr << "mwd-survey: " << options.status().message() << "\n";
-    return 2;
-  }
+  if (!options.ok()) return cli_app.fail(service::kExitUsage, options.status().message());
   return is_plot ? run_plot(*options, output_base, title, no_png)
                  : run_trajectory(*options, with_closure, stations_in);
 }

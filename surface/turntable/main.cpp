@@ -1,15 +1,15 @@
 // mwd-turntable: the virtual turntable. Reproduces the paper's section 5 test and sweeps a
 // full grid of attitudes for every model, noise-free and with the sensors' errors; prints
 // Markdown tables (docs/ACCURACY.md is made of them).
-#include <CLI/CLI.hpp>
 #include <iostream>
 
+#include "mwd/service/cli_app.hpp"
 #include "turntable.hpp"
 
 int main(int argc, char** argv) {
   using namespace mwd;
-  CLI::App app{"Virtual turntable: attitude accuracy of every model", "mwd-turntable"};
-  app.set_version_flag("--version", std::string("mwd-turntable ") + MWD_VERSION);
+  service::CliApp cli_app{"mwd-turntable", "Virtual turntable: attitude accuracy of every model"};
+  CLI::App& app = cli_app.cli();
   turntable::SpinConfig spin;
   turntable::GridConfig grid;
   std::string section = "all";
@@ -34,7 +34,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1000.0, 100000.0))
       ->capture_default_str();
   app.add_option("--seed", seed, "noise seed")->capture_default_str();
-  CLI11_PARSE(app, argc, argv);
+  if (auto code = cli_app.parse(argc, argv)) return *code;
 
   spin.earth = grid.earth = core::EarthField{field_nT, dip_deg, 1.0};
   const std::vector<core::AttitudeModel> models{
@@ -73,5 +73,5 @@ int main(int argc, char** argv) {
                 << h.wrong_unflagged << " wrong and not flagged.\n\n";
     }
   }
-  return 0;
+  return service::kExitOk;
 }

@@ -1,6 +1,8 @@
 // Bad input at each boundary of the rig: configs, devices, samples, tool ids.
 #include <cmath>
 #include <mutex>
+#include <regex>
+#include <sstream>
 
 #include "../support/subprocess.hpp"
 #include "mwd/core/qc_flags.hpp"
@@ -26,6 +28,21 @@ class RigBadInputTest : public RigTest {
   }
 };
 
+// Every line of a service's log in the one format: time, level, [service], message.
+void expect_every_line_in_the_log_format(const std::string& log, const std::string& service) {
+  const std::regex format(R"(^\d{4}-\d\d-\d\dT\d\d:\d\d:\d\d\.\d{3} )"
+                          R"((trace|debug|info|warning|error|critical) \[)" +
+                          service + R"(\] .*$)");
+  std::istringstream lines(log);
+  std::string line;
+  int count = 0;
+  while (std::getline(lines, line)) {
+    ++count;
+    EXPECT_TRUE(std::regex_match(line, format)) << service << " line " << count << ": " << line;
+  }
+  EXPECT_GT(count, 0) << service << " wrote no log";
+}
+
 transport::RawSampleMsg good_sample(const std::string& tool, std::uint64_t sequence) {
   static core::SensorSimulator sim({}, {});
   const auto s = sim.sample({30.0, 89.4, 132.1});
@@ -45,8 +62,7 @@ TEST_F(RigBadInputTest, every_service_refuses_a_malformed_config_with_a_message)
   for (const std::string exe : {"mwd-acquisition", "mwd-solver", "mwd-gateway"}) {
     for (const std::string file : {"broken.yaml", "typo.yaml"}) {
       const auto result = run_process({bin(exe), "--config", path(file)});
-      EXPECT_NE(result.exit_code, 0) << exe << " " << file;
-      EXPECT_NE(result.exit_code, -1) << exe << " crashed on " << file;
+      EXPECT_EQ(result.exit_code, 2) << exe << " " << file;  // bad usage: the config file
       EXPECT_NE(result.err.find(file), std::string::npos)
           << exe << " does not name " << file << ": " << result.err;
     }
@@ -56,7 +72,7 @@ TEST_F(RigBadInputTest, every_service_refuses_a_malformed_config_with_a_message)
 TEST_F(RigBadInputTest, gateway_refuses_a_serial_device_that_does_not_exist) {
   const auto result = run_process({bin("mwd-gateway"), "--device", "/dev/ttyMWD-missing",
                                    "--tool-id", "tool-1", "--log-store", path("log.sqlite")});
-  EXPECT_EQ(result.exit_code, 2);
+  EXPECT_EQ(result.exit_code, 3);  // a device that could not be opened
   EXPECT_NE(result.err.find("/dev/ttyMWD-missing"), std::string::npos) << result.err;
 }
 
@@ -177,6 +193,81 @@ TEST_F(RigBadInputTest, solver_counts_and_drops_an_unknown_tool) {
   EXPECT_EQ(log_count("log.sqlite", "stranger"), 0u);
   EXPECT_EQ(log_count("log.sqlite", "tool-1"), 10u);
   EXPECT_NE(solver.err().find("stranger"), std::string::npos);
+}
+
+TEST_F(RigBadInputTest, a_hostile_tool_id_is_refused_counted_and_cannot_forge_a_log_line) {
+  // GIVEN the solver and the gateway, and a publisher on their domain (this process)
+  LegacyLine line;
+  ASSERT_TRUE(line.ok());
+  auto& gateway = start("gateway", "mwd-gateway",
+                        {"--device", line.device(), "--tool-id", "tool-1", "--log-store",
+                         path("log.sqlite"), "--health-interval-ms", "200"});
+  auto& solver = start("solver", "mwd-solver", {"--health-interval-ms", "200"});
+  auto bus = test_bus();
+  ASSERT_TRUE(bus);
+  auto samples = std::move(bus->raw_sample_writer()).value();
+  auto attitudes = std::move(bus->attitude_writer()).value();
+  std::mutex mutex;
+  std::map<std::string, transport::ServiceHealthMsg> health;
+  auto health_sub = std::move(bus->subscribe_health([&](const transport::ServiceHealthMsg& m,
+                                                        const transport::ReceiveInfo&) {
+                      const std::lock_guard<std::mutex> lock(mutex);
+                      health[m.service] = m;
+                    })).value();
+  std::this_thread::sleep_for(2s);
+  // WHEN it sends samples whose tool ids forge a log line, are empty, too long or drive the
+  // terminal, then good ones; and an attitude whose tool id forges a line straight to the
+  // gateway
+  const std::string forged = "tool-1\n2026-12-17T00:00:00.000 error [mwd-solver] FORGED by a peer";
+  const std::vector<std::string> hostile{forged, "", std::string(65, 'x'), "tool\x1b[2J"};
+  for (std::uint64_t seq = 0; seq < hostile.size(); ++seq) {
+    ASSERT_TRUE(samples->write(good_sample(hostile[seq], seq)).ok());
+  }
+  for (std::uint64_t seq = 0; seq < 5; ++seq) {
+    ASSERT_TRUE(samples->write(good_sample("tool-1", seq)).ok());
+    std::this_thread::sleep_for(20ms);
+  }
+  transport::AttitudeMsg bad_attitude;
+  bad_attitude.tool_id = "tool-2\n2026-12-17T00:00:00.000 info [mwd-gateway] FORGED";
+  bad_attitude.model = "exact";
+  ASSERT_TRUE(attitudes->write(bad_attitude).ok());
+  // THEN both count the refusals on the health topic
+  const auto detail_has = [&](const std::string& service, const std::string& text) {
+    const std::lock_guard<std::mutex> lock(mutex);
+    const auto it = health.find(service);
+    return it != health.end() && it->second.detail.find(text) != std::string::npos;
+  };
+  EXPECT_TRUE(eventually([&] { return detail_has("mwd-solver", "invalid_tool_ids=4"); }, 20s))
+      << solver.err();
+  EXPECT_TRUE(eventually([&] { return detail_has("mwd-gateway", "invalid_tool_ids=1"); }, 20s))
+      << gateway.err();
+  ASSERT_TRUE(eventually([&] { return log_count("log.sqlite") >= 5; }, 20s)) << gateway.err();
+  EXPECT_EQ(gateway.stop(), 0);
+  EXPECT_EQ(solver.stop(), 0);
+  // AND their logs name each refusal escaped, and every line has the one format: no line was
+  // forged
+  const std::string solver_log = solver.err();
+  const std::string gateway_log = gateway.err();
+  EXPECT_NE(solver_log.find("a raw sample refused: tool id with a byte that is not printable "
+                            "ASCII: 'tool-1\\n2026-12-17T00:00:00.000 error [mwd-solver] FORGED"),
+            std::string::npos)
+      << solver_log;
+  EXPECT_NE(solver_log.find("a raw sample refused: empty tool id"), std::string::npos);
+  EXPECT_NE(solver_log.find("tool id of 65 bytes (at most 64)"), std::string::npos);
+  EXPECT_NE(solver_log.find("'tool\\x1B[2J'"), std::string::npos);
+  EXPECT_NE(gateway_log.find("an attitude refused, not logged: tool id with a byte that is not "
+                             "printable ASCII: 'tool-2\\n2026"),
+            std::string::npos)
+      << gateway_log;
+  expect_every_line_in_the_log_format(solver_log, "mwd-solver");
+  expect_every_line_in_the_log_format(gateway_log, "mwd-gateway");
+  // AND the log store holds the good tool's attitudes only
+  auto store = open_log("log.sqlite");
+  ASSERT_TRUE(store);
+  auto rows = store->query({});
+  ASSERT_TRUE(rows.ok());
+  EXPECT_EQ(rows->size(), 5u);
+  for (const auto& row : *rows) EXPECT_EQ(row.attitude.tool_id, "tool-1");
 }
 
 }  // namespace

@@ -269,8 +269,9 @@ TEST_F(ReplayTest, a_truncated_file_is_replayed_as_far_as_it_can_be_read_and_rep
   ASSERT_TRUE(probe.start(replay_domain_));
   auto& replay = start_on(replay_domain_, "replay", "mwd-replay",
                           replay_args("cut.mcap", {"--as-fast-as-possible"}));
-  // THEN every readable sample is sent, and the replay says the file was damaged (status 3)
-  EXPECT_EQ(replay.wait_for_exit(60s), 3) << replay.err();
+  // THEN every readable sample is sent, and the replay says the file was damaged (status 4,
+  // incomplete)
+  EXPECT_EQ(replay.wait_for_exit(60s), 4) << replay.err();
   ASSERT_TRUE(eventually([&] { return probe.sequences().size() >= readable.size(); }, 10s));
   std::this_thread::sleep_for(300ms);
   std::vector<std::uint64_t> expected;
@@ -327,7 +328,7 @@ TEST_F(ReplayTest, a_chunk_with_a_crc_mismatch_is_skipped_and_reported_and_the_r
   auto& replay = start_on(replay_domain_, "replay", "mwd-replay",
                           replay_args("bad.mcap", {"--as-fast-as-possible"}));
   // THEN the other chunks' samples are all sent, and the CRC mismatch is named
-  EXPECT_EQ(replay.wait_for_exit(60s), 3) << replay.err();
+  EXPECT_EQ(replay.wait_for_exit(60s), 4) << replay.err();
   ASSERT_TRUE(eventually([&] { return probe.sequences().size() >= readable.size(); }, 10s));
   std::this_thread::sleep_for(300ms);
   std::vector<std::uint64_t> expected;
@@ -362,7 +363,7 @@ TEST_F(ReplayTest, a_channel_of_an_unknown_schema_is_refused_and_the_rest_replay
   auto& replay = start_on(replay_domain_, "replay", "mwd-replay",
                           replay_args("mixed.mcap", {"--as-fast-as-possible"}));
   // THEN the foreign channel is refused by name and every raw sample is sent
-  EXPECT_EQ(replay.wait_for_exit(60s), 3) << replay.err();
+  EXPECT_EQ(replay.wait_for_exit(60s), 4) << replay.err();
   EXPECT_NE(replay.err().find("unknown schema 'vendor::Thing'"), std::string::npos) << replay.err();
   ASSERT_TRUE(eventually([&] { return probe.sequences().size() >= 20; }, 10s));
   std::this_thread::sleep_for(300ms);

@@ -6,6 +6,7 @@
 
 #include "mwd/acquisition/hmc5843.hpp"
 #include "mwd/core/angles.hpp"
+#include "mwd/runtime/peer_text.hpp"
 #include "mwd/runtime/yaml_config.hpp"
 
 namespace mwd::acquisition {
@@ -258,6 +259,9 @@ Status parse_tool(const YAML::Node& node, ToolProgram& tool, const std::string& 
   if (!node["id"]) return invalid(where + ": missing required key 'id'");
   if (Status st = runtime::read_optional(node, "id", tool.tool_id, where); !st.ok()) return st;
   if (tool.tool_id.empty()) return invalid(where + ".id: must not be empty");
+  if (Status st = runtime::check_tool_id(tool.tool_id); !st.ok()) {
+    return invalid(where + ".id: " + st.message());
+  }
   for (unsigned char c : tool.tool_id) {
     // Tool ids become DDS keys and CSV cells: printable, no separators.
     if (c <= ' ' || c == ',' || c == '"' || c == 0x7F) {

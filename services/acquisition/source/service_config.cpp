@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "mwd/acquisition/linux_bus.hpp"
+#include "mwd/runtime/peer_text.hpp"
 #include "mwd/runtime/yaml_config.hpp"
 
 namespace mwd::acquisition {
@@ -100,6 +101,9 @@ core::Status validate_service_config(const ServiceConfig& config, const std::str
   }
   for (const auto& tool : config.tools) {
     if (tool.empty()) return invalid(where + ".tools: a tool id must not be empty");
+    if (core::Status st = runtime::check_tool_id(tool); !st.ok()) {
+      return invalid(where + ".tools: " + st.message());
+    }
   }
   if (config.source != SourceKind::kHardware) return {};
   const HardwareConfig& hw = config.hardware;
@@ -119,6 +123,9 @@ core::Status validate_service_config(const ServiceConfig& config, const std::str
     return invalid(where + ".hardware.gain: " + gain.status().message());
   }
   if (hw.tool_id.empty()) return invalid(where + ".hardware.tool_id: must not be empty");
+  if (core::Status st = runtime::check_tool_id(hw.tool_id); !st.ok()) {
+    return invalid(where + ".hardware.tool_id: " + st.message());
+  }
   if (!config.tools.empty()) {
     return invalid(where +
                    ".tools: only for the simulator (hardware names its tool in "

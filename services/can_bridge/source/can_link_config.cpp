@@ -2,6 +2,7 @@
 
 #include <cctype>
 
+#include "mwd/runtime/peer_text.hpp"
 #include "mwd/runtime/yaml_config.hpp"
 
 namespace mwd::can_bridge {
@@ -77,6 +78,16 @@ core::Result<std::pair<std::string, std::uint8_t>> parse_node_assignment(const s
 
 core::Result<NodeMap> make_node_map(const CanLinkConfig& config,
                                     const std::vector<std::string>& tools) {
+  // Tool ids enter here, from the config and the flags: the samples on the bus carry them.
+  for (const auto& [tool, node] : config.nodes) {
+    if (core::Status st = runtime::check_tool_id(tool); !st.ok()) {
+      return invalid("can.nodes (node " + std::to_string(node) + "): " + st.message());
+    }
+  }
+  for (const std::string& tool : tools) {
+    if (core::Status st = runtime::check_tool_id(tool); !st.ok())
+      return invalid("tool: " + st.message());
+  }
   if (!config.nodes.empty()) return NodeMap::from_pairs(config.nodes);
   return NodeMap::by_default_naming(tools);
 }

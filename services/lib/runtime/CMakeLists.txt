@@ -1,6 +1,7 @@
 # What every service's main needs: logging, clean shutdown, YAML config reading.
 add_library(mwd_runtime
   source/logging.cpp
+  source/peer_text.cpp
   source/shutdown.cpp
   source/yaml_config.cpp
 )

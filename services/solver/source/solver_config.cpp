@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "mwd/common/calibration_file.hpp"
+#include "mwd/runtime/peer_text.hpp"
 #include "mwd/runtime/yaml_config.hpp"
 
 namespace mwd::solver {
@@ -213,6 +214,14 @@ Status read_solver_config(const YAML::Node& root, SolverServiceConfig& config,
 
 Status validate_solver_config(const SolverServiceConfig& config) {
   const auto& solver = config.solver;
+  for (const std::string& tool : config.tools) {
+    if (Status s = runtime::check_tool_id(tool); !s.ok())
+      return invalid("solver.tools: " + s.message());
+  }
+  for (const auto& [tool, calibration] : config.calibrations) {
+    if (Status s = runtime::check_tool_id(tool); !s.ok())
+      return invalid("calibrations: " + s.message());
+  }
   const auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
   if (!(std::isfinite(solver.toolface_switch_deg) && solver.toolface_switch_deg >= 0.0 &&
         solver.toolface_switch_deg < 90.0)) {

@@ -9,6 +9,7 @@
 #include "mwd/core/qc_flags.hpp"
 #include "mwd/core/survey_station.hpp"
 #include "mwd/runtime/clock.hpp"
+#include "mwd/runtime/peer_text.hpp"
 
 namespace mwd::solver {
 namespace {
@@ -109,7 +110,7 @@ std::string SolverService::health_detail() const {
       << " survey_stations=" << c.survey_stations
       << " calibrations_applied=" << c.calibrations_applied
       << " calibrations_refused=" << c.calibrations_refused
-      << " publish_errors=" << c.publish_errors;
+      << " publish_errors=" << c.publish_errors << " invalid_tool_ids=" << c.invalid_tool_ids;
   return out.str();
 }
 
@@ -124,12 +125,24 @@ SolverService::ToolState& SolverService::tool_state(const std::string& tool_id) 
   return it->second;
 }
 
+bool SolverService::refuse_tool_id(const std::string& tool_id, const char* what) {
+  const core::Status valid = runtime::check_tool_id(tool_id);
+  if (valid.ok()) return false;
+  // Counted always, logged for the first few: a hostile peer must not flood the log either.
+  if (++counters_.invalid_tool_ids <= kInvalidToolIdsLogged) {
+    logger_->warn("{} refused: {}", what, valid.message());
+  }
+  return true;
+}
+
 void SolverService::on_calibration(const transport::MagCalibrationMsg& msg) {
   auto calibration = to_mag_calibration(msg);
   const std::lock_guard<std::mutex> lock(mutex_);
+  if (refuse_tool_id(msg.tool_id, "a calibration")) return;
   if (!calibration.ok()) {
     ++counters_.calibrations_refused;
-    logger_->error("refused a calibration: {}", calibration.status().message());
+    logger_->error("refused a calibration: {}",
+                   runtime::escape_for_log(calibration.status().message()));
     return;
   }
   if (!config_.tools.empty() && config_.tools.count(msg.tool_id) == 0) {
@@ -138,7 +151,8 @@ void SolverService::on_calibration(const transport::MagCalibrationMsg& msg) {
   }
   tool_state(msg.tool_id).calibration = std::move(calibration).value();
   ++counters_.calibrations_applied;
-  logger_->info("tool '{}': calibration '{}' applied", msg.tool_id, msg.method);
+  logger_->info("tool '{}': calibration '{}' applied", msg.tool_id,
+                runtime::escape_for_log(msg.method));
 }
 
 void SolverService::on_raw_sample(const transport::RawSampleMsg& sample) {
@@ -147,6 +161,7 @@ void SolverService::on_raw_sample(const transport::RawSampleMsg& sample) {
   {
     const std::lock_guard<std::mutex> lock(mutex_);
     ++counters_.samples_received;
+    if (refuse_tool_id(sample.tool_id, "a raw sample")) return;
     if (!config_.tools.empty() && config_.tools.count(sample.tool_id) == 0) {
       ++counters_.unknown_tools;
       if (unknown_logged_.insert(sample.tool_id).second) {

@@ -61,12 +61,12 @@ TEST_F(MwdCalibrateCliTest, turntable_with_stdin_closed_early_exits_2_and_says_w
       << result.err;
 }
 
-TEST_F(MwdCalibrateCliTest, ellipsoid_with_too_few_samples_exits_3_with_the_reason) {
+TEST_F(MwdCalibrateCliTest, ellipsoid_with_too_few_samples_exits_4_incomplete_with_the_reason) {
   const std::string csv = dir_.file("few.csv");
   test::write_file(csv, test::ellipsoid_rows(12, test::iron_errors()).csv);
   const auto result = mwd::test::run_process(
       {MWD_CALIBRATE_BIN, "--csv", csv, "--json", "--output", dir_.file("never.json")});
-  EXPECT_EQ(result.exit_code, 3) << result.err;
+  EXPECT_EQ(result.exit_code, 4) << result.err;
   EXPECT_NE(result.err.find("refused: ellipsoid fit: 12 samples, at least 30 needed"),
             std::string::npos)
       << result.err;

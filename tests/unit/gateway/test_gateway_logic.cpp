@@ -240,28 +240,6 @@ log_store: {path: /var/lib/mwd/log.sqlite, batch_size: 32, flush_interval_ms: 50
   EXPECT_TRUE(check_gateway_config(config).ok());
 }
 
-TEST_F(GatewayConfigTest, the_example_config_is_valid_and_states_the_defaults) {
-  // GIVEN the example shipped beside the gateway
-  const YAML::Node root =
-      YAML::LoadFile(std::string(MWD_SOURCE_DIR) + "/gateway/gateway.example.yaml");
-  GatewayAppConfig config;
-  const GatewayAppConfig defaults;
-  // THEN it reads, and every value but the device and the path is the default
-  const core::Status status = read_gateway_config(root, config, "gateway.example.yaml");
-  ASSERT_TRUE(status.ok()) << status.message();
-  EXPECT_EQ(config.gateway.line.device, "/dev/ttyUSB0");
-  EXPECT_EQ(config.gateway.line.baud, defaults.gateway.line.baud);
-  EXPECT_EQ(config.gateway.header, defaults.gateway.header);
-  EXPECT_EQ(config.gateway.tool_id, defaults.gateway.tool_id);
-  EXPECT_EQ(config.gateway.min_interval, defaults.gateway.min_interval);
-  EXPECT_EQ(config.gateway.write_timeout, defaults.gateway.write_timeout);
-  EXPECT_EQ(config.gateway.max_age, defaults.gateway.max_age);
-  EXPECT_EQ(config.gateway.reject_suspect, defaults.gateway.reject_suspect);
-  EXPECT_EQ(config.health_interval, defaults.health_interval);
-  EXPECT_EQ(config.log_writer.batch_size, defaults.log_writer.batch_size);
-  EXPECT_EQ(config.log_writer.flush_interval, defaults.log_writer.flush_interval);
-}
-
 TEST_F(GatewayConfigTest, rejects_unknown_keys_and_bad_values_naming_them) {
   struct Case {
     const char* yaml;

@@ -170,7 +170,7 @@ TEST_F(MwdMonitorTest, a_line_that_goes_away_is_exit_1_with_a_message) {
   EXPECT_EQ(stat(monitor.err(), "frames"), 1) << monitor.err();
 }
 
-TEST_F(MwdMonitorTest, seconds_limit_ends_the_run_and_a_missed_count_is_exit_3) {
+TEST_F(MwdMonitorTest, seconds_limit_ends_the_run_and_a_missed_count_is_exit_4) {
   ASSERT_TRUE(pty_->write_master(frame(1.0, 2.0, 3.0)).ok());
   const auto enough =
       test::run_process({MWD_MONITOR_BIN, "--device", pty_->slave_path(), "--seconds", "0.5"});
@@ -178,7 +178,7 @@ TEST_F(MwdMonitorTest, seconds_limit_ends_the_run_and_a_missed_count_is_exit_3) 
   EXPECT_EQ(lines_of(enough.out).size(), 1u);
   const auto missed = test::run_process(
       {MWD_MONITOR_BIN, "--device", pty_->slave_path(), "--count", "5", "--seconds", "0.3"});
-  EXPECT_EQ(missed.exit_code, 3);
+  EXPECT_EQ(missed.exit_code, 4);
 }
 
 TEST_F(MwdMonitorTest, decodes_what_the_gateway_writes_across_a_relayed_line) {
@@ -292,9 +292,9 @@ TEST_F(MwdMonitorTest, pty_link_refuses_to_replace_a_regular_file) {
   std::remove(path.c_str());
 }
 
-TEST_F(MwdMonitorTest, missing_device_is_a_clear_error_and_exit_2) {
+TEST_F(MwdMonitorTest, missing_device_is_a_clear_error_and_exit_3) {
   const auto result = test::run_process({MWD_MONITOR_BIN, "--device", "/dev/mwd-no-such-tty"});
-  EXPECT_EQ(result.exit_code, 2);
+  EXPECT_EQ(result.exit_code, 3);
   EXPECT_NE(result.err.find("/dev/mwd-no-such-tty does not exist"), std::string::npos)
       << result.err;
 }

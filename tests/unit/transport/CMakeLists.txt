@@ -4,7 +4,7 @@ set(_mwd_qos_test_file ${PROJECT_SOURCE_DIR}/deploy/fastdds/mwd_test_loopback.xm
 set(_mwd_fastdds_private ${PROJECT_SOURCE_DIR}/services/lib/transport/fastdds/source)
 
 mwd_add_unit_test(test_transport_fastdds
-  SOURCES test_convert.cpp test_bus_config.cpp test_fastdds_topics.cpp
+  SOURCES test_convert.cpp test_fastdds_topics.cpp
           test_fastdds_bus_errors.cpp test_fastdds_profiles.cpp
   LIBS mwd::transport_fastdds mwd::idl CLI11::CLI11)
 # Fast DDS keeps one set of profile names per process: the built-in profiles get their own.

@@ -1,6 +1,6 @@
 #pragma once
-// The gateway's YAML config file, apart from the `bus:` section (read by the transport's
-// read_bus_config in main). Layout:
+// The gateway's YAML config file, apart from the `bus:` section (read by the service
+// skeleton's BusOptions in main; deploy/config/gateway.yaml holds every key). Layout:
 //   log_level: info
 //   bus: {domain_id: 0, qos_file: ..., participant_profile: ...}
 //   health_interval_ms: 1000

@@ -72,6 +72,7 @@ struct GatewayStats {
   std::uint64_t other_tools = 0;        // attitudes of tools the line does not carry
   std::uint64_t qc_flagged = 0;         // attitudes with a QC flag other than geometry
   std::uint64_t survey_stations = 0;    // survey stations received (all logged)
+  std::uint64_t invalid_tool_ids = 0;   // attitudes and stations refused for their tool id
 };
 
 class GatewayService {
@@ -148,6 +149,9 @@ class GatewayService {
   std::atomic<std::uint64_t> stale_{0};
   std::atomic<std::uint64_t> other_tools_{0};
   std::atomic<std::uint64_t> qc_flagged_{0};
+  std::atomic<std::uint64_t> invalid_tool_ids_{0};
+  // Counts and (the first few times) logs a tool id check_tool_id refuses; true when refused.
+  bool refuse_tool_id(const std::string& tool_id, const char* what);
   std::atomic<std::uint64_t> stations_received_{0};
 
   std::thread writer_;

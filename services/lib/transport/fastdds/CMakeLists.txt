@@ -15,7 +15,6 @@ add_custom_command(
   VERBATIM)
 
 add_library(mwd_transport_fastdds
-  source/bus_config.cpp
   source/convert.cpp
   source/fastdds_bus.cpp
   source/fastdds_topics.cpp

@@ -1,7 +1,7 @@
 #pragma once
-// The service's YAML config, apart from its `bus:` section (transport::read_bus_config reads
-// that). Keys and defaults in services/acquisition/README.md and
-// services/acquisition/config/mwd-acquisition.yaml.
+// The service's YAML config, apart from its `bus:` section (service::read_bus_config reads
+// that). Keys and defaults in services/acquisition/README.md and deploy/config/acquisition.yaml
+// (test_example_configs holds that file to these defaults).
 //
 // Failures: kInvalidArgument naming `where.key` for an unknown key, a wrong type or a value
 // out of range (source not simulator|hardware, rate not positive, hardware rate above 50 Hz,

@@ -61,6 +61,8 @@ struct SolverCounters {
   std::uint64_t calibrations_applied = 0;
   std::uint64_t calibrations_refused = 0;
   std::uint64_t publish_errors = 0;
+  // Samples and calibrations refused for their tool id (empty, too long, not printable ASCII).
+  std::uint64_t invalid_tool_ids = 0;
 };
 
 class SolverService {
@@ -96,6 +98,10 @@ class SolverService {
   };
 
   ToolState& tool_state(const std::string& tool_id);
+  // Counts and (the first kInvalidToolIdsLogged times) logs a tool id that check_tool_id
+  // refuses; true when refused. Called with mutex_ held.
+  bool refuse_tool_id(const std::string& tool_id, const char* what);
+  static constexpr std::uint64_t kInvalidToolIdsLogged = 10;
   void publish_health();
   void health_loop();
 

@@ -19,20 +19,14 @@
 // Fast DDS keeps XML profiles per process: the first definition of a profile name wins. The
 // built-in profiles are loaded once per process; a process should use one profiles source.
 
-#include <functional>
 #include <map>
 #include <memory>
 #include <string>
 
 #include <spdlog/logger.h>
-#include <yaml-cpp/yaml.h>
 
 #include "mwd/core/status.hpp"
 #include "mwd/transport/message_bus.hpp"
-
-namespace CLI {
-class App;
-}
 
 namespace mwd::transport {
 
@@ -58,24 +52,4 @@ struct FastDdsBusConfig {
 };
 
 core::Result<std::unique_ptr<MessageBus>> make_fastdds_bus(const FastDdsBusConfig& config);
-
-// The `bus:` section of a service's YAML config (keys domain_id, qos_file,
-// participant_profile, writer_profiles, reader_profiles); unknown keys and unknown topics are
-// rejected. `where` names the file in errors. Relative qos_file paths are taken as they are
-// (relative to the working directory).
-core::Status read_bus_config(const YAML::Node& bus_section, FastDdsBusConfig& config,
-                             const std::string& where);
-
-// Adds --domain-id and --qos-file, which override the config file.
-void add_bus_options(CLI::App& app, FastDdsBusConfig& config);
-
-// A service's start-up, config side: loads the YAML file at `path` (none when empty), hands its
-// root to `read_service` (the service's own keys), reads its `bus:` section into `bus`, then
-// lays the --domain-id / --qos-file flags (`flags`, from add_bus_options on `app`) over it and
-// names the participant. Fails with the file's, the service's or read_bus_config's Status.
-core::Status load_service_config(const std::string& path,
-                                 const std::function<core::Status(const YAML::Node&)>& read_service,
-                                 const CLI::App& app, const FastDdsBusConfig& flags,
-                                 const std::string& participant_name, FastDdsBusConfig& bus);
-
 }  // namespace mwd::transport

@@ -1,13 +1,16 @@
 // The bus settings a service takes from its YAML file and its command line.
+#include "mwd/service/bus_options.hpp"
+
 #include <string>
 
-#include <CLI/CLI.hpp>
-
 #include "mwd/runtime/yaml_config.hpp"
-#include "mwd/transport/fastdds_bus.hpp"
+#include "mwd/service/fastdds_log.hpp"
 #include "mwd/transport/fastdds_topics.hpp"
 
-namespace mwd::transport {
+namespace mwd::service {
+
+using transport::FastDdsBusConfig;
+using transport::kMaxDomainId;
 namespace {
 
 core::Status read_profile_map(const YAML::Node& section, const std::string& key,
@@ -25,7 +28,7 @@ core::Status read_profile_map(const YAML::Node& section, const std::string& key,
     return status;
   }
   for (const auto& [topic, profile] : parsed) {
-    if (find_fastdds_topic(topic) == nullptr) {
+    if (transport::find_fastdds_topic(topic) == nullptr) {
       return {core::StatusCode::kInvalidArgument,
               where + "." + key + ": unknown topic '" + topic + "'"};
     }
@@ -86,24 +89,22 @@ void add_bus_options(CLI::App& app, FastDdsBusConfig& config) {
       ->check(CLI::ExistingFile);
 }
 
-core::Status load_service_config(const std::string& path,
-                                 const std::function<core::Status(const YAML::Node&)>& read_service,
-                                 const CLI::App& app, const FastDdsBusConfig& flags,
-                                 const std::string& participant_name, FastDdsBusConfig& bus) {
-  if (!path.empty()) {
-    auto root = runtime::load_yaml_file(path);
-    if (!root.ok()) return root.status();
-    if (core::Status st = read_service(root.value()); !st.ok()) return st;
-    if (root.value().IsMap() && root.value()["bus"]) {
-      if (core::Status st = read_bus_config(root.value()["bus"], bus, path + ".bus"); !st.ok()) {
-        return st;
-      }
-    }
-  }
-  if (app.count("--domain-id") > 0) bus.domain_id = flags.domain_id;
-  if (app.count("--qos-file") > 0) bus.qos_file = flags.qos_file;
-  bus.participant_name = participant_name;
-  return {};
+BusOptions::BusOptions(ServiceApp& app) : cli_(app.cli()) {
+  add_bus_options(app.cli(), flags_);
+  config_.participant_name = app.name();
+  app.add_config_section(
+      [this](const YAML::Node& root, const std::string& path) -> core::Status {
+        if (!root.IsMap() || !root["bus"]) return {};
+        return read_bus_config(root["bus"], config_, path + ".bus");
+      },
+      [this] {
+        if (cli_.count("--domain-id") > 0) config_.domain_id = flags_.domain_id;
+        if (cli_.count("--qos-file") > 0) config_.qos_file = flags_.qos_file;
+      });
+  app.on_logger([this](const std::shared_ptr<spdlog::logger>& logger) {
+    config_.logger = logger;
+    route_fastdds_log(logger);
+  });
 }
 
-}  // namespace mwd::transport
+}  // namespace mwd::service

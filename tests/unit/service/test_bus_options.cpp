@@ -7,10 +7,12 @@
 #include <yaml-cpp/yaml.h>
 #include <CLI/CLI.hpp>
 
-#include "mwd/transport/fastdds_bus.hpp"
+#include "mwd/service/bus_options.hpp"
 
-namespace mwd::transport {
+namespace mwd::service {
 namespace {
+
+using transport::FastDdsBusConfig;
 
 class BusConfigTest : public ::testing::Test {
  protected:
@@ -126,4 +128,4 @@ TEST_F(BusConfigTest, flags_refuse_domain_out_of_range_and_missing_file) {
 }
 
 }  // namespace
-}  // namespace mwd::transport
+}  // namespace mwd::service

@@ -1,0 +1,44 @@
+#pragma once
+// The DDS bus part of the service skeleton: the `bus:` section of the config file (keys
+// domain_id, qos_file, participant_profile, writer_profiles, reader_profiles; unknown keys and
+// unknown topics are rejected), the flags --domain-id and --qos-file over it, the participant
+// named after the executable, and Fast DDS's own log routed into the executable's logger.
+
+#include <string>
+
+#include <yaml-cpp/yaml.h>
+#include <CLI/CLI.hpp>
+
+#include "mwd/core/status.hpp"
+#include "mwd/service/service_app.hpp"
+#include "mwd/transport/fastdds_bus.hpp"
+
+namespace mwd::service {
+
+// Reads a `bus:` section into config (a bad section leaves config as it was). `where` names
+// the section in errors. Relative qos_file paths are taken as they are (from the working
+// directory).
+core::Status read_bus_config(const YAML::Node& bus_section, transport::FastDdsBusConfig& config,
+                             const std::string& where);
+
+// Adds --domain-id and --qos-file, writing into flags.
+void add_bus_options(CLI::App& app, transport::FastDdsBusConfig& flags);
+
+class BusOptions {
+ public:
+  // Adds the bus flags to app and plugs the `bus:` section into app.load_config. Set defaults
+  // in config() before load_config (a file and the flags may replace them).
+  explicit BusOptions(ServiceApp& app);
+  BusOptions(const BusOptions&) = delete;
+  BusOptions& operator=(const BusOptions&) = delete;
+
+  transport::FastDdsBusConfig& config() { return config_; }
+  const transport::FastDdsBusConfig& config() const { return config_; }
+
+ private:
+  const CLI::App& cli_;
+  transport::FastDdsBusConfig config_;
+  transport::FastDdsBusConfig flags_;
+};
+
+}  // namespace mwd::service

@@ -1,0 +1,17 @@
+#pragma once
+// Fast DDS's own log (eprosima::fastdds::dds::Log: discovery, transport, XML warnings) into a
+// service's logger, so that every line a service writes has the one log format. Its messages
+// are escaped (runtime::escape_for_log): they may quote names a peer chose.
+
+#include <memory>
+
+#include <spdlog/logger.h>
+
+namespace mwd::service {
+
+// Replaces Fast DDS's consumers (its own stdout format) with one that writes to logger:
+// Fast DDS errors as errors, warnings as warnings, infos at debug. Fast DDS's verbosity
+// follows the logger's level. Call again to switch the logger.
+void route_fastdds_log(const std::shared_ptr<spdlog::logger>& logger);
+
+}  // namespace mwd::service

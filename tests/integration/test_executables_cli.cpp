@@ -1,0 +1,69 @@
+// Every mwd executable is built on the one skeleton: --version names it, --help lists the one
+// exit status scheme, and a bad flag is a usage error (exit 2).
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "../support/subprocess.hpp"
+
+namespace mwd::test {
+namespace {
+
+const std::vector<std::string>& executables() {
+  static const std::vector<std::string> kExecutables = [] {
+    std::vector<std::string> names{
+        "mwd-acquisition", "mwd-solver", "mwd-gateway",   "mwd-can-bridge", "mwd-rig-depth",
+        "mwd-record",      "mwd-replay", "mwd-calibrate", "mwd-log",        "mwd-mcap",
+        "mwd-monitor",     "mwd-solve",  "mwd-survey",    "mwd-turntable"};
+#ifdef MWD_WITH_LATENCY_BENCH
+    names.insert(names.end(), {"mwd-bare-relay", "mwd-pipeline-latency"});
+#endif
+    return names;
+  }();
+  return kExecutables;
+}
+
+std::string bin_path(const std::string& name) {
+  return std::string(MWD_BIN_DIR) + "/" + name;
+}
+
+TEST(ExecutablesCliTest, every_executable_shows_the_one_exit_status_scheme_in_its_help) {
+  for (const std::string& exe : executables()) {
+    // WHEN asked for help and for its version
+    const ProcessResult help = run_process({bin_path(exe), "--help"});
+    const ProcessResult version = run_process({bin_path(exe), "--version"});
+    // THEN both end with 0, the help lists the standard codes and the version names the tool
+    EXPECT_EQ(help.exit_code, 0) << exe << help.err;
+    for (const char* line :
+         {"Exit status (the same for every mwd executable):", "    1  failed while running",
+          "    2  bad usage: a flag, the config file or an input file",
+          "    3  could not open the bus, a device or the log store"}) {
+      EXPECT_NE(help.out.find(line), std::string::npos) << exe << " --help lacks: " << line;
+    }
+    EXPECT_EQ(version.exit_code, 0) << exe;
+    EXPECT_EQ(version.out.rfind(exe + " ", 0), 0u) << exe << ": " << version.out;
+  }
+}
+
+TEST(ExecutablesCliTest, a_flag_no_executable_has_is_a_usage_error) {
+  for (const std::string& exe : executables()) {
+    const ProcessResult result = run_process({bin_path(exe), "--no-such-flag"});
+    EXPECT_EQ(result.exit_code, 2) << exe << ": " << result.err;
+  }
+}
+
+TEST(ExecutablesCliTest, every_service_takes_the_standard_flags) {
+  for (const std::string& exe : executables()) {
+    const ProcessResult help = run_process({bin_path(exe), "--help"});
+    const bool file_tool =
+        exe == "mwd-mcap" || exe == "mwd-solve" || exe == "mwd-survey" || exe == "mwd-turntable";
+    if (file_tool) continue;  // no config file, no logger: CliApp only
+    for (const char* flag : {"--config", "--log-level", "--version"}) {
+      EXPECT_NE(help.out.find(flag), std::string::npos) << exe << " lacks " << flag;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace mwd::test
