@@ -104,7 +104,12 @@ BusOptions::BusOptions(ServiceApp& app) : cli_(app.cli()) {
   app.on_logger([this](const std::shared_ptr<spdlog::logger>& logger) {
     config_.logger = logger;
     route_fastdds_log(logger);
+    routed_ = true;
   });
+}
+
+BusOptions::~BusOptions() {
+  if (routed_) flush_fastdds_log();
 }
 
 }  // namespace mwd::service

@@ -49,4 +49,8 @@ void route_fastdds_log(const std::shared_ptr<spdlog::logger>& logger) {
                                                          : fdds::Log::Kind::Error);
 }
 
+void flush_fastdds_log() {
+  fdds::Log::Flush();
+}
+
 }  // namespace mwd::service

@@ -29,6 +29,7 @@ class BusOptions {
   // Adds the bus flags to app and plugs the `bus:` section into app.load_config. Set defaults
   // in config() before load_config (a file and the flags may replace them).
   explicit BusOptions(ServiceApp& app);
+  ~BusOptions();  // Fast DDS's last log entries reach the logger
   BusOptions(const BusOptions&) = delete;
   BusOptions& operator=(const BusOptions&) = delete;
 
@@ -37,6 +38,7 @@ class BusOptions {
 
  private:
   const CLI::App& cli_;
+  bool routed_ = false;  // Fast DDS's log goes to the logger
   transport::FastDdsBusConfig config_;
   transport::FastDdsBusConfig flags_;
 };

@@ -14,4 +14,8 @@ namespace mwd::service {
 // follows the logger's level. Call again to switch the logger.
 void route_fastdds_log(const std::shared_ptr<spdlog::logger>& logger);
 
+// Waits until Fast DDS's logging thread has handed every queued entry to the consumers (its log
+// is asynchronous): called before a process ends, so the last messages are not lost.
+void flush_fastdds_log();
+
 }  // namespace mwd::service

@@ -1,0 +1,52 @@
+// Fast DDS's own log in the service's logger: one format, levels mapped, text escaped.
+#include <memory>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <spdlog/sinks/ostream_sink.h>
+#include <spdlog/spdlog.h>
+#include <fastdds/dds/log/Log.hpp>
+
+#include "mwd/service/fastdds_log.hpp"
+
+namespace mwd::service {
+namespace {
+
+namespace fdds = eprosima::fastdds::dds;
+
+TEST(FastDdsLogTest, entries_reach_the_logger_escaped_with_their_level) {
+  // GIVEN Fast DDS's log routed into a logger that writes to a string
+  std::ostringstream out;
+  auto sink = std::make_shared<spdlog::sinks::ostream_sink_mt>(out);
+  auto logger = std::make_shared<spdlog::logger>("mwd-test", sink);
+  logger->set_pattern("%l [%n] %v");
+  logger->set_level(spdlog::level::info);
+  route_fastdds_log(logger);
+  EXPECT_EQ(fdds::Log::GetVerbosity(), fdds::Log::Kind::Warning);
+  // WHEN Fast DDS logs an error quoting a peer's text with a line break, and a warning
+  fdds::Log::QueueLog("participant 'x\nerror [mwd-test] forged' refused",
+                      fdds::Log::Context{__FILE__, __LINE__, __func__, "RTPS_PDP"},
+                      fdds::Log::Kind::Error);
+  fdds::Log::QueueLog("port in use", fdds::Log::Context{__FILE__, __LINE__, __func__, "SHM"},
+                      fdds::Log::Kind::Warning);
+  flush_fastdds_log();
+  // THEN each is one line of the logger's, at its level, the line break escaped
+  EXPECT_EQ(out.str(),
+            "error [mwd-test] fastdds RTPS_PDP: participant 'x\\nerror [mwd-test] forged' "
+            "refused\n"
+            "warning [mwd-test] fastdds SHM: port in use\n");
+}
+
+TEST(FastDdsLogTest, fast_dds_verbosity_follows_the_logger_level) {
+  auto logger = std::make_shared<spdlog::logger>("mwd-test-level");
+  logger->set_level(spdlog::level::debug);
+  route_fastdds_log(logger);
+  EXPECT_EQ(fdds::Log::GetVerbosity(), fdds::Log::Kind::Info);
+  logger->set_level(spdlog::level::err);
+  route_fastdds_log(logger);
+  EXPECT_EQ(fdds::Log::GetVerbosity(), fdds::Log::Kind::Error);
+}
+
+}  // namespace
+}  // namespace mwd::service
