@@ -46,7 +46,7 @@ TEST_F(MwdAcquisitionTest, help_and_version_exit_zero) {
 TEST_F(MwdAcquisitionTest, bad_config_exits_non_zero_with_the_key_named) {
   const std::string config = temp_file("bad.yaml", "source: simulator\nrate: 10\n");
   auto r = run_process({MWD_ACQUISITION_BIN, "--config", config});
-  EXPECT_NE(r.exit_code, 0);
+  EXPECT_EQ(r.exit_code, 2);  // bad usage: the config file
   EXPECT_NE(r.err.find("unknown key(s): rate"), std::string::npos) << r.err;
   std::remove(config.c_str());
 }
@@ -54,7 +54,7 @@ TEST_F(MwdAcquisitionTest, bad_config_exits_non_zero_with_the_key_named) {
 TEST_F(MwdAcquisitionTest, bad_scenario_exits_non_zero_with_a_message) {
   const std::string scenario = temp_file("bad_scenario.yaml", "rate_hz: -2\ntools: []\n");
   auto r = run_process({MWD_ACQUISITION_BIN, "--scenario", scenario});
-  EXPECT_NE(r.exit_code, 0);
+  EXPECT_EQ(r.exit_code, 2);  // bad usage: an input file
   EXPECT_NE(r.err.find("rate_hz"), std::string::npos) << r.err;
   std::remove(scenario.c_str());
 }
@@ -63,14 +63,14 @@ TEST_F(MwdAcquisitionTest, hardware_without_spi_device_exits_non_zero) {
   const std::string config =
       temp_file("hw.yaml", "source: hardware\nhardware: {spi_device: /dev/spidev-missing.0}\n");
   auto r = run_process({MWD_ACQUISITION_BIN, "--config", config});
-  EXPECT_NE(r.exit_code, 0);
+  EXPECT_EQ(r.exit_code, 3);  // the sensors could not be opened
   EXPECT_NE(r.err.find("/dev/spidev-missing.0 does not exist"), std::string::npos) << r.err;
   std::remove(config.c_str());
 }
 
 TEST_F(MwdAcquisitionTest, hardware_rate_above_fifty_hz_is_refused) {
   auto r = run_process({MWD_ACQUISITION_BIN, "--source", "hardware", "--rate-hz", "100"});
-  EXPECT_NE(r.exit_code, 0);
+  EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("50 Hz"), std::string::npos) << r.err;
 }
 

@@ -63,7 +63,7 @@ TEST_F(MwdGatewayTest, missing_serial_device_is_a_clear_error_at_startup) {
   const std::string store = temp_path("missing.sqlite");
   const auto result = test::run_process({MWD_GATEWAY_BIN, "--device", "/dev/mwd-no-such-tty",
                                          "--tool-id", "tool-1", "--log-store", store});
-  EXPECT_NE(result.exit_code, 0);
+  EXPECT_EQ(result.exit_code, 3);  // a device that could not be opened
   EXPECT_NE(result.err.find("serial device /dev/mwd-no-such-tty does not exist"), std::string::npos)
       << result.err;
   remove_store(store);
@@ -72,7 +72,7 @@ TEST_F(MwdGatewayTest, missing_serial_device_is_a_clear_error_at_startup) {
 TEST_F(MwdGatewayTest, malformed_yaml_config_exits_non_zero_naming_the_line) {
   const std::string config = write_file("malformed.yaml", "serial:\n  device: [unclosed\n");
   const auto result = test::run_process({MWD_GATEWAY_BIN, "--config", config});
-  EXPECT_NE(result.exit_code, 0);
+  EXPECT_EQ(result.exit_code, 2);
   EXPECT_NE(result.err.find(config), std::string::npos) << result.err;
   EXPECT_NE(result.err.find("line "), std::string::npos) << result.err;
   std::remove(config.c_str());
@@ -91,7 +91,7 @@ TEST_F(MwdGatewayTest, bad_config_values_exit_non_zero_with_the_key) {
         Case{"bus: {domain_id: 999}\n", "domain_id"}}) {
     const std::string config = write_file("bad.yaml", c.yaml);
     const auto result = test::run_process({MWD_GATEWAY_BIN, "--config", config});
-    EXPECT_NE(result.exit_code, 0) << c.yaml;
+    EXPECT_EQ(result.exit_code, 2) << c.yaml;
     EXPECT_NE(result.err.find(c.expected), std::string::npos) << c.yaml << result.err;
     std::remove(config.c_str());
   }
