@@ -195,6 +195,18 @@ TEST_F(RigBadInputTest, solver_counts_and_drops_an_unknown_tool) {
   EXPECT_NE(solver.err().find("stranger"), std::string::npos);
 }
 
+TEST_F(RigBadInputTest, fast_dds_errors_reach_the_service_log_in_its_format) {
+  // GIVEN a profiles file Fast DDS cannot parse
+  write_file("broken.xml", "<?xml version=\"1.0\"?>\n<profiles><participant profile_name=\"x\">\n");
+  // WHEN the solver starts with it
+  const auto result = run_process({bin("mwd-solver"), "--qos-file", path("broken.xml")});
+  // THEN it is a usage error, and Fast DDS's own lines are in the solver's log format
+  EXPECT_EQ(result.exit_code, 2);
+  EXPECT_NE(result.err.find("error [mwd-solver] fastdds XMLPARSER: "), std::string::npos)
+      << result.err;
+  expect_every_line_in_the_log_format(result.err, "mwd-solver");
+}
+
 TEST_F(RigBadInputTest, a_hostile_tool_id_is_refused_counted_and_cannot_forge_a_log_line) {
   // GIVEN the solver and the gateway, and a publisher on their domain (this process)
   LegacyLine line;
