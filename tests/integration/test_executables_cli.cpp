@@ -65,5 +65,20 @@ TEST(ExecutablesCliTest, every_service_takes_the_standard_flags) {
   }
 }
 
+TEST(ExecutablesCliTest, a_tool_id_flag_that_is_not_printable_is_a_usage_error) {
+  // A tool id given on the command line enters here: refused before anything starts.
+  const std::string forged = "tool-1\nforged";
+  const std::vector<std::vector<std::string>> runs{
+      {bin_path("mwd-solver"), "--tool", forged},
+      {bin_path("mwd-gateway"), "--tool-id", forged, "--device", "/dev/null", "--log-store",
+       "/nonexistent/never.sqlite"},
+      {bin_path("mwd-can-bridge"), "--tool", forged}};
+  for (const auto& argv : runs) {
+    const ProcessResult result = run_process(argv);
+    EXPECT_EQ(result.exit_code, 2) << argv[0] << ": " << result.err;
+    EXPECT_NE(result.err.find("'tool-1\\nforged'"), std::string::npos) << argv[0] << result.err;
+  }
+}
+
 }  // namespace
 }  // namespace mwd::test

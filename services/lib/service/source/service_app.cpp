@@ -64,12 +64,17 @@ void ServiceApp::on_logger(std::function<void(const std::shared_ptr<spdlog::logg
 }
 
 int ServiceApp::fail(int code, const std::string& message) const {
-  if (logger_) {
-    logger_->error("{}", message);
-    logger_->flush();
-    return code;
+  // Before make_logger (a bad flag value, a bad config): a logger at the default level, so
+  // that this line too has the one log format.
+  std::shared_ptr<spdlog::logger> logger = logger_;
+  if (!logger) {
+    auto made = runtime::make_service_logger(name(), "info");
+    if (!made.ok()) return cli_.fail(code, message);
+    logger = made.value();
   }
-  return cli_.fail(code, message);
+  logger->error("{}", message);
+  logger->flush();
+  return code;
 }
 
 }  // namespace mwd::service

@@ -70,8 +70,8 @@ class ServiceApp {
   // The logger made by make_logger, or null before.
   const std::shared_ptr<spdlog::logger>& logger() const { return logger_; }
 
-  // Reports the error (in the log format once the logger exists, else "<name>: error: ...")
-  // and returns code.
+  // Logs the error in the one log format (before make_logger: at the default level) and
+  // returns code.
   int fail(int code, const std::string& message) const;
   int fail(int code, const core::Status& status) const { return fail(code, status.message()); }
 
