@@ -230,7 +230,8 @@ TEST_F(RigBadInputTest, a_hostile_tool_id_is_refused_counted_and_cannot_forge_a_
   // WHEN it sends samples whose tool ids forge a log line, are empty, too long or drive the
   // terminal, then good ones; and an attitude whose tool id forges a line straight to the
   // gateway
-  const std::string forged = "tool-1\n2026-12-17T00:00:00.000 error [mwd-solver] FORGED by a peer";
+  // 56 bytes: refused for the line break, not for its length.
+  const std::string forged = "tool-1\n2026-12-17T00:00:00.000 error [mwd-solver] FORGED";
   const std::vector<std::string> hostile{forged, "", std::string(65, 'x'), "tool\x1b[2J"};
   for (std::uint64_t seq = 0; seq < hostile.size(); ++seq) {
     ASSERT_TRUE(samples->write(good_sample(hostile[seq], seq)).ok());
