@@ -18,11 +18,27 @@ include(MwdWarnings)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
+# The core-only build: base + core + their tests and nothing else, so a core source that
+# includes another library's header does not compile (tests/check_core_includes.sh catches what
+# the system include path would let through).
+if(MWD_CORE_ONLY)
+  add_subdirectory(services/lib/base)
+  add_subdirectory(services/lib/core)
+  if(MWD_BUILD_TESTS)
+    enable_testing()
+    find_package(GTest REQUIRED)
+    add_subdirectory(tests)
+  endif()
+  return()
+endif()
+
 # The project version, for every executable's --version.
 add_library(mwd_version INTERFACE)
 target_compile_definitions(mwd_version INTERFACE MWD_VERSION="${PROJECT_VERSION}")
 
+add_subdirectory(services/lib/base)
 add_subdirectory(services/lib/core)
+add_subdirectory(services/lib/messages)
 add_subdirectory(services/lib/can)
 add_subdirectory(services/lib/mcap)
 add_subdirectory(services/lib/wits)

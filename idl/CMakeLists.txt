@@ -36,6 +36,14 @@ add_custom_command(
   COMMENT "Embedding the IDL text"
   VERBATIM)
 
+# The IDL text alone (string constants, no Fast DDS): for code that names the rig's types
+# without linking the type support.
+add_custom_target(mwd_idl_text_generated DEPENDS ${_mwd_idl_text})
+add_library(mwd_idl_text INTERFACE)
+add_library(mwd::idl_text ALIAS mwd_idl_text)
+target_include_directories(mwd_idl_text SYSTEM INTERFACE ${_mwd_gen_root})
+add_dependencies(mwd_idl_text mwd_idl_text_generated)
+
 add_library(mwd_idl ${_mwd_gen_sources} ${_mwd_gen_headers} ${_mwd_idl_text})
 add_library(mwd::idl ALIAS mwd_idl)
 # Generated code is not held to the project's warning flags; SYSTEM keeps its headers' warnings

@@ -17,7 +17,15 @@ endfunction()
 # Public reference data (a copy with its provenance in tests/data/refs/README.md).
 set(MWD_REFS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data/refs" CACHE PATH "Public MWD reference data")
 
+# The dependency rule: base and core include nothing but themselves, Eigen and std.
+add_test(NAME check_core_includes
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_core_includes.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(check_core_includes PROPERTIES LABELS unit)
+
 add_subdirectory(unit/core)
+if(MWD_CORE_ONLY)
+  return()
+endif()
 add_subdirectory(unit/can)
 add_subdirectory(unit/mcap)
 add_subdirectory(unit/wits)

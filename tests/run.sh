@@ -5,6 +5,8 @@
 #
 # 1. deploy/install-deps.sh                       (skip with MWD_SKIP_DEPS=1)
 # 2. configure + build build/      (gcc, RelWithDebInfo, -DMWD_WERROR=ON)
+#    then the dependency rule: configure + build + ctest build-core/ (-DMWD_CORE_ONLY=ON: base,
+#    core and their tests, Eigen and std only; tests/check_core_includes.sh among them)
 # 3. configure + build build-fuzz/ (clang, libFuzzer targets) and run
 #    tests/fuzz/run_fuzzers.sh build-fuzz ${MWD_FUZZ_SECONDS:-30}
 # 4. last: ctest --test-dir build --output-on-failure -j2 [arguments...]
@@ -60,6 +62,14 @@ fi
 configure "$BUILD_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMWD_WERROR=ON
 log "build $BUILD_DIR/ (-j$JOBS)"
 cmake --build "$BUILD_DIR" -j"$JOBS"
+
+# 2b. The core-only build (small: the core's own sources and tests). Any failure ends the run:
+# the core then includes something the dependency rule does not allow.
+CORE_DIR=build-core
+configure "$CORE_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMWD_WERROR=ON -DMWD_CORE_ONLY=ON
+log "build $CORE_DIR/ and run its tests (the dependency rule)"
+cmake --build "$CORE_DIR" -j"$JOBS"
+ctest --test-dir "$CORE_DIR" --output-on-failure -j2 --no-tests=error
 
 # 3. Fuzzers (clang). A failure is remembered; ctest still runs.
 fuzz_status=0

@@ -57,13 +57,13 @@ core::Status GatewayService::start() {
   if (!port.ok()) return port.status();
   port_.emplace(std::move(port).value());
 
-  auto health = bus_.health_writer();
+  auto health = bus_.writer<transport::ServiceHealthMsg>();
   if (!health.ok()) return health.status();
   health_writer_ = std::move(health).value();
 
   started_ = true;
   writer_ = std::thread([this] { run_writer(); });
-  auto subscription = bus_.subscribe_attitude(
+  auto subscription = bus_.subscribe<transport::AttitudeMsg>(
       [this](const transport::AttitudeMsg& attitude, const transport::ReceiveInfo& info) {
         on_attitude(attitude, info);
       });
@@ -73,7 +73,7 @@ core::Status GatewayService::start() {
   }
   subscription_ = std::move(subscription).value();
   // Survey stations of every tool go to the log store (and the line tool's to WITS).
-  auto stations = bus_.subscribe_survey_stations(
+  auto stations = bus_.subscribe<transport::SurveyStationMsg>(
       [this](const transport::SurveyStationMsg& station, const transport::ReceiveInfo&) {
         ++stations_received_;
         log_writer_.enqueue(station);

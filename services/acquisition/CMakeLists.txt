@@ -23,7 +23,7 @@ add_library(mwd_acquisition
 add_library(mwd::acquisition ALIAS mwd_acquisition)
 target_include_directories(mwd_acquisition PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(mwd_acquisition
-  PUBLIC mwd::core mwd::transport mwd::runtime mwd::can_bridge spdlog::spdlog yaml-cpp
+  PUBLIC mwd::core mwd::transport mwd::runtime mwd::can_link spdlog::spdlog yaml-cpp
   PRIVATE mwd_warnings)
 
 # The executable needs the Fast DDS bus; without it the library and its tests still build.

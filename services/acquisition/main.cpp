@@ -11,8 +11,8 @@
 #include "mwd/acquisition/scenario.hpp"
 #include "mwd/acquisition/service_config.hpp"
 #include "mwd/acquisition/simulator_source.hpp"
+#include "mwd/can/can_output_bus.hpp"
 #include "mwd/can/socketcan_port.hpp"
-#include "mwd/can_bridge/can_output_bus.hpp"
 #include "mwd/runtime/clock.hpp"
 #include "mwd/runtime/logging.hpp"
 #include "mwd/runtime/shutdown.hpp"
@@ -144,7 +144,7 @@ int main(int argc, char** argv) {
   if (config.output == acquisition::OutputKind::kCan) {
     std::vector<std::string> tool_ids;
     for (const auto& s : sources) tool_ids.push_back(s->tool_id());
-    auto nodes = can_bridge::make_node_map(config.can, tool_ids);
+    auto nodes = can::make_node_map(config.can, tool_ids);
     if (!nodes.ok()) return fail(kExitBadConfig, nodes.status().message());
     for (const std::string& tool : tool_ids) {
       if (!nodes.value().node_of(tool)) {
@@ -159,7 +159,7 @@ int main(int argc, char** argv) {
     auto port = can::SocketCanPort::open(port_options);
     if (!port.ok()) return fail(kExitFailure, port.status().message());
     can_port = std::move(port).value();
-    bus = std::make_unique<can_bridge::CanOutputBus>(*can_port, nodes.value(), log);
+    bus = std::make_unique<can::CanOutputBus>(*can_port, nodes.value(), log);
     log->info("output: CAN interface {}", config.can.interface);
   } else {
     auto dds = transport::make_fastdds_bus(bus_config);

@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
+#include "mwd/can/can_link_config.hpp"
 #include "mwd/can/socketcan_port.hpp"
 #include "mwd/can_bridge/can_bridge.hpp"
-#include "mwd/can_bridge/can_link_config.hpp"
 #include "mwd/runtime/logging.hpp"
 #include "mwd/runtime/shutdown.hpp"
 #include "mwd/runtime/yaml_config.hpp"
@@ -54,7 +54,7 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   // The config file first, then the flags over it.
-  can_bridge::CanLinkConfig link;
+  can::CanLinkConfig link;
   transport::FastDdsBusConfig bus_config;
   std::string level = "info";
   int health_ms = 5000;
@@ -63,12 +63,11 @@ int main(int argc, char** argv) {
     if (!r.IsMap()) {
       return {core::StatusCode::kInvalidArgument, config_path + ": a config file is a map of keys"};
     }
-    for (core::Status st :
-         {runtime::reject_unknown_keys(r, {"log_level", "bus", "can", "health_interval_ms"},
-                                       config_path),
-          runtime::read_optional(r, "log_level", level, config_path),
-          runtime::read_optional(r, "health_interval_ms", health_ms, config_path),
-          can_bridge::read_can_link_config(r["can"], link, config_path + ".can")}) {
+    for (core::Status st : {runtime::reject_unknown_keys(
+                                r, {"log_level", "bus", "can", "health_interval_ms"}, config_path),
+                            runtime::read_optional(r, "log_level", level, config_path),
+                            runtime::read_optional(r, "health_interval_ms", health_ms, config_path),
+                            can::read_can_link_config(r["can"], link, config_path + ".can")}) {
       if (!st.ok()) return st;
     }
     return {};
@@ -85,13 +84,13 @@ int main(int argc, char** argv) {
   if (!node_flags.empty()) {
     link.nodes.clear();
     for (const std::string& text : node_flags) {
-      auto pair = can_bridge::parse_node_assignment(text);
+      auto pair = can::parse_node_assignment(text);
       if (!pair.ok()) return fail(kExitBadConfig, pair.status().message());
       link.nodes.push_back(pair.value());
     }
   }
   if (tools.empty()) tools.push_back("tool-1");
-  auto nodes = can_bridge::make_node_map(link, tools);
+  auto nodes = can::make_node_map(link, tools);
   if (!nodes.ok()) return fail(kExitBadConfig, nodes.status().message());
 
   auto logger = runtime::make_service_logger(kService, level);
@@ -100,9 +99,9 @@ int main(int argc, char** argv) {
 
   auto bus = transport::make_fastdds_bus(bus_config);
   if (!bus.ok()) return fail(kExitFailure, bus.status().message());
-  auto sample_writer = bus.value()->raw_sample_writer();
+  auto sample_writer = bus.value()->writer<transport::RawSampleMsg>();
   if (!sample_writer.ok()) return fail(kExitFailure, sample_writer.status().message());
-  auto health_writer = bus.value()->health_writer();
+  auto health_writer = bus.value()->writer<transport::ServiceHealthMsg>();
   if (!health_writer.ok()) return fail(kExitFailure, health_writer.status().message());
 
   can::SocketCanOptions port_options;

@@ -129,7 +129,7 @@ int main(int argc, char** argv) {
 
   auto bus = transport::make_fastdds_bus(bus_config);
   if (!bus.ok()) return fail(1, bus.status().message());
-  auto writer = bus.value()->rig_depth_writer();
+  auto writer = bus.value()->writer<transport::RigDepthMsg>();
   if (!writer.ok()) return fail(1, writer.status().message());
 
   const auto publish = [&](double bit_depth_m, const char* source) {

@@ -1,5 +1,6 @@
 # mwd-record and mwd-replay: rig topics to and from MCAP files (eProsima DDS Record & Replay's
-# conventions). The file side (mwd_recorder) knows nothing of DDS, so its tests need no bus;
+# conventions). The file side (mwd_recorder) knows nothing of DDS (the rig's topic names only,
+# not Fast DDS), so its tests need no bus;
 # the Fast DDS side (mwd_recorder_dds) carries payloads verbatim.
 if(NOT TARGET mwd::transport_fastdds)
   message(STATUS "mwd-record/mwd-replay: mwd::transport_fastdds not available, not built")
@@ -16,7 +17,7 @@ add_library(mwd_recorder
 add_library(mwd::recorder ALIAS mwd_recorder)
 target_include_directories(mwd_recorder PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(mwd_recorder
-  PUBLIC mwd::core mwd::mcap mwd::runtime mwd::transport_fastdds spdlog::spdlog yaml-cpp
+  PUBLIC mwd::core mwd::mcap mwd::runtime mwd::transport_topics spdlog::spdlog yaml-cpp
   PRIVATE mwd_warnings)
 
 add_library(mwd_recorder_dds

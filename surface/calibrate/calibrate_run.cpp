@@ -200,7 +200,7 @@ int run_calibration(const CalibrateConfig& config, RunContext& context) {
   std::unique_ptr<transport::Writer<transport::MagCalibrationMsg>> writer;
   if (config.publish) {
     if (!context.bus) return fail(context, kExitFailure, "--publish: no bus");
-    auto made = context.bus->calibration_writer();
+    auto made = context.bus->writer<transport::MagCalibrationMsg>();
     if (!made.ok()) {
       print_report(context, report, config.json);
       return fail(context, kExitFailure, "--publish: " + made.status().message());

@@ -5,6 +5,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "mwd/common/calibration_json.hpp"
+
 namespace mwd::calibrate {
 namespace {
 
@@ -135,7 +137,7 @@ std::string report_json(const CalibrationReport& r) {
                             {"y_min", e.y_min}, {"z_max", e.z_max}, {"z_min", e.z_min}};
     j["horizontal_field_nT"] = optional_number(r.horizontal_field_nT);
   }
-  j["calibration"] = r.calibration ? nlohmann::json::parse(core::to_json(*r.calibration))
+  j["calibration"] = r.calibration ? nlohmann::json::parse(common::to_json(*r.calibration))
                                    : nlohmann::json(nullptr);
   j["output"] = r.output_path.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.output_path);
   j["published"] = r.published;

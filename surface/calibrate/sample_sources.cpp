@@ -130,7 +130,7 @@ core::Result<std::unique_ptr<BusSampleSource>> BusSampleSource::subscribe(
   std::unique_ptr<BusSampleSource> source(
       new BusSampleSource(std::move(tool_id), std::move(logger)));
   BusSampleSource* self = source.get();
-  auto subscription = bus.subscribe_raw_samples(
+  auto subscription = bus.subscribe<transport::RawSampleMsg>(
       [self](const transport::RawSampleMsg& message, const transport::ReceiveInfo&) {
         self->on_sample(message);
       });

@@ -70,14 +70,16 @@ TEST_F(RigBadInputTest, nan_and_saturated_samples_are_logged_flagged_and_never_f
   auto& solver = start("solver", "mwd-solver", {"--health-interval-ms", "200"});
   auto bus = test_bus();
   ASSERT_TRUE(bus);
-  auto writer = std::move(bus->raw_sample_writer()).value();
+  auto writer = std::move(bus->writer<transport::RawSampleMsg>()).value();
   std::mutex mutex;
   std::vector<transport::ServiceHealthMsg> health;
-  auto health_sub = std::move(bus->subscribe_health([&](const transport::ServiceHealthMsg& m,
-                                                        const transport::ReceiveInfo&) {
+  auto health_sub =
+      std::move(bus->subscribe<transport::ServiceHealthMsg>(
+                    [&](const transport::ServiceHealthMsg& m, const transport::ReceiveInfo&) {
                       const std::lock_guard<std::mutex> lock(mutex);
                       if (m.service == "mwd-solver") health.push_back(m);
-                    })).value();
+                    }))
+          .value();
   std::this_thread::sleep_for(2s);
   // WHEN good samples alternate with NaN and saturated ones, each held apart in time so that
   // every good one is framed
@@ -145,14 +147,16 @@ TEST_F(RigBadInputTest, solver_counts_and_drops_an_unknown_tool) {
   auto& solver = start("solver", "mwd-solver", {"--tool", "tool-1", "--health-interval-ms", "200"});
   auto bus = test_bus();
   ASSERT_TRUE(bus);
-  auto writer = std::move(bus->raw_sample_writer()).value();
+  auto writer = std::move(bus->writer<transport::RawSampleMsg>()).value();
   std::mutex mutex;
   std::optional<transport::ServiceHealthMsg> last;
-  auto health_sub = std::move(bus->subscribe_health([&](const transport::ServiceHealthMsg& m,
-                                                        const transport::ReceiveInfo&) {
+  auto health_sub =
+      std::move(bus->subscribe<transport::ServiceHealthMsg>(
+                    [&](const transport::ServiceHealthMsg& m, const transport::ReceiveInfo&) {
                       const std::lock_guard<std::mutex> lock(mutex);
                       if (m.service == "mwd-solver") last = m;
-                    })).value();
+                    }))
+          .value();
   std::this_thread::sleep_for(2s);
   // WHEN tool-1 and an unknown tool publish 10 samples each
   for (std::uint64_t seq = 0; seq < 10; ++seq) {

@@ -80,7 +80,7 @@ class RawSampleProbe {
     auto bus = transport::make_fastdds_bus(config);
     if (!bus.ok()) return false;
     bus_ = std::move(bus).value();
-    auto subscription = bus_->subscribe_raw_samples(
+    auto subscription = bus_->subscribe<transport::RawSampleMsg>(
         [this](const transport::RawSampleMsg& msg, const transport::ReceiveInfo&) {
           const std::lock_guard<std::mutex> lock(mutex_);
           sequences_.push_back(msg.sequence);

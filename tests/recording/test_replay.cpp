@@ -54,7 +54,7 @@ class CalibrationPublisher {
     auto bus = transport::make_fastdds_bus(config);
     if (!bus.ok()) return false;
     bus_ = std::move(bus).value();
-    auto writer = bus_->calibration_writer();
+    auto writer = bus_->writer<transport::MagCalibrationMsg>();
     if (!writer.ok()) return false;
     writer_ = std::move(writer).value();
     transport::MagCalibrationMsg msg;

@@ -110,10 +110,10 @@ core::Status AcquisitionService::run(const std::function<bool()>& stop_requested
     return {core::StatusCode::kInvalidArgument, "acquisition rate must be a positive number of Hz"};
   }
   if (sources_.empty()) return {core::StatusCode::kInvalidArgument, "no sample sources"};
-  auto sample_writer = bus_.raw_sample_writer();
+  auto sample_writer = bus_.writer<transport::RawSampleMsg>();
   if (!sample_writer.ok()) return sample_writer.status();
   sample_writer_ = std::move(sample_writer).value();
-  auto health_writer = bus_.health_writer();
+  auto health_writer = bus_.writer<transport::ServiceHealthMsg>();
   if (!health_writer.ok()) return health_writer.status();
   health_writer_ = std::move(health_writer).value();
 

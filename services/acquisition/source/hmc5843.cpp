@@ -4,8 +4,6 @@
 #include <cstdio>
 #include <string>
 
-#include "mwd/core/sensor_simulator.hpp"
-
 namespace mwd::acquisition {
 
 namespace hmc5843 {
@@ -85,7 +83,7 @@ core::Result<Hmc5843Sample> Hmc5843::read_sample() {
   for (std::size_t axis = 0; axis < 3; ++axis) {
     const int counts = hmc5843::decode_be16(d[2 * axis], d[2 * axis + 1]);
     sample.counts[axis] = counts;
-    sample.overflow[axis] = counts < core::kHmc5843MinCount || counts > core::kHmc5843MaxCount;
+    sample.overflow[axis] = counts < hmc5843::kMinCount || counts > hmc5843::kMaxCount;
   }
   return sample;
 }

@@ -79,7 +79,7 @@ core::Status read_service_config(const YAML::Node& root, ServiceConfig& config,
   if (!known) return invalid(where + ".source: '" + source + "' is not simulator or hardware");
   config.output = parse_output_kind(output, known);
   if (!known) return invalid(where + ".output: '" + output + "' is not dds or can");
-  if (core::Status st = can_bridge::read_can_link_config(root["can"], config.can, where + ".can");
+  if (core::Status st = can::read_can_link_config(root["can"], config.can, where + ".can");
       !st.ok()) {
     return st;
   }

@@ -4,7 +4,7 @@
 
 #include <spdlog/sinks/null_sink.h>
 
-#include "mwd/can_bridge/sample_conversion.hpp"
+#include "mwd/can/sample_conversion.hpp"
 
 namespace mwd::can_bridge {
 namespace {
@@ -189,7 +189,7 @@ void CanBridge::publish(const can::CanSample& sample, std::int64_t receive_time_
     counters_.sequence_gaps += sample.sequence - last->second - 1;
   }
   last_sequence_[sample.node_id] = sample.sequence;
-  const transport::RawSampleMsg message = to_raw_sample(sample, *tool, receive_time_ns);
+  const transport::RawSampleMsg message = can::to_raw_sample(sample, *tool, receive_time_ns);
   if (core::Status written = out_.write(message); !written.ok()) {
     ++counters_.publish_failures;
     if (worth_logging(counters_.publish_failures)) {

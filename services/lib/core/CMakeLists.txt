@@ -1,6 +1,6 @@
-# The attitude core: pure math on plain structs. Depends on Eigen (and nlohmann-json for the
-# calibration text form) only; knows nothing of DDS, CAN, serial, files or logging.
-find_package(nlohmann_json 3 REQUIRED)
+# The attitude core: pure math on plain structs. Depends on the base library and Eigen only;
+# knows nothing of DDS, CAN, serial, files, text formats or logging (the core-only build and
+# cmake/check_core_includes.cmake hold it so).
 
 add_library(mwd_core
   source/axis_mounting.cpp
@@ -15,4 +15,4 @@ add_library(mwd_core
 )
 add_library(mwd::core ALIAS mwd_core)
 target_include_directories(mwd_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(mwd_core PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json mwd_warnings)
+target_link_libraries(mwd_core PUBLIC mwd::base Eigen3::Eigen PRIVATE mwd_warnings)

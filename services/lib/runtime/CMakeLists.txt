@@ -6,4 +6,4 @@ add_library(mwd_runtime
 )
 add_library(mwd::runtime ALIAS mwd_runtime)
 target_include_directories(mwd_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(mwd_runtime PUBLIC mwd::core spdlog::spdlog yaml-cpp PRIVATE mwd_warnings)
+target_link_libraries(mwd_runtime PUBLIC mwd::base mwd::core spdlog::spdlog yaml-cpp PRIVATE mwd_warnings)

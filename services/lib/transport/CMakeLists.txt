@@ -4,7 +4,8 @@ add_library(mwd_transport
 )
 add_library(mwd::transport ALIAS mwd_transport)
 target_include_directories(mwd_transport PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(mwd_transport PUBLIC mwd::core Threads::Threads PRIVATE mwd_warnings)
+target_link_libraries(mwd_transport PUBLIC mwd::base mwd::messages Threads::Threads
+  PRIVATE mwd_warnings)
 
 if(MWD_WITH_FASTDDS)
   add_subdirectory(fastdds)

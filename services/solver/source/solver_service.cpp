@@ -32,24 +32,25 @@ SolverService::~SolverService() {
 }
 
 core::Status SolverService::start() {
-  auto attitude = bus_.attitude_writer();
+  auto attitude = bus_.writer<transport::AttitudeMsg>();
   if (!attitude.ok()) return attitude.status();
   attitude_writer_ = std::move(attitude).value();
-  auto survey = bus_.survey_station_writer();
+  auto survey = bus_.writer<transport::SurveyStationMsg>();
   if (!survey.ok()) return survey.status();
   survey_writer_ = std::move(survey).value();
-  auto health = bus_.health_writer();
+  auto health = bus_.writer<transport::ServiceHealthMsg>();
   if (!health.ok()) return health.status();
   health_writer_ = std::move(health).value();
 
   // Calibrations first, so that a durable calibration is in place before the first sample.
-  auto calibrations =
-      bus_.subscribe_calibrations([this](const transport::MagCalibrationMsg& msg,
-                                         const transport::ReceiveInfo&) { on_calibration(msg); });
+  auto calibrations = bus_.subscribe<transport::MagCalibrationMsg>(
+      [this](const transport::MagCalibrationMsg& msg, const transport::ReceiveInfo&) {
+        on_calibration(msg);
+      });
   if (!calibrations.ok()) return calibrations.status();
   calibration_subscription_ = std::move(calibrations).value();
   // The rig's depth (durable: the current one arrives at once), to give stations their depth.
-  auto depth = bus_.subscribe_rig_depth(
+  auto depth = bus_.subscribe<transport::RigDepthMsg>(
       [this](const transport::RigDepthMsg& msg, const transport::ReceiveInfo&) {
         if (msg.well_id != config_.well_id) return;
         const std::lock_guard<std::mutex> lock(mutex_);
@@ -57,9 +58,10 @@ core::Status SolverService::start() {
       });
   if (!depth.ok()) return depth.status();
   depth_subscription_ = std::move(depth).value();
-  auto samples =
-      bus_.subscribe_raw_samples([this](const transport::RawSampleMsg& msg,
-                                        const transport::ReceiveInfo&) { on_raw_sample(msg); });
+  auto samples = bus_.subscribe<transport::RawSampleMsg>(
+      [this](const transport::RawSampleMsg& msg, const transport::ReceiveInfo&) {
+        on_raw_sample(msg);
+      });
   if (!samples.ok()) return samples.status();
   sample_subscription_ = std::move(samples).value();
 

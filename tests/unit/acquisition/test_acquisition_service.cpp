@@ -34,12 +34,12 @@ struct Recorder {
   std::vector<std::unique_ptr<transport::Subscription>> subscriptions;
 
   void attach(transport::MessageBus& bus) {
-    auto raw = bus.subscribe_raw_samples(
+    auto raw = bus.subscribe<transport::RawSampleMsg>(
         [this](const transport::RawSampleMsg& m, const transport::ReceiveInfo&) {
           std::lock_guard<std::mutex> lock(mutex);
           samples.push_back(m);
         });
-    auto h = bus.subscribe_health(
+    auto h = bus.subscribe<transport::ServiceHealthMsg>(
         [this](const transport::ServiceHealthMsg& m, const transport::ReceiveInfo&) {
           std::lock_guard<std::mutex> lock(mutex);
           health.push_back(m);

@@ -3,6 +3,7 @@
 
 #include "fake_buses.hpp"
 #include "mwd/acquisition/hmc5843.hpp"
+#include "mwd/core/sensor_simulator.hpp"
 
 namespace mwd::acquisition {
 namespace {
@@ -127,6 +128,16 @@ TEST_F(Hmc5843Test, value_outside_the_valid_range_is_flagged_too) {
   ASSERT_TRUE(sample.ok());
   EXPECT_TRUE(sample->overflow[0]);
   EXPECT_EQ(sample->sensor_status(), core::kMagnetometerOverflow);
+}
+
+TEST(Hmc5843Limits, the_simulator_models_the_drivers_range_and_overflow_code) {
+  // GIVEN the driver's datasheet limits  THEN the core's simulated magnetometer has the same
+  EXPECT_EQ(hmc5843::kMinCount, -2048);
+  EXPECT_EQ(hmc5843::kMaxCount, 2047);
+  EXPECT_EQ(hmc5843::kOverflowCount, -4096);
+  EXPECT_EQ(core::kHmc5843MinCount, hmc5843::kMinCount);
+  EXPECT_EQ(core::kHmc5843MaxCount, hmc5843::kMaxCount);
+  EXPECT_EQ(core::kHmc5843OverflowCount, hmc5843::kOverflowCount);
 }
 
 TEST_F(Hmc5843Test, ready_clear_is_reported) {

@@ -63,7 +63,7 @@ TEST_F(CalibrateBusTest, published_calibration_reaches_a_subscriber_that_joins_l
   ASSERT_NE(bus, nullptr);
   std::mutex mutex;
   std::vector<transport::MagCalibrationMsg> received;
-  auto subscription = bus->subscribe_calibrations(
+  auto subscription = bus->subscribe<transport::MagCalibrationMsg>(
       [&](const transport::MagCalibrationMsg& m, const transport::ReceiveInfo&) {
         const std::lock_guard<std::mutex> lock(mutex);
         received.push_back(m);
@@ -97,7 +97,7 @@ TEST_F(CalibrateBusTest, ellipsoid_collects_the_tools_raw_samples_from_the_bus) 
   constexpr int kDomain = 62;
   auto bus = make_bus(kDomain);
   ASSERT_NE(bus, nullptr);
-  auto writer = bus->raw_sample_writer();
+  auto writer = bus->writer<transport::RawSampleMsg>();
   ASSERT_TRUE(writer.ok()) << writer.status().message();
   const auto rows = test::ellipsoid_rows(400, test::iron_errors());
   std::atomic<bool> stop{false};

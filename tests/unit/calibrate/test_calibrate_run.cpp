@@ -156,7 +156,7 @@ TEST_F(CalibrateRunTest, ellipsoid_collects_only_the_requested_tool_from_the_bus
   transport::InProcessBus bus;
   auto source = BusSampleSource::subscribe(bus, "T1", logger_);
   ASSERT_TRUE(source.ok());
-  auto writer = bus.raw_sample_writer();
+  auto writer = bus.writer<transport::RawSampleMsg>();
   ASSERT_TRUE(writer.ok());
   const auto rows = test::ellipsoid_rows(150, test::iron_errors());
   for (std::size_t i = 0; i < rows.counts.size(); ++i) {
@@ -200,9 +200,10 @@ TEST_F(CalibrateRunTest, publish_sends_the_calibration_for_the_tool_on_the_bus) 
   // GIVEN a bus with a calibration subscriber, and good samples in a CSV
   transport::InProcessBus bus;
   std::vector<transport::MagCalibrationMsg> received;
-  auto subscription =
-      bus.subscribe_calibrations([&](const transport::MagCalibrationMsg& m,
-                                     const transport::ReceiveInfo&) { received.push_back(m); });
+  auto subscription = bus.subscribe<transport::MagCalibrationMsg>(
+      [&](const transport::MagCalibrationMsg& m, const transport::ReceiveInfo&) {
+        received.push_back(m);
+      });
   ASSERT_TRUE(subscription.ok());
   CalibrateConfig config = csv_config(test::ellipsoid_rows(200, test::iron_errors()).csv);
   config.tool_id = "T7";

@@ -3,4 +3,4 @@
 # SocketCAN stack is exercised in tests/vm/.
 mwd_add_unit_test(test_can_bridge
   SOURCES test_can_bridge.cpp test_can_link_config.cpp test_socketcan_port.cpp
-  LIBS mwd::can_bridge mwd::socketcan)
+  LIBS mwd::can_bridge mwd::can_link mwd::socketcan)

@@ -7,12 +7,15 @@
 #include <linux/can/error.h>
 
 #include "fake_port.hpp"
-#include "mwd/can_bridge/can_output_bus.hpp"
-#include "mwd/can_bridge/sample_conversion.hpp"
+#include "mwd/can/can_output_bus.hpp"
+#include "mwd/can/sample_conversion.hpp"
 
 namespace mwd::can_bridge {
 namespace {
 
+using can::CanOutputBus;
+using can::CanSampleWriter;
+using can::NodeMap;
 using testing::CollectingWriter;
 using testing::FakePort;
 
@@ -42,7 +45,7 @@ class CanBridgeTest : public ::testing::Test {
   std::vector<can::CanFrame> frames_of(const std::vector<transport::RawSampleMsg>& samples) {
     FakePort out;
     CanOutputBus bus(out, nodes({{"tool-1", 1}, {"tool-2", 2}}), nullptr);
-    auto writer = bus.raw_sample_writer();
+    auto writer = bus.writer<transport::RawSampleMsg>();
     EXPECT_TRUE(writer.ok());
     for (const auto& s : samples) EXPECT_TRUE(writer.value()->write(s).ok());
     // The writer first announced both nodes (boot-up); the samples follow.
@@ -128,7 +131,7 @@ TEST_F(CanBridgeTest, output_rounds_to_the_frame_resolution) {
 TEST_F(CanBridgeTest, output_refuses_what_the_layout_cannot_carry) {
   FakePort out;
   CanOutputBus bus(out, nodes(), nullptr);
-  auto writer = bus.raw_sample_writer();
+  auto writer = bus.writer<transport::RawSampleMsg>();
   ASSERT_TRUE(writer.ok());
   auto unknown = sample("tool-9", 0);
   auto accel = sample("tool-1", 0);
@@ -144,6 +147,45 @@ TEST_F(CanBridgeTest, output_refuses_what_the_layout_cannot_carry) {
     EXPECT_EQ(st.code(), core::StatusCode::kInvalidArgument) << st.message();
   }
   EXPECT_EQ(out.sent.size(), 1u);  // the boot-up frame only: nothing half-sent
+}
+
+// Expects `made` to be the bus's refusal of `topic` in `direction` ("write" or "read").
+template <typename Made>
+void expect_not_carried(const Made& made, const std::string& topic, const std::string& direction) {
+  ASSERT_FALSE(made.ok()) << topic;
+  EXPECT_EQ(made.status().code(), core::StatusCode::kInvalidArgument);
+  EXPECT_EQ(made.status().message(), "the CAN output does not " + direction + " topic " + topic);
+}
+
+template <typename Msg>
+void expect_cannot_read(transport::MessageBus& bus) {
+  EXPECT_FALSE(bus.subscribes<Msg>());
+  expect_not_carried(bus.subscribe<Msg>([](const Msg&, const transport::ReceiveInfo&) {}),
+                     transport::TopicOf<Msg>::kName, "read");
+}
+
+TEST_F(CanBridgeTest, output_carries_raw_samples_and_health_only_and_refuses_the_rest) {
+  // GIVEN the CAN output
+  FakePort out;
+  CanOutputBus bus(out, nodes(), nullptr);
+  // THEN it writes raw samples (as frames) and health (to the log)
+  EXPECT_TRUE(bus.publishes<transport::RawSampleMsg>());
+  EXPECT_TRUE(bus.publishes<transport::ServiceHealthMsg>());
+  EXPECT_TRUE(bus.writer<transport::ServiceHealthMsg>().ok());
+  // AND refuses, naming the topic, every other writer and every subscription
+  EXPECT_FALSE(bus.publishes<transport::AttitudeMsg>());
+  expect_not_carried(bus.writer<transport::AttitudeMsg>(), "mwd/attitude", "write");
+  expect_not_carried(bus.writer<transport::MagCalibrationMsg>(), "mwd/mag_calibration", "write");
+  expect_not_carried(bus.writer<transport::SurveyStationMsg>(), "mwd/survey_station", "write");
+  expect_not_carried(bus.writer<transport::RigDepthMsg>(), "mwd/rig_depth", "write");
+  expect_cannot_read<transport::RawSampleMsg>(bus);
+  expect_cannot_read<transport::AttitudeMsg>(bus);
+  expect_cannot_read<transport::MagCalibrationMsg>(bus);
+  expect_cannot_read<transport::SurveyStationMsg>(bus);
+  expect_cannot_read<transport::ServiceHealthMsg>(bus);
+  expect_cannot_read<transport::RigDepthMsg>(bus);
+  // AND no refusal sent anything
+  EXPECT_TRUE(out.sent.empty());
 }
 
 TEST_F(CanBridgeTest, a_tool_restart_keeps_the_published_sequence_increasing) {
@@ -178,7 +220,7 @@ TEST_F(CanBridgeTest, a_send_failure_leaves_a_sample_the_bridge_drops) {
   FakePort out;
   out.fail_sends_after(5);  // the boot-up frame, sample 0, one frame of sample 1
   CanOutputBus bus(out, nodes(), nullptr);
-  auto writer = bus.raw_sample_writer();
+  auto writer = bus.writer<transport::RawSampleMsg>();
   ASSERT_TRUE(writer.ok());
   EXPECT_TRUE(writer.value()->write(sample("tool-1", 0)).ok());
   EXPECT_EQ(writer.value()->write(sample("tool-1", 1)).code(), core::StatusCode::kIoError);

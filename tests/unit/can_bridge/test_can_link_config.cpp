@@ -1,10 +1,10 @@
 // The `can:` section and the node map both sides of the bus read.
 
-#include "mwd/can_bridge/can_link_config.hpp"
+#include "mwd/can/can_link_config.hpp"
 
 #include <gtest/gtest.h>
 
-namespace mwd::can_bridge {
+namespace mwd::can {
 namespace {
 
 class CanLinkConfigTest : public ::testing::Test {
@@ -70,4 +70,4 @@ TEST_F(CanLinkConfigTest, parses_node_flags) {
 }
 
 }  // namespace
-}  // namespace mwd::can_bridge
+}  // namespace mwd::can

@@ -32,69 +32,64 @@ using serial::test_support::PtyPair;
 constexpr auto kFrameWait = 3000ms;  // generous: the machine may be busy
 
 // An InProcessBus whose attitude deliveries claim to have been written `age` before they
-// arrived, as the history a late-joining DDS reader receives does.
+// arrived, as the history a late-joining DDS reader receives does. It carries only what the
+// gateway uses: attitudes and survey stations in, health out.
 class AgedBus final : public transport::MessageBus {
  public:
-  explicit AgedBus(transport::MessageBus& inner) : inner_(inner) {}
+  explicit AgedBus(transport::MessageBus& inner)
+      : MessageBus("the aged bus"), attitudes_(inner, age_ns), stations_(inner), health_(inner) {
+    add_subscriber(attitudes_);
+    add_subscriber(stations_);
+    add_publisher(health_);
+  }
   std::atomic<std::int64_t> age_ns{0};
 
-  core::Result<std::unique_ptr<transport::Writer<transport::RawSampleMsg>>> raw_sample_writer()
-      override {
-    return inner_.raw_sample_writer();
-  }
-  core::Result<std::unique_ptr<transport::Writer<transport::AttitudeMsg>>> attitude_writer()
-      override {
-    return inner_.attitude_writer();
-  }
-  core::Result<std::unique_ptr<transport::Writer<transport::MagCalibrationMsg>>>
-  calibration_writer() override {
-    return inner_.calibration_writer();
-  }
-  core::Result<std::unique_ptr<transport::Writer<transport::SurveyStationMsg>>>
-  survey_station_writer() override {
-    return inner_.survey_station_writer();
-  }
-  core::Result<std::unique_ptr<transport::Writer<transport::ServiceHealthMsg>>> health_writer()
-      override {
-    return inner_.health_writer();
-  }
-  core::Result<std::unique_ptr<transport::Writer<transport::RigDepthMsg>>> rig_depth_writer()
-      override {
-    return inner_.rig_depth_writer();
-  }
-  core::Result<std::unique_ptr<transport::Subscription>> subscribe_rig_depth(
-      transport::Handler<transport::RigDepthMsg> handler) override {
-    return inner_.subscribe_rig_depth(std::move(handler));
-  }
-  core::Result<std::unique_ptr<transport::Subscription>> subscribe_raw_samples(
-      transport::Handler<transport::RawSampleMsg> handler) override {
-    return inner_.subscribe_raw_samples(std::move(handler));
-  }
-  core::Result<std::unique_ptr<transport::Subscription>> subscribe_attitude(
-      transport::Handler<transport::AttitudeMsg> handler) override {
-    return inner_.subscribe_attitude(
-        [this, handler = std::move(handler)](const transport::AttitudeMsg& msg,
-                                             const transport::ReceiveInfo& info) {
-          transport::ReceiveInfo aged = info;
-          aged.source_timestamp_ns -= age_ns.load();
-          handler(msg, aged);
-        });
-  }
-  core::Result<std::unique_ptr<transport::Subscription>> subscribe_calibrations(
-      transport::Handler<transport::MagCalibrationMsg> handler) override {
-    return inner_.subscribe_calibrations(std::move(handler));
-  }
-  core::Result<std::unique_ptr<transport::Subscription>> subscribe_survey_stations(
-      transport::Handler<transport::SurveyStationMsg> handler) override {
-    return inner_.subscribe_survey_stations(std::move(handler));
-  }
-  core::Result<std::unique_ptr<transport::Subscription>> subscribe_health(
-      transport::Handler<transport::ServiceHealthMsg> handler) override {
-    return inner_.subscribe_health(std::move(handler));
-  }
-
  private:
-  transport::MessageBus& inner_;
+  class AgedAttitudes final : public transport::Subscriber<transport::AttitudeMsg> {
+   public:
+    AgedAttitudes(transport::MessageBus& inner, const std::atomic<std::int64_t>& age_ns)
+        : inner_(inner), age_ns_(age_ns) {}
+    core::Result<std::unique_ptr<transport::Subscription>> subscribe(
+        transport::Handler<transport::AttitudeMsg> handler) override {
+      return inner_.subscribe<transport::AttitudeMsg>(
+          [this, handler = std::move(handler)](const transport::AttitudeMsg& msg,
+                                               const transport::ReceiveInfo& info) {
+            transport::ReceiveInfo aged = info;
+            aged.source_timestamp_ns -= age_ns_.load();
+            handler(msg, aged);
+          });
+    }
+
+   private:
+    transport::MessageBus& inner_;
+    const std::atomic<std::int64_t>& age_ns_;
+  };
+  class Stations final : public transport::Subscriber<transport::SurveyStationMsg> {
+   public:
+    explicit Stations(transport::MessageBus& inner) : inner_(inner) {}
+    core::Result<std::unique_ptr<transport::Subscription>> subscribe(
+        transport::Handler<transport::SurveyStationMsg> handler) override {
+      return inner_.subscribe<transport::SurveyStationMsg>(std::move(handler));
+    }
+
+   private:
+    transport::MessageBus& inner_;
+  };
+  class Health final : public transport::Publisher<transport::ServiceHealthMsg> {
+   public:
+    explicit Health(transport::MessageBus& inner) : inner_(inner) {}
+    core::Result<std::unique_ptr<transport::Writer<transport::ServiceHealthMsg>>> make_writer()
+        override {
+      return inner_.writer<transport::ServiceHealthMsg>();
+    }
+
+   private:
+    transport::MessageBus& inner_;
+  };
+
+  AgedAttitudes attitudes_;
+  Stations stations_;
+  Health health_;
 };
 
 transport::AttitudeMsg attitude(const std::string& tool, std::uint64_t sequence, double inc,
@@ -128,7 +123,7 @@ class GatewayServiceTest : public ::testing::Test {
                                                std::make_shared<spdlog::sinks::null_sink_mt>());
     config_.line.device = pty_->slave_path();
     config_.tool_id = "tool-1";
-    auto writer = bus_.attitude_writer();
+    auto writer = bus_.writer<transport::AttitudeMsg>();
     ASSERT_TRUE(writer.ok());
     attitude_writer_ = std::move(writer).value();
   }
@@ -473,9 +468,10 @@ TEST_F(GatewayServiceTest, reopens_the_line_after_the_device_goes_away) {
 
 TEST_F(GatewayServiceTest, publishes_its_counters_on_the_health_topic) {
   std::vector<transport::ServiceHealthMsg> health;
-  auto subscription =
-      bus_.subscribe_health([&](const transport::ServiceHealthMsg& msg,
-                                const transport::ReceiveInfo&) { health.push_back(msg); });
+  auto subscription = bus_.subscribe<transport::ServiceHealthMsg>(
+      [&](const transport::ServiceHealthMsg& msg, const transport::ReceiveInfo&) {
+        health.push_back(msg);
+      });
   ASSERT_TRUE(subscription.ok());
   start();
   publish(attitude("tool-1", 1, 10.0, 20.0, 30.0));

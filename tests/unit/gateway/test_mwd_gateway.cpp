@@ -127,7 +127,7 @@ TEST_F(MwdGatewayTest, frames_attitudes_from_the_bus_and_logs_every_tool) {
   bus_config.participant_name = "gateway-test";
   auto bus = transport::make_fastdds_bus(bus_config);
   ASSERT_TRUE(bus.ok()) << bus.status().message();
-  auto writer = bus.value()->attitude_writer();
+  auto writer = bus.value()->writer<transport::AttitudeMsg>();
   ASSERT_TRUE(writer.ok()) << writer.status().message();
 
   core::LegacyFrameDecoder decoder;

@@ -213,7 +213,7 @@ TEST_F(MwdMonitorTest, decodes_what_the_gateway_writes_across_a_relayed_line) {
         {MWD_MONITOR_BIN, "--device", pty_->slave_path(), "--csv", "--count", "3", "--stats"});
     ASSERT_TRUE(monitor.wait_for_output("frame,", 10000ms)) << monitor.err();
     // WHEN three attitudes are published, each after the previous one was shown
-    auto writer = bus.attitude_writer();
+    auto writer = bus.writer<transport::AttitudeMsg>();
     ASSERT_TRUE(writer.ok());
     const std::vector<std::array<double, 3>> values{
         {30.0, 89.4, 132.1}, {45.06, 180.0, 0.04}, {179.96, 359.9, 12.3}};

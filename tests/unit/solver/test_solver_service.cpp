@@ -56,10 +56,13 @@ class SolverServiceTest : public ::testing::Test {
     config_.solver.reference.total_field_nT = 50000.0;
     config_.solver.reference.dip_deg = 60.0;
     config_.health_interval = std::chrono::milliseconds(50);
-    attitude_subscription_ = std::move(bus_.subscribe_attitude(attitudes_.handler())).value();
-    survey_subscription_ = std::move(bus_.subscribe_survey_stations(surveys_.handler())).value();
-    health_subscription_ = std::move(bus_.subscribe_health(health_.handler())).value();
-    auto writer = bus_.raw_sample_writer();
+    attitude_subscription_ =
+        std::move(bus_.subscribe<transport::AttitudeMsg>(attitudes_.handler())).value();
+    survey_subscription_ =
+        std::move(bus_.subscribe<transport::SurveyStationMsg>(surveys_.handler())).value();
+    health_subscription_ =
+        std::move(bus_.subscribe<transport::ServiceHealthMsg>(health_.handler())).value();
+    auto writer = bus_.writer<transport::RawSampleMsg>();
     ASSERT_TRUE(writer.ok());
     samples_ = std::move(writer).value();
   }
@@ -199,7 +202,7 @@ TEST_F(SolverServiceTest, applies_a_durable_calibration_published_before_it_star
   mwd::core::MagCalibration calibration = mwd::core::MagCalibration::from_gain(1300.0);
   calibration.offset_counts = errors.hard_iron_nT * 1300.0 / 100000.0;
   calibration.method = "test";
-  auto writer = std::move(bus_.calibration_writer()).value();
+  auto writer = std::move(bus_.writer<transport::MagCalibrationMsg>()).value();
   ASSERT_TRUE(writer->write(mwd::solver::to_mag_calibration_msg(calibration, "tool-1", 1)).ok());
   auto service = start_service();
   // WHEN a sample arrives

@@ -24,6 +24,9 @@ const std::string& key_of(const Msg& message) {
 inline const std::string& key_of(const ServiceHealthMsg& message) {
   return message.service;
 }
+inline const std::string& key_of(const RigDepthMsg& message) {
+  return message.well_id;
+}
 
 template <typename Msg>
 struct Received {

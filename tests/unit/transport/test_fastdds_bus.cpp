@@ -41,22 +41,17 @@ class FastDdsBusTest : public ::testing::Test {
 };
 
 template <typename Msg>
-using WriterFactory = core::Result<std::unique_ptr<Writer<Msg>>> (MessageBus::*)();
-template <typename Msg>
-using SubscribeFn = core::Result<std::unique_ptr<Subscription>> (MessageBus::*)(Handler<Msg>);
-template <typename Msg>
 using MakeFn = Msg (*)(const std::string&, std::uint64_t);
 
 // Writes one message for each of 100 keys after matching (more tools than Fast DDS's default
 // 10 instances), and expects each to arrive once, intact, with plausible timestamps.
 template <typename Msg>
-void expect_topic_delivers(MessageBus& from, MessageBus& to, WriterFactory<Msg> make_writer,
-                           SubscribeFn<Msg> subscribe, MakeFn<Msg> make) {
+void expect_topic_delivers(MessageBus& from, MessageBus& to, MakeFn<Msg> make) {
   const std::string prefix = "every-topic/";
   Inbox<Msg> inbox(prefix);
-  auto subscription = (to.*subscribe)(inbox.handler());
+  auto subscription = to.subscribe<Msg>(inbox.handler());
   ASSERT_TRUE(subscription.ok()) << subscription.status().message();
-  auto writer = (from.*make_writer)();
+  auto writer = from.writer<Msg>();
   ASSERT_TRUE(writer.ok()) << writer.status().message();
   ASSERT_TRUE(test::write_until_matched(**writer, inbox, make(prefix + "probe", 0)));
 
@@ -100,30 +95,23 @@ TEST_F(FastDdsBusTest, delivers_every_topic_between_two_buses_with_values_intact
   // WHEN each topic carries messages of 100 tools  THEN each arrives once, field for field
   {
     SCOPED_TRACE("raw samples");
-    expect_topic_delivers<RawSampleMsg>(*a, *b, &MessageBus::raw_sample_writer,
-                                        &MessageBus::subscribe_raw_samples, &test::make_raw_sample);
+    expect_topic_delivers<RawSampleMsg>(*a, *b, &test::make_raw_sample);
   }
   {
     SCOPED_TRACE("attitude");
-    expect_topic_delivers<AttitudeMsg>(*a, *b, &MessageBus::attitude_writer,
-                                       &MessageBus::subscribe_attitude, &test::make_attitude);
+    expect_topic_delivers<AttitudeMsg>(*a, *b, &test::make_attitude);
   }
   {
     SCOPED_TRACE("calibration");
-    expect_topic_delivers<MagCalibrationMsg>(*a, *b, &MessageBus::calibration_writer,
-                                             &MessageBus::subscribe_calibrations,
-                                             &test::make_calibration);
+    expect_topic_delivers<MagCalibrationMsg>(*a, *b, &test::make_calibration);
   }
   {
     SCOPED_TRACE("survey stations");
-    expect_topic_delivers<SurveyStationMsg>(*a, *b, &MessageBus::survey_station_writer,
-                                            &MessageBus::subscribe_survey_stations,
-                                            &test::make_survey_station);
+    expect_topic_delivers<SurveyStationMsg>(*a, *b, &test::make_survey_station);
   }
   {
     SCOPED_TRACE("health");
-    expect_topic_delivers<ServiceHealthMsg>(*a, *b, &MessageBus::health_writer,
-                                            &MessageBus::subscribe_health, &test::make_health);
+    expect_topic_delivers<ServiceHealthMsg>(*a, *b, &test::make_health);
   }
 }
 
@@ -132,7 +120,7 @@ TEST_F(FastDdsBusTest, late_subscriber_gets_latest_calibration_of_each_tool) {
   // first), one for Y
   auto a = make_bus("test-calibrator");
   ASSERT_TRUE(a);
-  auto writer = a->calibration_writer();
+  auto writer = a->writer<transport::MagCalibrationMsg>();
   ASSERT_TRUE(writer.ok()) << writer.status().message();
   const std::string x = "late-cal/X";
   const std::string y = "late-cal/Y";
@@ -144,7 +132,7 @@ TEST_F(FastDdsBusTest, late_subscriber_gets_latest_calibration_of_each_tool) {
   auto b = make_bus("test-late-solver");
   ASSERT_TRUE(b);
   Inbox<MagCalibrationMsg> inbox("late-cal/");
-  auto subscription = b->subscribe_calibrations(inbox.handler());
+  auto subscription = b->subscribe<transport::MagCalibrationMsg>(inbox.handler());
   ASSERT_TRUE(subscription.ok()) << subscription.status().message();
 
   // THEN it gets the latest calibration of each tool, once
@@ -165,7 +153,7 @@ TEST_F(FastDdsBusTest, latest_attitude_reader_gets_history_and_default_reader_on
   // GIVEN a solver that published attitudes of two tools before anyone listened
   auto solver = make_bus("test-solver");
   ASSERT_TRUE(solver);
-  auto writer = solver->attitude_writer();
+  auto writer = solver->writer<transport::AttitudeMsg>();
   ASSERT_TRUE(writer.ok()) << writer.status().message();
   const std::string a = "history/A";
   const std::string b = "history/B";
@@ -182,8 +170,8 @@ TEST_F(FastDdsBusTest, latest_attitude_reader_gets_history_and_default_reader_on
   ASSERT_TRUE(gateway && monitor);
   Inbox<AttitudeMsg> gateway_inbox("history/");
   Inbox<AttitudeMsg> monitor_inbox("history/");
-  auto gateway_sub = gateway->subscribe_attitude(gateway_inbox.handler());
-  auto monitor_sub = monitor->subscribe_attitude(monitor_inbox.handler());
+  auto gateway_sub = gateway->subscribe<transport::AttitudeMsg>(gateway_inbox.handler());
+  auto monitor_sub = monitor->subscribe<transport::AttitudeMsg>(monitor_inbox.handler());
   ASSERT_TRUE(gateway_sub.ok()) << gateway_sub.status().message();
   ASSERT_TRUE(monitor_sub.ok()) << monitor_sub.status().message();
 
@@ -212,21 +200,23 @@ TEST_F(FastDdsBusTest, missing_endpoint_profile_fails_that_endpoint_only) {
   auto bus = make_bus("test-bad-profile", config);
   ASSERT_TRUE(bus);
   // WHEN subscribing to attitude  THEN it fails naming the profile
-  auto attitude = bus->subscribe_attitude([](const AttitudeMsg&, const ReceiveInfo&) {});
+  auto attitude =
+      bus->subscribe<transport::AttitudeMsg>([](const AttitudeMsg&, const ReceiveInfo&) {});
   ASSERT_FALSE(attitude.ok());
   EXPECT_EQ(attitude.status().code(), core::StatusCode::kInvalidArgument);
   EXPECT_NE(attitude.status().message().find("mwd/attitude.no_such.reader"), std::string::npos)
       << attitude.status().message();
   // AND the other endpoints still work
-  EXPECT_TRUE(bus->subscribe_raw_samples([](const RawSampleMsg&, const ReceiveInfo&) {}).ok());
-  EXPECT_TRUE(bus->attitude_writer().ok());
+  EXPECT_TRUE(
+      bus->subscribe<transport::RawSampleMsg>([](const RawSampleMsg&, const ReceiveInfo&) {}).ok());
+  EXPECT_TRUE(bus->writer<transport::AttitudeMsg>().ok());
 }
 
 TEST_F(FastDdsBusTest, destroying_subscription_waits_for_running_handler_then_stops_deliveries) {
   auto a = make_bus("test-acquisition");
   auto b = make_bus("test-consumer");
   ASSERT_TRUE(a && b);
-  auto writer = a->raw_sample_writer();
+  auto writer = a->writer<transport::RawSampleMsg>();
   ASSERT_TRUE(writer.ok());
 
   // GIVEN a subscription whose handler blocks on one message until released, and a second
@@ -241,19 +231,20 @@ TEST_F(FastDdsBusTest, destroying_subscription_waits_for_running_handler_then_st
   std::atomic<int> delivered_after_destroy{0};
   Inbox<RawSampleMsg> first_inbox("stop/");
   auto record = first_inbox.handler();
-  auto first = b->subscribe_raw_samples([&](const RawSampleMsg& m, const ReceiveInfo& info) {
-    if (destroyed.load()) ++delivered_after_destroy;
-    record(m, info);
-    if (m.tool_id != block_key) return;
-    std::unique_lock<std::mutex> lock(mutex);
-    entered = true;
-    cv.notify_all();
-    cv.wait_for(lock, test::kTimeout, [&] { return release; });
-    handler_done = true;
-  });
+  auto first =
+      b->subscribe<transport::RawSampleMsg>([&](const RawSampleMsg& m, const ReceiveInfo& info) {
+        if (destroyed.load()) ++delivered_after_destroy;
+        record(m, info);
+        if (m.tool_id != block_key) return;
+        std::unique_lock<std::mutex> lock(mutex);
+        entered = true;
+        cv.notify_all();
+        cv.wait_for(lock, test::kTimeout, [&] { return release; });
+        handler_done = true;
+      });
   ASSERT_TRUE(first.ok());
   Inbox<RawSampleMsg> second_inbox("stop/");
-  auto second = b->subscribe_raw_samples(second_inbox.handler());
+  auto second = b->subscribe<transport::RawSampleMsg>(second_inbox.handler());
   ASSERT_TRUE(second.ok());
   ASSERT_TRUE(
       test::write_until_matched(**writer, first_inbox, test::make_raw_sample("stop/probe-1", 0)));
@@ -302,9 +293,9 @@ TEST_F(FastDdsBusTest, endpoints_keep_working_after_their_bus_objects_are_gone) 
   auto a = make_bus("test-short-lived-writer");
   auto b = make_bus("test-short-lived-reader");
   ASSERT_TRUE(a && b);
-  auto writer = a->health_writer();
+  auto writer = a->writer<transport::ServiceHealthMsg>();
   Inbox<ServiceHealthMsg> inbox("orphan/");
-  auto subscription = b->subscribe_health(inbox.handler());
+  auto subscription = b->subscribe<transport::ServiceHealthMsg>(inbox.handler());
   ASSERT_TRUE(writer.ok() && subscription.ok());
   a.reset();
   b.reset();

@@ -62,10 +62,10 @@ TEST_F(FastDdsBuiltinBusTest, runs_without_profiles_file_and_leaves_no_shared_me
     ASSERT_TRUE(a.ok()) << a.status().message();
     ASSERT_TRUE(b.ok()) << b.status().message();
     // WHEN one writes raw samples  THEN the other receives them
-    auto writer = (*a)->raw_sample_writer();
+    auto writer = (*a)->writer<transport::RawSampleMsg>();
     ASSERT_TRUE(writer.ok()) << writer.status().message();
     test::Inbox<RawSampleMsg> inbox("builtin/");
-    auto subscription = (*b)->subscribe_raw_samples(inbox.handler());
+    auto subscription = (*b)->subscribe<transport::RawSampleMsg>(inbox.handler());
     ASSERT_TRUE(subscription.ok()) << subscription.status().message();
     const RawSampleMsg sent = test::make_raw_sample("builtin/T1", 9);
     ASSERT_TRUE(test::write_until_matched(**writer, inbox, sent));

@@ -162,4 +162,22 @@ inline ServiceHealthMsg make_health(const std::string& service, std::uint64_t n)
   return m;
 }
 
+inline void expect_same(const RigDepthMsg& a, const RigDepthMsg& b) {
+  EXPECT_EQ(a.well_id, b.well_id);
+  EXPECT_EQ(a.t_ns, b.t_ns);
+  EXPECT_TRUE(same_double("bit_depth_m", a.bit_depth_m, b.bit_depth_m));
+  EXPECT_TRUE(same_double("hole_depth_m", a.hole_depth_m, b.hole_depth_m));
+  EXPECT_EQ(a.source, b.source);
+}
+
+inline RigDepthMsg make_rig_depth(const std::string& well, std::uint64_t n) {
+  RigDepthMsg m;
+  m.well_id = well;
+  m.t_ns = 5000 + static_cast<std::int64_t>(n);
+  m.bit_depth_m = 1000.25 + static_cast<double>(n);
+  m.hole_depth_m = n % 2 == 0 ? kUndefined : 1200.5;
+  m.source = "hand #" + std::to_string(n);
+  return m;
+}
+
 }  // namespace mwd::transport::test

@@ -22,9 +22,9 @@
 #include <vector>
 
 #include "child_process.hpp"
+#include "mwd/can/can_output_bus.hpp"
+#include "mwd/can/sample_conversion.hpp"
 #include "mwd/can/socketcan_port.hpp"
-#include "mwd/can_bridge/can_output_bus.hpp"
-#include "mwd/can_bridge/sample_conversion.hpp"
 #include "mwd/common/csv.hpp"
 #include "mwd/log_store/log_store.hpp"
 #include "mwd/transport/fastdds_bus.hpp"
@@ -53,12 +53,12 @@ class RigListener {
       return;
     }
     bus_ = std::move(bus).value();
-    auto samples = bus_->subscribe_raw_samples(
+    auto samples = bus_->subscribe<transport::RawSampleMsg>(
         [this](const transport::RawSampleMsg& m, const transport::ReceiveInfo&) {
           const std::lock_guard<std::mutex> lock(mutex_);
           samples_.push_back(m);
         });
-    auto health = bus_->subscribe_health(
+    auto health = bus_->subscribe<transport::ServiceHealthMsg>(
         [this](const transport::ServiceHealthMsg& m, const transport::ReceiveInfo&) {
           const std::lock_guard<std::mutex> lock(mutex_);
           if (m.service == "mwd-can-bridge") health_.push_back(m);
@@ -190,7 +190,7 @@ class CanBridgeVmTest : public ::testing::Test {
   }
   static core::Result<std::array<can::CanFrame, can::kFrameKindCount>> frames_of(
       const transport::RawSampleMsg& m) {
-    auto s = can_bridge::to_can_sample(m, 1);
+    auto s = can::to_can_sample(m, 1);
     if (!s.ok()) return s.status();
     return can::encode_sample(s.value());
   }

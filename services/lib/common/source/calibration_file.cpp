@@ -10,6 +10,8 @@
 #include <cstring>
 #include <string>
 
+#include "mwd/common/calibration_json.hpp"
+
 namespace mwd::common {
 namespace {
 
@@ -61,7 +63,7 @@ core::Result<core::MagCalibration> load_calibration_file(const std::string& path
   }
   ::close(fd);
 
-  auto calibration = core::mag_calibration_from_json(text);
+  auto calibration = mag_calibration_from_json(text);
   if (!calibration.ok()) {
     return Status{calibration.status().code(), "'" + path + "': " + calibration.status().message()};
   }
@@ -83,7 +85,7 @@ core::Status save_calibration_file(const std::string& path,
   };
   // mkstemp makes it 0600; a calibration is not secret and other services read it.
   if (::fchmod(fd, 0644) != 0) return fail("cannot set permissions of");
-  if (!write_all(fd, core::to_json(calibration))) return fail("cannot write");
+  if (!write_all(fd, to_json(calibration))) return fail("cannot write");
   if (::fsync(fd) != 0) return fail("cannot flush");
   if (::close(fd) != 0) {
     const int error = errno;

@@ -14,17 +14,27 @@ add_custom_command(
   COMMENT "Embedding deploy/fastdds/mwd_single_host.xml"
   VERBATIM)
 
+# The rig's topics as DDS names them (topic, type name, IDL text, profile names) and the
+# built-in profiles: plain strings, no Fast DDS, so the recorder's file side can use them.
+add_library(mwd_transport_topics
+  source/fastdds_topics.cpp
+  ${_mwd_profiles_header}
+)
+add_library(mwd::transport_topics ALIAS mwd_transport_topics)
+target_include_directories(mwd_transport_topics
+  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+  PRIVATE ${_mwd_generated})
+target_link_libraries(mwd_transport_topics PUBLIC mwd::messages PRIVATE mwd::idl_text mwd_warnings)
+
 add_library(mwd_transport_fastdds
   source/bus_config.cpp
   source/convert.cpp
   source/fastdds_bus.cpp
-  source/fastdds_topics.cpp
-  ${_mwd_profiles_header}
 )
 add_library(mwd::transport_fastdds ALIAS mwd_transport_fastdds)
 target_include_directories(mwd_transport_fastdds
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
-  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/source ${_mwd_generated})
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/source)
 target_link_libraries(mwd_transport_fastdds
-  PUBLIC mwd::transport mwd::runtime yaml-cpp spdlog::spdlog CLI11::CLI11
+  PUBLIC mwd::transport mwd::transport_topics mwd::runtime yaml-cpp spdlog::spdlog CLI11::CLI11
   PRIVATE mwd::idl fastrtps fastcdr mwd_warnings)

@@ -52,6 +52,10 @@ inline constexpr int kDefaultGain = 1;
 inline constexpr std::array<double, 7> kRatesHz{0.5, 1.0, 2.0, 5.0, 10.0, 20.0, 50.0};
 inline constexpr std::array<double, 8> kCountsPerGauss{1620, 1300, 970, 780, 530, 460, 390, 280};
 inline constexpr std::array<double, 8> kRangeGauss{0.7, 1.0, 1.5, 2.0, 3.2, 3.8, 4.5, 6.5};
+// The valid output of an axis, and what it reads on overflow.
+inline constexpr int kMinCount = -2048;
+inline constexpr int kMaxCount = 2047;
+inline constexpr int kOverflowCount = -4096;
 
 // The slowest output rate code at or above rate_hz (so every sample is a new measurement).
 // Fails (kInvalidArgument) for rate_hz <= 0 or above 50 Hz.

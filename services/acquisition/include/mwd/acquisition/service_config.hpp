@@ -16,7 +16,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "mwd/acquisition/hardware_source.hpp"
-#include "mwd/can_bridge/can_link_config.hpp"
+#include "mwd/can/can_link_config.hpp"
 #include "mwd/core/status.hpp"
 
 namespace mwd::acquisition {
@@ -37,7 +37,7 @@ struct ServiceConfig {
   int min_readers = 1;              // see AcquisitionConfig
   HardwareConfig hardware;
   OutputKind output = OutputKind::kDds;
-  can_bridge::CanLinkConfig can;  // the `can:` section, for output: can
+  can::CanLinkConfig can;  // the `can:` section, for output: can
 };
 
 // The top-level keys this service knows (besides its own, `bus` for the transport).

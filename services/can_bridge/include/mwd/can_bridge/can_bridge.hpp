@@ -27,14 +27,14 @@
 #include <spdlog/logger.h>
 
 #include "mwd/can/frame_port.hpp"
+#include "mwd/can/node_map.hpp"
 #include "mwd/can/reassembler.hpp"
-#include "mwd/can_bridge/node_map.hpp"
 #include "mwd/transport/message_bus.hpp"
 
 namespace mwd::can_bridge {
 
 struct BridgeConfig {
-  NodeMap nodes;
+  can::NodeMap nodes;
   std::uint32_t reorder_window = 2;
   std::chrono::milliseconds reconnect_interval{500};
   std::chrono::milliseconds health_interval{5000};

@@ -224,57 +224,13 @@ class FastDdsSubscription final : public Subscription {
   dds::DataReader* reader_ = nullptr;
 };
 
-class FastDdsBus final : public MessageBus {
+// One rig topic of the participant, both ways.
+template <typename Msg>
+class FastDdsTopicEndpoints final : public Publisher<Msg>, public Subscriber<Msg> {
  public:
-  explicit FastDdsBus(std::shared_ptr<BusState> state) : state_(std::move(state)) {}
+  explicit FastDdsTopicEndpoints(std::shared_ptr<BusState> state) : state_(std::move(state)) {}
 
-  core::Result<std::unique_ptr<Writer<RawSampleMsg>>> raw_sample_writer() override {
-    return make_writer<RawSampleMsg>();
-  }
-  core::Result<std::unique_ptr<Writer<AttitudeMsg>>> attitude_writer() override {
-    return make_writer<AttitudeMsg>();
-  }
-  core::Result<std::unique_ptr<Writer<MagCalibrationMsg>>> calibration_writer() override {
-    return make_writer<MagCalibrationMsg>();
-  }
-  core::Result<std::unique_ptr<Writer<SurveyStationMsg>>> survey_station_writer() override {
-    return make_writer<SurveyStationMsg>();
-  }
-  core::Result<std::unique_ptr<Writer<ServiceHealthMsg>>> health_writer() override {
-    return make_writer<ServiceHealthMsg>();
-  }
-  core::Result<std::unique_ptr<Writer<RigDepthMsg>>> rig_depth_writer() override {
-    return make_writer<RigDepthMsg>();
-  }
-
-  core::Result<std::unique_ptr<Subscription>> subscribe_raw_samples(
-      Handler<RawSampleMsg> handler) override {
-    return subscribe<RawSampleMsg>(std::move(handler));
-  }
-  core::Result<std::unique_ptr<Subscription>> subscribe_attitude(
-      Handler<AttitudeMsg> handler) override {
-    return subscribe<AttitudeMsg>(std::move(handler));
-  }
-  core::Result<std::unique_ptr<Subscription>> subscribe_calibrations(
-      Handler<MagCalibrationMsg> handler) override {
-    return subscribe<MagCalibrationMsg>(std::move(handler));
-  }
-  core::Result<std::unique_ptr<Subscription>> subscribe_survey_stations(
-      Handler<SurveyStationMsg> handler) override {
-    return subscribe<SurveyStationMsg>(std::move(handler));
-  }
-  core::Result<std::unique_ptr<Subscription>> subscribe_health(
-      Handler<ServiceHealthMsg> handler) override {
-    return subscribe<ServiceHealthMsg>(std::move(handler));
-  }
-  core::Result<std::unique_ptr<Subscription>> subscribe_rig_depth(
-      Handler<RigDepthMsg> handler) override {
-    return subscribe<RigDepthMsg>(std::move(handler));
-  }
-
- private:
-  template <typename Msg>
-  core::Result<std::unique_ptr<Writer<Msg>>> make_writer() {
+  core::Result<std::unique_ptr<Writer<Msg>>> make_writer() override {
     const std::string topic = fastdds::TopicTraits<Msg>::kTopic;
     const std::string profile = profile_for(state_->config.writer_profiles, topic, ".writer");
     dds::DataWriterQos qos;
@@ -291,8 +247,7 @@ class FastDdsBus final : public MessageBus {
     return std::unique_ptr<Writer<Msg>>(std::make_unique<FastDdsWriter<Msg>>(state_, writer));
   }
 
-  template <typename Msg>
-  core::Result<std::unique_ptr<Subscription>> subscribe(Handler<Msg> handler) {
+  core::Result<std::unique_ptr<Subscription>> subscribe(Handler<Msg> handler) override {
     const std::string topic = fastdds::TopicTraits<Msg>::kTopic;
     const std::string profile = profile_for(state_->config.reader_profiles, topic, ".reader");
     dds::DataReaderQos qos;
@@ -313,7 +268,29 @@ class FastDdsBus final : public MessageBus {
     return std::unique_ptr<Subscription>(std::move(subscription));
   }
 
+ private:
   std::shared_ptr<BusState> state_;
+};
+
+// Carries every rig topic both ways.
+class FastDdsBus final : public MessageBus {
+ public:
+  explicit FastDdsBus(const std::shared_ptr<BusState>& state) : MessageBus("the Fast DDS bus") {
+    std::apply([&](auto&... topic) { (carry(topic, state), ...); }, topics_);
+  }
+
+ private:
+  template <typename Msg>
+  using TopicSlot = std::unique_ptr<FastDdsTopicEndpoints<Msg>>;
+
+  template <typename Msg>
+  void carry(TopicSlot<Msg>& topic, const std::shared_ptr<BusState>& state) {
+    topic = std::make_unique<FastDdsTopicEndpoints<Msg>>(state);
+    add_publisher<Msg>(*topic);
+    add_subscriber<Msg>(*topic);
+  }
+
+  messages::ForEachMessage<TopicSlot> topics_;
 };
 
 template <typename Msg>
@@ -403,7 +380,7 @@ core::Result<std::unique_ptr<MessageBus>> make_fastdds_bus(const FastDdsBusConfi
                       add_topic<ServiceHealthMsg>(*state), add_topic<RigDepthMsg>(*state)}) {
     if (!status.ok()) return status;
   }
-  return std::unique_ptr<MessageBus>(std::make_unique<FastDdsBus>(std::move(state)));
+  return std::unique_ptr<MessageBus>(std::make_unique<FastDdsBus>(state));
 }
 
 }  // namespace mwd::transport

@@ -1,7 +1,7 @@
 #include "mwd/transport/fastdds_topics.hpp"
 
 #include "mwd/idl/idl_text.hpp"
-#include "mwd/transport/message_bus.hpp"
+#include "mwd/messages/topics.hpp"
 #include "mwd_embedded_profiles.hpp"
 
 namespace mwd::transport {
@@ -17,12 +17,12 @@ FastDdsTopic describe(const char* topic, const char* type_name, const char* idl)
 const std::vector<FastDdsTopic>& fastdds_topics() {
   // The type names are fastddsgen's: module path and struct name (a test pins them).
   static const std::vector<FastDdsTopic> topics{
-      describe(kRawSampleTopic, "mwd::idl::RawSample", idl::text::kRawSample),
-      describe(kAttitudeTopic, "mwd::idl::Attitude", idl::text::kAttitude),
-      describe(kCalibrationTopic, "mwd::idl::MagCalibration", idl::text::kMagCalibration),
-      describe(kSurveyStationTopic, "mwd::idl::SurveyStation", idl::text::kSurveyStation),
-      describe(kHealthTopic, "mwd::idl::ServiceHealth", idl::text::kServiceHealth),
-      describe(kRigDepthTopic, "mwd::idl::RigDepth", idl::text::kRigDepth),
+      describe(messages::kRawSampleTopic, "mwd::idl::RawSample", idl::text::kRawSample),
+      describe(messages::kAttitudeTopic, "mwd::idl::Attitude", idl::text::kAttitude),
+      describe(messages::kCalibrationTopic, "mwd::idl::MagCalibration", idl::text::kMagCalibration),
+      describe(messages::kSurveyStationTopic, "mwd::idl::SurveyStation", idl::text::kSurveyStation),
+      describe(messages::kHealthTopic, "mwd::idl::ServiceHealth", idl::text::kServiceHealth),
+      describe(messages::kRigDepthTopic, "mwd::idl::RigDepth", idl::text::kRigDepth),
   };
   return topics;
 }

@@ -81,14 +81,7 @@ Result<EllipsoidFitReport> fit_ellipsoid(const std::vector<Eigen::Vector3d>& raw
 double orientation_coverage(const std::vector<Eigen::Vector3d>& raw_counts,
                             const Eigen::Vector3d& centre_counts);
 
-// Text form (JSON) of a calibration; parse fails with kParseError and says what is wrong:
-//   {"format":"mwd-mag-calibration","version":1,"method":"ellipsoid",
-//    "offset_counts":[x,y,z],"matrix":[[m00,m01,m02],[m10,m11,m12],[m20,m21,m22]]}  (rows)
-// Numbers are written in their shortest round-trip form, so a calibration survives exactly.
-// Unknown keys are ignored (a later version may add some).
-inline constexpr const char* kMagCalibrationFormat = "mwd-mag-calibration";
-inline constexpr int kMagCalibrationVersion = 1;
-std::string to_json(const MagCalibration& calibration);
-Result<MagCalibration> mag_calibration_from_json(const std::string& text);
+// The calibration's text form (a JSON file) is read and written by the layer that owns files:
+// mwd/common/calibration_json.hpp.
 
 }  // namespace mwd::core

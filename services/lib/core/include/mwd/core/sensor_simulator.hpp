@@ -71,7 +71,8 @@ class SensorSimulator {
   std::normal_distribution<double> unit_normal_{0.0, 1.0};
 };
 
-// HMC5843 range of raw output and its overflow code.
+// The simulated magnetometer's range of raw output and its overflow code: the HMC5843's (its
+// driver, services/acquisition, has the datasheet's own; a test holds the two equal).
 inline constexpr int kHmc5843MinCount = -2048;
 inline constexpr int kHmc5843MaxCount = 2047;
 inline constexpr int kHmc5843OverflowCount = -4096;

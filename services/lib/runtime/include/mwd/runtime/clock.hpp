@@ -1,21 +1,11 @@
 #pragma once
-// Wall-clock and monotonic time in ns, the units of every message and log record.
+// The base library's clocks (mwd/base/clock.hpp), under the names the services use.
 
-#include <chrono>
-#include <cstdint>
+#include "mwd/base/clock.hpp"
 
 namespace mwd::runtime {
 
-inline std::int64_t wall_clock_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::system_clock::now().time_since_epoch())
-      .count();
-}
-
-inline std::int64_t monotonic_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::steady_clock::now().time_since_epoch())
-      .count();
-}
+using base::monotonic_ns;
+using base::wall_clock_ns;
 
 }  // namespace mwd::runtime

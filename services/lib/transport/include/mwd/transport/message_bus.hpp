@@ -1,16 +1,28 @@
 #pragma once
 // Transport seams: the services publish and subscribe through these small interfaces and
-// never see the backend (Fast DDS today; a test fake in unit tests).
+// never see the backend (Fast DDS, the CAN output, an in-process bus in unit tests).
+//
+// The seam is generic over the message type: `bus.writer<AttitudeMsg>()`,
+// `bus.subscribe<RawSampleMsg>(handler)`. A backend implements, per message it carries, a
+// Publisher<Msg> (it can write that topic) and/or a Subscriber<Msg> (it can read it), and
+// registers them once in its constructor; nothing else. Asking a bus for a topic or direction it
+// does not carry fails with kInvalidArgument, naming the bus, the topic and the direction, so a
+// service learns at start (where it makes its endpoints) that it was given the wrong bus.
 //
 // Delivery: a handler is called on a backend thread, one message at a time per subscription;
 // it must not block for long. Destroying a Subscription stops its deliveries (the destructor
 // waits for a running handler to return).
 
 #include <chrono>
+#include <cstdint>
 #include <functional>
 #include <memory>
+#include <string>
+#include <tuple>
+#include <utility>
 
-#include "mwd/core/status.hpp"
+#include "mwd/base/status.hpp"
+#include "mwd/messages/topics.hpp"
 #include "mwd/transport/messages.hpp"
 
 namespace mwd::transport {
@@ -20,7 +32,7 @@ class Writer {
  public:
   virtual ~Writer() = default;
   // Fails (kIoError) when the backend could not take the message.
-  virtual core::Status write(const Msg& message) = 0;
+  virtual base::Status write(const Msg& message) = 0;
   // Readers of this topic matched now. A volatile reader only gets what is written after it
   // matched: a publisher that must not lose its first messages waits for one.
   virtual int matched_readers() const = 0;
@@ -42,39 +54,93 @@ class Subscription {
   virtual ~Subscription() = default;
 };
 
-// One endpoint factory per process. Each create_* fails with a Status that says why (a
-// missing QoS profile, a participant that could not start).
+// One topic a backend can write: it makes writers of it. Fails with a Status that says why (a
+// missing QoS profile, a device that cannot be reached).
+template <typename Msg>
+class Publisher {
+ public:
+  virtual ~Publisher() = default;
+  virtual base::Result<std::unique_ptr<Writer<Msg>>> make_writer() = 0;
+};
+
+// One topic a backend can read: it makes subscriptions to it.
+template <typename Msg>
+class Subscriber {
+ public:
+  virtual ~Subscriber() = default;
+  virtual base::Result<std::unique_ptr<Subscription>> subscribe(Handler<Msg> handler) = 0;
+};
+
+// The topic names, for code that still names them through the transport.
+using messages::kAttitudeTopic;
+using messages::kCalibrationTopic;
+using messages::kHealthTopic;
+using messages::kRawSampleTopic;
+using messages::kRigDepthTopic;
+using messages::kSurveyStationTopic;
+using messages::TopicOf;
+
+// One endpoint factory per process: the topics and directions its backend registered.
 class MessageBus {
  public:
   virtual ~MessageBus() = default;
+  MessageBus(const MessageBus&) = delete;
+  MessageBus& operator=(const MessageBus&) = delete;
 
-  virtual core::Result<std::unique_ptr<Writer<RawSampleMsg>>> raw_sample_writer() = 0;
-  virtual core::Result<std::unique_ptr<Writer<AttitudeMsg>>> attitude_writer() = 0;
-  virtual core::Result<std::unique_ptr<Writer<MagCalibrationMsg>>> calibration_writer() = 0;
-  virtual core::Result<std::unique_ptr<Writer<SurveyStationMsg>>> survey_station_writer() = 0;
-  virtual core::Result<std::unique_ptr<Writer<ServiceHealthMsg>>> health_writer() = 0;
-  virtual core::Result<std::unique_ptr<Writer<RigDepthMsg>>> rig_depth_writer() = 0;
+  // Shown in errors: "the Fast DDS bus", "the CAN output", ...
+  const std::string& name() const { return name_; }
 
-  virtual core::Result<std::unique_ptr<Subscription>> subscribe_raw_samples(
-      Handler<RawSampleMsg> handler) = 0;
-  virtual core::Result<std::unique_ptr<Subscription>> subscribe_attitude(
-      Handler<AttitudeMsg> handler) = 0;
-  virtual core::Result<std::unique_ptr<Subscription>> subscribe_calibrations(
-      Handler<MagCalibrationMsg> handler) = 0;
-  virtual core::Result<std::unique_ptr<Subscription>> subscribe_survey_stations(
-      Handler<SurveyStationMsg> handler) = 0;
-  virtual core::Result<std::unique_ptr<Subscription>> subscribe_health(
-      Handler<ServiceHealthMsg> handler) = 0;
-  virtual core::Result<std::unique_ptr<Subscription>> subscribe_rig_depth(
-      Handler<RigDepthMsg> handler) = 0;
+  template <typename Msg>
+  bool publishes() const {
+    return std::get<Publisher<Msg>*>(publishers_) != nullptr;
+  }
+  template <typename Msg>
+  bool subscribes() const {
+    return std::get<Subscriber<Msg>*>(subscribers_) != nullptr;
+  }
+
+  template <typename Msg>
+  base::Result<std::unique_ptr<Writer<Msg>>> writer() {
+    Publisher<Msg>* publisher = std::get<Publisher<Msg>*>(publishers_);
+    if (publisher == nullptr) return not_carried(TopicOf<Msg>::kName, "write");
+    return publisher->make_writer();
+  }
+
+  template <typename Msg>
+  base::Result<std::unique_ptr<Subscription>> subscribe(Handler<Msg> handler) {
+    Subscriber<Msg>* subscriber = std::get<Subscriber<Msg>*>(subscribers_);
+    if (subscriber == nullptr) return not_carried(TopicOf<Msg>::kName, "read");
+    return subscriber->subscribe(std::move(handler));
+  }
+
+ protected:
+  explicit MessageBus(std::string name) : name_(std::move(name)) {}
+
+  // A backend registers what it carries, once, in its constructor; the objects live as long as
+  // the backend.
+  template <typename Msg>
+  void add_publisher(Publisher<Msg>& publisher) {
+    std::get<Publisher<Msg>*>(publishers_) = &publisher;
+  }
+  template <typename Msg>
+  void add_subscriber(Subscriber<Msg>& subscriber) {
+    std::get<Subscriber<Msg>*>(subscribers_) = &subscriber;
+  }
+
+ private:
+  template <typename Msg>
+  using PublisherSlot = Publisher<Msg>*;
+  template <typename Msg>
+  using SubscriberSlot = Subscriber<Msg>*;
+
+  base::Status not_carried(const char* topic, const char* direction) const {
+    return {base::StatusCode::kInvalidArgument,
+            name_ + " does not " + direction + " topic " + topic};
+  }
+
+  std::string name_;
+  messages::ForEachMessage<PublisherSlot> publishers_{};
+  messages::ForEachMessage<SubscriberSlot> subscribers_{};
 };
-
-// Topic and type names, shared by every backend and by the recorder.
-inline constexpr const char* kRawSampleTopic = "mwd/raw_sample";
-inline constexpr const char* kAttitudeTopic = "mwd/attitude";
-inline constexpr const char* kCalibrationTopic = "mwd/mag_calibration";
-inline constexpr const char* kSurveyStationTopic = "mwd/survey_station";
-inline constexpr const char* kHealthTopic = "mwd/service_health";
-inline constexpr const char* kRigDepthTopic = "mwd/rig_depth";
 
 }  // namespace mwd::transport

@@ -16,7 +16,7 @@
 
 #include "mwd/core/status.hpp"
 
-namespace mwd::can_bridge {
+namespace mwd::can {
 
 class NodeMap {
  public:
@@ -36,4 +36,4 @@ class NodeMap {
   std::map<std::uint8_t, std::string> by_node_;
 };
 
-}  // namespace mwd::can_bridge
+}  // namespace mwd::can

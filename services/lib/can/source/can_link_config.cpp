@@ -1,10 +1,10 @@
-#include "mwd/can_bridge/can_link_config.hpp"
+#include "mwd/can/can_link_config.hpp"
 
 #include <cctype>
 
 #include "mwd/runtime/yaml_config.hpp"
 
-namespace mwd::can_bridge {
+namespace mwd::can {
 namespace {
 
 core::Status invalid(const std::string& message) {
@@ -81,4 +81,4 @@ core::Result<NodeMap> make_node_map(const CanLinkConfig& config,
   return NodeMap::by_default_naming(tools);
 }
 
-}  // namespace mwd::can_bridge
+}  // namespace mwd::can

@@ -14,7 +14,7 @@
 #include "mwd/core/status.hpp"
 #include "mwd/transport/messages.hpp"
 
-namespace mwd::can_bridge {
+namespace mwd::can {
 
 // HMC5843 Configuration B gain codes 0..7, counts per gauss (docs/CAN.md, the DBC's VAL_).
 inline constexpr std::array<double, 8> kCountsPerGaussByGainCode{1620, 1300, 970, 780,
@@ -27,4 +27,4 @@ core::Result<can::CanSample> to_can_sample(const transport::RawSampleMsg& messag
 transport::RawSampleMsg to_raw_sample(const can::CanSample& sample, const std::string& tool_id,
                                       std::int64_t t_sample_ns);
 
-}  // namespace mwd::can_bridge
+}  // namespace mwd::can

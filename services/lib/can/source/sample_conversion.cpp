@@ -1,9 +1,9 @@
-#include "mwd/can_bridge/sample_conversion.hpp"
+#include "mwd/can/sample_conversion.hpp"
 
 #include <cmath>
 #include <limits>
 
-namespace mwd::can_bridge {
+namespace mwd::can {
 namespace {
 
 core::Status invalid(const transport::RawSampleMsg& m, const std::string& what) {
@@ -76,4 +76,4 @@ transport::RawSampleMsg to_raw_sample(const can::CanSample& sample, const std::s
   return message;
 }
 
-}  // namespace mwd::can_bridge
+}  // namespace mwd::can

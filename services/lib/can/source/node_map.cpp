@@ -1,10 +1,10 @@
-#include "mwd/can_bridge/node_map.hpp"
+#include "mwd/can/node_map.hpp"
 
 #include <cctype>
 
 #include "mwd/can/frame_codec.hpp"
 
-namespace mwd::can_bridge {
+namespace mwd::can {
 namespace {
 
 core::Status invalid(const std::string& message) {
@@ -75,4 +75,4 @@ std::vector<std::uint8_t> NodeMap::node_ids() const {
   return ids;
 }
 
-}  // namespace mwd::can_bridge
+}  // namespace mwd::can

@@ -21,10 +21,10 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "mwd/can_bridge/node_map.hpp"
+#include "mwd/can/node_map.hpp"
 #include "mwd/core/status.hpp"
 
-namespace mwd::can_bridge {
+namespace mwd::can {
 
 struct CanLinkConfig {
   std::string interface = "vcan0";
@@ -45,4 +45,4 @@ core::Result<std::pair<std::string, std::uint8_t>> parse_node_assignment(const s
 core::Result<NodeMap> make_node_map(const CanLinkConfig& config,
                                     const std::vector<std::string>& tools);
 
-}  // namespace mwd::can_bridge
+}  // namespace mwd::can

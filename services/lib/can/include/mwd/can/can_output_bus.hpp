@@ -1,27 +1,28 @@
 #pragma once
 // The acquisition's CAN output: a MessageBus whose raw-sample writer puts each sample on the
 // CAN bus as three frames (docs/CAN.md). A downhole tool on CAN has no DDS, so health reports
-// go to the service log, and the bus has nothing to subscribe to.
+// go to the service log. It carries nothing else: no other topic, no subscriptions.
 //
 // Creating the raw-sample writer sends every node's boot-up frame (the tool started). Error
 // frames the port receives (the sender enables them) are counted on each write; bus-off and
 // error-passive are logged as errors.
 //
-// What can fail: raw_sample_writer() fails (kIoError) when a boot-up frame cannot be sent;
+// What can fail: writer<RawSampleMsg>() fails (kIoError) when a boot-up frame cannot be sent;
 // the raw-sample writer refuses (kInvalidArgument) a tool that has no node id
 // and a sample the layout cannot carry (sample_conversion.hpp), and fails (kIoError) when the
 // port cannot send: a frame that was not sent ends the sample, and the sample counts as not
-// published. Subscriptions and the other writers fail with kInvalidArgument.
+// published. Any other topic, and every subscription, fails with kInvalidArgument (the
+// MessageBus's "does not carry").
 
 #include <memory>
 
 #include <spdlog/logger.h>
 
 #include "mwd/can/frame_port.hpp"
-#include "mwd/can_bridge/node_map.hpp"
+#include "mwd/can/node_map.hpp"
 #include "mwd/transport/message_bus.hpp"
 
-namespace mwd::can_bridge {
+namespace mwd::can {
 
 struct CanWriterCounters {
   std::uint64_t samples_sent = 0;
@@ -55,42 +56,18 @@ class CanSampleWriter final : public transport::Writer<transport::RawSampleMsg> 
   CanWriterCounters counters_;
 };
 
+// Carries two topics, writing only: raw samples (as frames) and health (to the log).
 class CanOutputBus final : public transport::MessageBus {
  public:
   // The port is not owned; logger may be null.
-  CanOutputBus(can::FramePort& port, NodeMap nodes, std::shared_ptr<spdlog::logger> logger)
-      : port_(port), nodes_(std::move(nodes)), logger_(std::move(logger)) {}
-
-  core::Result<std::unique_ptr<transport::Writer<transport::RawSampleMsg>>> raw_sample_writer()
-      override;
-  core::Result<std::unique_ptr<transport::Writer<transport::AttitudeMsg>>> attitude_writer()
-      override;
-  core::Result<std::unique_ptr<transport::Writer<transport::MagCalibrationMsg>>>
-  calibration_writer() override;
-  core::Result<std::unique_ptr<transport::Writer<transport::SurveyStationMsg>>>
-  survey_station_writer() override;
-  core::Result<std::unique_ptr<transport::Writer<transport::ServiceHealthMsg>>> health_writer()
-      override;
-  core::Result<std::unique_ptr<transport::Writer<transport::RigDepthMsg>>> rig_depth_writer()
-      override;
-
-  core::Result<std::unique_ptr<transport::Subscription>> subscribe_raw_samples(
-      transport::Handler<transport::RawSampleMsg>) override;
-  core::Result<std::unique_ptr<transport::Subscription>> subscribe_attitude(
-      transport::Handler<transport::AttitudeMsg>) override;
-  core::Result<std::unique_ptr<transport::Subscription>> subscribe_calibrations(
-      transport::Handler<transport::MagCalibrationMsg>) override;
-  core::Result<std::unique_ptr<transport::Subscription>> subscribe_survey_stations(
-      transport::Handler<transport::SurveyStationMsg>) override;
-  core::Result<std::unique_ptr<transport::Subscription>> subscribe_health(
-      transport::Handler<transport::ServiceHealthMsg>) override;
-  core::Result<std::unique_ptr<transport::Subscription>> subscribe_rig_depth(
-      transport::Handler<transport::RigDepthMsg>) override;
+  CanOutputBus(can::FramePort& port, NodeMap nodes, std::shared_ptr<spdlog::logger> logger);
+  ~CanOutputBus() override;
 
  private:
-  can::FramePort& port_;
-  NodeMap nodes_;
-  std::shared_ptr<spdlog::logger> logger_;
+  class SamplePublisher;
+  class HealthPublisher;
+  std::unique_ptr<SamplePublisher> samples_;
+  std::unique_ptr<HealthPublisher> health_;
 };
 
-}  // namespace mwd::can_bridge
+}  // namespace mwd::can
