@@ -30,6 +30,13 @@ void expect_parse_error(const std::string& text, const std::string& reason) {
 
 // ---- text form ----
 
+// The valid text with its first `from` replaced by `to`.
+std::string replaced(const std::string& from, const std::string& to) {
+  std::string text = kValidJson;
+  text.replace(text.find(from), from.size(), to);
+  return text;
+}
+
 TEST(CalibrationJsonTest, json_round_trips_exactly) {
   // GIVEN a calibration with numbers that need all 17 digits
   MagCalibration calibration;
@@ -68,12 +75,6 @@ TEST(CalibrationJsonTest, json_rejects_text_that_is_not_json) {
 }
 
 TEST(CalibrationJsonTest, json_rejects_wrong_format_or_version) {
-  const std::string valid = kValidJson;
-  auto replaced = [&](const std::string& from, const std::string& to) {
-    std::string text = valid;
-    text.replace(text.find(from), from.size(), to);
-    return text;
-  };
   expect_parse_error(replaced("\"mwd-mag-calibration\"", "\"other\""), "format is \"other\"");
   expect_parse_error(replaced("\"mwd-mag-calibration\"", "7"), "format is 7");
   expect_parse_error(replaced("\"version\": 1", "\"version\": 2"), "unsupported version 2");
@@ -91,12 +92,6 @@ TEST(CalibrationJsonTest, json_rejects_each_missing_key) {
 }
 
 TEST(CalibrationJsonTest, json_rejects_wrong_array_sizes_and_non_numbers) {
-  const std::string valid = kValidJson;
-  auto replaced = [&](const std::string& from, const std::string& to) {
-    std::string text = valid;
-    text.replace(text.find(from), from.size(), to);
-    return text;
-  };
   expect_parse_error(replaced("[1.5, -2.25, 3.0]", "[1.5, -2.25]"),
                      "offset_counts has 2 elements, expected 3");
   expect_parse_error(replaced("[1.5, -2.25, 3.0]", "{}"), "offset_counts is not an array");

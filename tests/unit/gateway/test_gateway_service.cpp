@@ -47,8 +47,8 @@ class AgedBus final : public transport::MessageBus {
  private:
   class AgedAttitudes final : public transport::Subscriber<transport::AttitudeMsg> {
    public:
-    AgedAttitudes(transport::MessageBus& inner, const std::atomic<std::int64_t>& age_ns)
-        : inner_(inner), age_ns_(age_ns) {}
+    AgedAttitudes(transport::MessageBus& inner, const std::atomic<std::int64_t>& age)
+        : inner_(inner), age_ns_(age) {}
     core::Result<std::unique_ptr<transport::Subscription>> subscribe(
         transport::Handler<transport::AttitudeMsg> handler) override {
       return inner_.subscribe<transport::AttitudeMsg>(

@@ -159,7 +159,6 @@ class CaseNames {
 template <typename C>
 class MessageBusContract : public ::testing::Test {
  protected:
-  using Msg = typename C::Msg;
   // Keys of this test only (another test of the run may share a Fast DDS domain).
   std::string prefix() const {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
@@ -170,14 +169,14 @@ class MessageBusContract : public ::testing::Test {
 TYPED_TEST_SUITE(MessageBusContract, AllCases, CaseNames);
 
 TYPED_TEST(MessageBusContract, carries_the_topic_both_ways) {
-  using Msg = typename TestFixture::Msg;
+  using Msg = typename TypeParam::Msg;
   // GIVEN the backend  THEN it writes and reads the topic
   EXPECT_TRUE(this->backend_.writer_side().template publishes<Msg>());
   EXPECT_TRUE(this->backend_.reader_side().template subscribes<Msg>());
 }
 
 TYPED_TEST(MessageBusContract, delivers_each_keyed_instance_once_in_order_and_intact) {
-  using Msg = typename TestFixture::Msg;
+  using Msg = typename TypeParam::Msg;
   const std::string prefix = this->prefix();
   // GIVEN a subscription on the reader side and a writer on the writer side, matched
   Inbox<Msg> inbox(prefix);
@@ -221,7 +220,7 @@ TYPED_TEST(MessageBusContract, delivers_each_keyed_instance_once_in_order_and_in
 }
 
 TYPED_TEST(MessageBusContract, a_destroyed_subscription_gets_nothing_more) {
-  using Msg = typename TestFixture::Msg;
+  using Msg = typename TypeParam::Msg;
   const std::string prefix = this->prefix();
   // GIVEN two matched subscriptions of the topic
   Inbox<Msg> kept(prefix);
@@ -247,7 +246,7 @@ class DurableTopicContract : public MessageBusContract<C> {};
 TYPED_TEST_SUITE(DurableTopicContract, DurableCases, CaseNames);
 
 TYPED_TEST(DurableTopicContract, a_late_subscriber_gets_the_last_message_of_each_key) {
-  using Msg = typename TestFixture::Msg;
+  using Msg = typename TypeParam::Msg;
   const std::string prefix = this->prefix();
   // GIVEN a writer that wrote A twice (the second replaces the first) and B once, while no
   // reader of this test listened
