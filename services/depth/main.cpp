@@ -119,7 +119,7 @@ int main(int argc, char** argv) {
 
   auto bus = transport::make_fastdds_bus(bus_options.config());
   if (!bus.ok()) return fail(service::exit_code_for_open(bus.status()), bus.status().message());
-  auto writer = bus.value()->rig_depth_writer();
+  auto writer = bus.value()->writer<transport::RigDepthMsg>();
   if (!writer.ok()) return fail(service::kExitUnavailable, writer.status().message());
 
   const auto publish = [&](double bit_depth_m, const char* source) {
