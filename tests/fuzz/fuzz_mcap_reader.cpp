@@ -4,13 +4,11 @@
 // the visit; visiting twice gives the same messages; recover() of whatever opens yields a file
 // that opens with no problems.
 
-#include <unistd.h>
-
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
-#include <string>
+#include <vector>
 
 #include "mwd/mcap/mcap_reader.hpp"
 #include "mwd/mcap/mcap_recover.hpp"
@@ -24,18 +22,6 @@ namespace {
       std::abort();                                                                            \
     }                                                                                          \
   } while (false)
-
-// The reader takes a path: the input goes to a file of this process's own.
-std::string scratch_path(const char* suffix) {
-  return "/tmp/mwd-fuzz-mcap-" + std::to_string(getpid()) + suffix;
-}
-
-bool write_file(const std::string& path, const std::uint8_t* data, std::size_t size) {
-  std::FILE* file = std::fopen(path.c_str(), "wb");
-  if (file == nullptr) return false;
-  const bool ok = std::fwrite(data, 1, size, file) == size;
-  return std::fclose(file) == 0 && ok;
-}
 
 std::uint64_t count_messages(mwd::mcap::Reader& reader) {
   std::uint64_t count = 0;
@@ -58,24 +44,21 @@ std::uint64_t count_messages(mwd::mcap::Reader& reader) {
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  const std::string in = scratch_path(".in");
-  const std::string out = scratch_path(".out");
-  if (!write_file(in, data, size)) return 0;
-  auto reader = mwd::mcap::Reader::open(in);
+  // Read from memory, as a file holding the same bytes would be read.
+  auto reader = mwd::mcap::Reader::open_memory(data, size);
   if (reader.ok()) {
     const std::uint64_t first = count_messages(reader.value());
     FUZZ_CHECK(count_messages(reader.value()) == first);
     mwd::mcap::WriterOptions options;
     options.compression = mwd::mcap::Compression::kNone;
-    auto report = mwd::mcap::recover(in, out, options);
+    std::vector<std::uint8_t> recovered;
+    auto report = mwd::mcap::recover_memory(data, size, recovered, options);
     if (report.ok()) {
-      auto again = mwd::mcap::Reader::open(out);
+      auto again = mwd::mcap::Reader::open_memory(recovered.data(), recovered.size());
       FUZZ_CHECK(again.ok());
       FUZZ_CHECK(again.value().problems().empty());
       (void)count_messages(again.value());
     }
   }
-  std::remove(in.c_str());
-  std::remove(out.c_str());
   return 0;
 }

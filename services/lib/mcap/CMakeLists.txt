@@ -9,6 +9,11 @@ add_library(mwd_mcap
   source/compression.cpp
   source/crc32.cpp
   source/mcap_reader.cpp
+  source/readable_bytes.cpp
+  source/reader_chunks.cpp
+  source/reader_merge.cpp
+  source/reader_scan.cpp
+  source/reader_summary.cpp
   source/mcap_recover.cpp
   source/mcap_types.cpp
   source/mcap_writer.cpp

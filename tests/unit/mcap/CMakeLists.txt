@@ -1,7 +1,7 @@
 # The MCAP library: round trips for every compression, byte layout against the spec, damaged and
 # truncated files, recovery; and mwd-mcap as a real process.
 mwd_add_unit_test(test_mcap
-  SOURCES test_mcap_roundtrip.cpp test_mcap_layout.cpp test_mcap_damage.cpp
+  SOURCES test_mcap_roundtrip.cpp test_mcap_layout.cpp test_mcap_damage.cpp test_mcap_memory.cpp
   LIBS mwd::mcap)
 
 if(TARGET mwd-mcap)

@@ -132,14 +132,10 @@ inline Bytes payload(std::uint32_t i, std::size_t size) {
 // Writes `count` messages round-robin on the topics /a (schema A), /b (schema A), /c (schema B),
 // log time 1000 + 10 i, publish time log - 3, flushed every `flush_every` messages. Returns the
 // offsets bytes_written() reported after each flush (the end of each complete chunk).
-inline std::vector<std::uint64_t> write_sample(const std::string& path,
-                                               const WriterOptions& options, std::uint32_t count,
-                                               std::uint32_t flush_every,
-                                               std::vector<ReadMessage>* expected) {
-  auto writer = Writer::open(path, options);
-  EXPECT_TRUE(writer.ok()) << writer.status().message();
-  if (!writer.ok()) return {};
-  Writer& w = writer.value();
+// write_sample_to writes them with a writer the caller opened (and closes it).
+inline std::vector<std::uint64_t> write_sample_to(Writer& w, std::uint32_t count,
+                                                  std::uint32_t flush_every,
+                                                  std::vector<ReadMessage>* expected) {
   const std::uint16_t a = *w.add_schema("mwd::idl::RawSample", "omgidl", "struct RawSample {};");
   const std::uint16_t b = *w.add_schema("mwd::idl::Attitude", "omgidl", "struct Attitude {};");
   const std::uint16_t ch[3] = {
@@ -171,6 +167,16 @@ inline std::vector<std::uint64_t> write_sample(const std::string& path,
   }
   EXPECT_TRUE(w.close().ok());
   return flushes;
+}
+
+inline std::vector<std::uint64_t> write_sample(const std::string& path,
+                                               const WriterOptions& options, std::uint32_t count,
+                                               std::uint32_t flush_every,
+                                               std::vector<ReadMessage>* expected) {
+  auto writer = Writer::open(path, options);
+  EXPECT_TRUE(writer.ok()) << writer.status().message();
+  if (!writer.ok()) return {};
+  return write_sample_to(writer.value(), count, flush_every, expected);
 }
 
 }  // namespace mwd::mcap::test

@@ -12,24 +12,18 @@ using core::Result;
 using core::Status;
 using core::StatusCode;
 
-Result<RecoverReport> recover(const std::string& in_path, const std::string& out_path,
-                              const WriterOptions& options) {
-  std::error_code ec;
-  if (std::filesystem::exists(out_path, ec) && std::filesystem::equivalent(in_path, out_path, ec)) {
-    return Status(StatusCode::kInvalidArgument,
-                  "recover would overwrite its input " + in_path + "; choose another output");
-  }
-  Result<Reader> opened = Reader::open(in_path);
-  if (!opened.ok()) return opened.status();
-  Reader& reader = opened.value();
-  const FileInfo& info = reader.info();
+namespace {
 
+// The writer's options: the input's profile unless the caller names one.
+WriterOptions output_options(const Reader& reader, const WriterOptions& options) {
   WriterOptions out_options = options;
-  if (out_options.profile.empty()) out_options.profile = info.profile;
-  Result<Writer> created = Writer::open(out_path, out_options);
-  if (!created.ok()) return created.status();
-  Writer& writer = created.value();
+  if (out_options.profile.empty()) out_options.profile = reader.info().profile;
+  return out_options;
+}
 
+// Every message the reader can read, with its schemas and channels, into the writer (closed).
+Result<RecoverReport> copy_readable(Reader& reader, Writer& writer) {
+  const FileInfo& info = reader.info();
   RecoverReport report;
   // Ids are renumbered densely by the writer; map the input's ids onto them.
   std::map<std::uint16_t, std::uint16_t> schema_ids;
@@ -91,6 +85,31 @@ Result<RecoverReport> recover(const std::string& in_path, const std::string& out
   report.problems.insert(report.problems.begin(), reader.problems().begin(),
                          reader.problems().end());
   return report;
+}
+
+}  // namespace
+
+Result<RecoverReport> recover(const std::string& in_path, const std::string& out_path,
+                              const WriterOptions& options) {
+  std::error_code ec;
+  if (std::filesystem::exists(out_path, ec) && std::filesystem::equivalent(in_path, out_path, ec)) {
+    return Status(StatusCode::kInvalidArgument,
+                  "recover would overwrite its input " + in_path + "; choose another output");
+  }
+  Result<Reader> opened = Reader::open(in_path);
+  if (!opened.ok()) return opened.status();
+  Result<Writer> created = Writer::open(out_path, output_options(opened.value(), options));
+  if (!created.ok()) return created.status();
+  return copy_readable(opened.value(), created.value());
+}
+
+Result<RecoverReport> recover_memory(const std::uint8_t* data, std::size_t size,
+                                     std::vector<std::uint8_t>& out, const WriterOptions& options) {
+  Result<Reader> opened = Reader::open_memory(data, size);
+  if (!opened.ok()) return opened.status();
+  Result<Writer> created = Writer::open_memory(out, output_options(opened.value(), options));
+  if (!created.ok()) return created.status();
+  return copy_readable(opened.value(), created.value());
 }
 
 }  // namespace mwd::mcap

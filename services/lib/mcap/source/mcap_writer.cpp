@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <vector>
 
@@ -51,8 +52,16 @@ struct Writer::Impl {
   detail::Compressor compressor;
   std::vector<std::uint8_t> scratch;
 
+  // open_memory: the stream's buffer (open_memstream), copied to memory_out when closed.
+  char* memory = nullptr;
+  std::size_t memory_size = 0;
+  std::vector<std::uint8_t>* memory_out = nullptr;
+
   Impl(std::string p, const WriterOptions& o)
       : path(std::move(p)), options(o), compressor(o.compression, o.zstd_level) {}
+  ~Impl() { std::free(memory); }
+  Impl(const Impl&) = delete;
+  Impl& operator=(const Impl&) = delete;
 
   Status emit(const void* data, std::size_t size) {
     if (!failure.ok()) return failure;
@@ -294,6 +303,25 @@ Result<Writer> Writer::open(const std::string& path, const WriterOptions& option
   if (impl->file == nullptr) {
     return Status(StatusCode::kIoError, "cannot create " + path + ": " + std::strerror(errno));
   }
+  return start(std::move(impl));
+}
+
+Result<Writer> Writer::open_memory(std::vector<std::uint8_t>& out, const WriterOptions& options) {
+  if (options.chunk_size == 0) {
+    return Status(StatusCode::kInvalidArgument, "chunk_size must be at least 1 byte");
+  }
+  auto impl = std::make_unique<Impl>("the buffer", options);
+  impl->file = ::open_memstream(&impl->memory, &impl->memory_size);
+  if (impl->file == nullptr) {
+    return Status(StatusCode::kIoError,
+                  std::string("cannot open a memory stream: ") + std::strerror(errno));
+  }
+  impl->memory_out = &out;
+  return start(std::move(impl));
+}
+
+Result<Writer> Writer::start(std::unique_ptr<Impl> impl) {
+  const WriterOptions& options = impl->options;
   impl->open = true;
   impl->chunk.reserve(
       static_cast<std::size_t>(std::min<std::uint64_t>(options.chunk_size, 64U << 20)) + 4096);
@@ -415,6 +443,10 @@ Status Writer::close() {
     s = Status(StatusCode::kIoError, "cannot close " + impl_->path + ": " + std::strerror(errno));
   }
   impl_->file = nullptr;
+  if (impl_->memory_out != nullptr) {
+    const auto* bytes = reinterpret_cast<const std::uint8_t*>(impl_->memory);
+    impl_->memory_out->assign(bytes, bytes + impl_->memory_size);
+  }
   return s;
 }
 

@@ -9,8 +9,11 @@
 // skipped and described, with byte offsets, in problems().
 //
 // The file is mapped read-only for the Reader's lifetime: it may grow meanwhile (a recorder still
-// writing; the Reader sees it as it was at open) but must not shrink. One thread at a time.
+// writing; the Reader sees it as it was at open) but must not shrink. open_memory reads a buffer
+// the caller owns instead (not copied: it must outlive the Reader, unchanged), with the same
+// checks and the same problems as the file would give. One thread at a time.
 
+#include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -54,6 +57,8 @@ class Reader {
   // Fails (kInvalidArgument/kIoError with a clear message) only for a file that is not MCAP
   // (bad magic) or cannot be opened; a truncated or damaged file opens, with problems listed.
   static core::Result<Reader> open(const std::string& path);
+  // The same for an MCAP file held in memory; fails (kInvalidArgument) only for bad magic.
+  static core::Result<Reader> open_memory(const std::uint8_t* data, std::size_t size);
 
   Reader(Reader&& other) noexcept;
   Reader& operator=(Reader&& other) noexcept;

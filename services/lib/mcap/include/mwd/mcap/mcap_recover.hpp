@@ -6,6 +6,7 @@
 // file), kIoError (input cannot be opened, output cannot be written). Damage in the input is not
 // a failure: it is counted (chunks_lost) and described in problems.
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -22,5 +23,11 @@ struct RecoverReport {
 
 core::Result<RecoverReport> recover(const std::string& in_path, const std::string& out_path,
                                     const WriterOptions& options);
+
+// The same from an MCAP file in memory into `out` (both held by the caller; they must differ).
+// Fails as recover does, kInvalidArgument for bad magic.
+core::Result<RecoverReport> recover_memory(const std::uint8_t* data, std::size_t size,
+                                           std::vector<std::uint8_t>& out,
+                                           const WriterOptions& options);
 
 }  // namespace mwd::mcap

@@ -16,6 +16,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "mwd/core/status.hpp"
 #include "mwd/mcap/mcap_types.hpp"
@@ -34,6 +35,11 @@ struct WriterOptions {
 class Writer {  // movable, not copyable
  public:
   static core::Result<Writer> open(const std::string& path, const WriterOptions& options);
+  // The same file built in memory: `out` receives every byte when close() succeeds (and must
+  // outlive the Writer). Fails (kIoError) only when no memory stream
+  // can be opened.
+  static core::Result<Writer> open_memory(std::vector<std::uint8_t>& out,
+                                          const WriterOptions& options);
 
   Writer(Writer&& other) noexcept;
   Writer& operator=(Writer&& other) noexcept;
@@ -69,6 +75,7 @@ class Writer {  // movable, not copyable
 
  private:
   explicit Writer(std::unique_ptr<Impl> impl);
+  static core::Result<Writer> start(std::unique_ptr<Impl> impl);  // writes the Header
   std::unique_ptr<Impl> impl_;
 };
 
