@@ -19,7 +19,14 @@ target_link_libraries(mwd_latency_support
   PUBLIC mwd::core mwd::transport mwd::acquisition
   PRIVATE mwd_warnings)
 
-add_executable(mwd-pipeline-latency pipeline_latency_main.cpp)
+add_executable(mwd-pipeline-latency
+  pipeline_latency_main.cpp
+  frame_reader.cpp
+  latency_options.cpp
+  latency_report.cpp
+  latency_run.cpp
+  latency_services.cpp
+)
 target_link_libraries(mwd-pipeline-latency PRIVATE mwd_latency_support mwd::transport_fastdds
   mwd::serial_test_support mwd::runtime nlohmann_json::nlohmann_json CLI11::CLI11 mwd_version
   mwd_warnings)
