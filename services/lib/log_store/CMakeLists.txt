@@ -1,6 +1,11 @@
 # The attitude log store (SQLite, WAL) and its background writer.
 add_library(mwd_log_store
+  source/attitude_rows.cpp
+  source/attitudes.cpp
+  source/edit_trail.cpp
   source/log_store.cpp
+  source/migrations.cpp
+  source/stations.cpp
   source/log_writer.cpp
   source/sqlite_util.cpp
 )
