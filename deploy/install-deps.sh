@@ -34,6 +34,7 @@ PACKAGES=(
   clang                  # clang 14
   libclang-rt-14-dev     # libFuzzer, ASan, UBSan, LSan runtimes for clang 14
   clang-format           # formatting check (.clang-format)
+  clang-tidy             # naming and bug-prone checks (.clang-tidy, tests/tidy.sh)
   # libraries
   libeigen3-dev          # core math
   nlohmann-json3-dev     # JSON output/config of the tools

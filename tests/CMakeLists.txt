@@ -1,13 +1,15 @@
 include(GoogleTest)
 
-# mwd_add_unit_test(<name> SOURCES <files...> LIBS <targets...> [LABEL unit|integration])
+# mwd_add_unit_test(<name> SOURCES <files...> LIBS <targets...> [LABEL unit|integration]);
+# every test links mwd::test_support (tests/support).
 function(mwd_add_unit_test name)
   cmake_parse_arguments(ARG "" "LABEL" "SOURCES;LIBS" ${ARGN})
   if(NOT ARG_LABEL)
     set(ARG_LABEL unit)
   endif()
   add_executable(${name} ${ARG_SOURCES})
-  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main mwd_warnings)
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} mwd::test_support GTest::gtest GTest::gtest_main
+    mwd_warnings)
   target_compile_definitions(${name} PRIVATE
     MWD_REFS_DIR="${MWD_REFS_DIR}" MWD_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
@@ -17,6 +19,7 @@ endfunction()
 # Public reference data (a copy with its provenance in tests/data/refs/README.md).
 set(MWD_REFS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data/refs" CACHE PATH "Public MWD reference data")
 
+add_subdirectory(support)
 add_subdirectory(unit/core)
 add_subdirectory(unit/can)
 add_subdirectory(unit/mcap)

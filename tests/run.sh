@@ -5,17 +5,20 @@
 #
 # 1. deploy/install-deps.sh                       (skip with MWD_SKIP_DEPS=1)
 # 2. configure + build build/      (gcc, RelWithDebInfo, -DMWD_WERROR=ON)
+# 2b. tests/tidy.sh: clang-tidy on the C++ files changed against main (skip: MWD_SKIP_TIDY=1)
 # 3. configure + build build-fuzz/ (clang, libFuzzer targets) and run
 #    tests/fuzz/run_fuzzers.sh build-fuzz ${MWD_FUZZ_SECONDS:-30}
 # 4. last: ctest --test-dir build --output-on-failure -j2 [arguments...]
 #
-# A failing build of build/ stops the run at once. A failing fuzz build or fuzz run does not stop
-# ctest from running, but fails the run: the exit status is ctest's when ctest fails, else the
-# fuzz step's. An already configured build directory is reused as it is configured.
+# A failing build of build/ stops the run at once. A failing fuzz build or fuzz run, or a
+# clang-tidy warning, does not stop ctest from running, but fails the run: the exit status is
+# ctest's when ctest fails, else the fuzz step's, else tidy's. An already configured build
+# directory is reused as it is configured.
 #
 # Environment:
 #   MWD_SKIP_DEPS=1        do not run deploy/install-deps.sh
 #   MWD_FUZZ_SECONDS=N     seconds of fuzzing given to run_fuzzers.sh (default 30)
+#   MWD_SKIP_TIDY=1        do not run tests/tidy.sh
 set -euo pipefail
 
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -61,6 +64,19 @@ configure "$BUILD_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMWD_WERROR=ON
 log "build $BUILD_DIR/ (-j$JOBS)"
 cmake --build "$BUILD_DIR" -j"$JOBS"
 
+# 2b. clang-tidy on the C++ files changed against main (tests/tidy.sh; nothing on main itself).
+# A warning is remembered like a fuzz failure; ctest still runs.
+tidy_status=0
+if [[ "${MWD_SKIP_TIDY:-0}" == "1" ]]; then
+  log "MWD_SKIP_TIDY=1: not running clang-tidy"
+else
+  log "clang-tidy: tests/tidy.sh (files changed against main)"
+  set +e
+  MWD_TIDY_BUILD_DIR="$BUILD_DIR" bash tests/tidy.sh
+  tidy_status=$?
+  set -e
+fi
+
 # 3. Fuzzers (clang). A failure is remembered; ctest still runs.
 fuzz_status=0
 fuzz_what=""
@@ -102,5 +118,10 @@ fi
 if [[ $fuzz_status -ne 0 ]]; then
   printf 'run.sh: FAILED: ctest passed, but fuzzing failed: %s\n' "$fuzz_what" >&2
   exit "$fuzz_status"
+fi
+if [[ $tidy_status -ne 0 ]]; then
+  printf 'run.sh: FAILED: ctest passed, but tests/tidy.sh found warnings (status %s)\n' \
+    "$tidy_status" >&2
+  exit "$tidy_status"
 fi
 exit 0

@@ -1,6 +1,5 @@
 # Command-line tools run as real processes on real input.
 mwd_add_unit_test(test_cli SOURCES test_mwd_solve.cpp test_mwd_turntable.cpp LIBS mwd::common LABEL integration)
-target_include_directories(test_cli PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 target_compile_definitions(test_cli PRIVATE
   MWD_SOLVE_BIN="$<TARGET_FILE:mwd-solve>" MWD_TURNTABLE_BIN="$<TARGET_FILE:mwd-turntable>")
 add_dependencies(test_cli mwd-solve mwd-turntable)

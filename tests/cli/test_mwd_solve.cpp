@@ -8,40 +8,16 @@
 #include <sstream>
 
 #include "mwd/common/calibration_file.hpp"
-#include "mwd/common/csv.hpp"
 #include "mwd/core/angles.hpp"
 #include "mwd/core/sensor_simulator.hpp"
-#include "subprocess.hpp"
+#include "mwd/test/csv_table.hpp"
+#include "mwd/test/process.hpp"
 
 namespace mwd {
 namespace {
 
-struct Table {
-  std::vector<std::string> header;
-  std::vector<std::vector<std::string>> rows;
-
-  const std::string& cell(std::size_t row, const std::string& column) const {
-    for (std::size_t i = 0; i < header.size(); ++i) {
-      if (header[i] == column) return rows.at(row).at(i);
-    }
-    throw std::out_of_range("no column " + column);
-  }
-  double number(std::size_t row, const std::string& column) const {
-    return std::stod(cell(row, column));
-  }
-};
-
-Table parse_table(const std::string& text) {
-  std::istringstream in(text);
-  common::CsvReader reader(in);
-  Table table;
-  if (auto header = reader.next()) table.header = header->fields;
-  while (auto record = reader.next()) {
-    EXPECT_TRUE(record->status.ok()) << record->status.message();
-    table.rows.push_back(record->fields);
-  }
-  return table;
-}
+using Table = mwd::test::CsvTable;
+using mwd::test::parse_csv;
 
 std::string fixed(double value) {
   char buffer[64];
@@ -77,7 +53,7 @@ TEST_F(MwdSolveTest, solves_the_public_reference_vectors) {
   // WHEN mwd-solve reads it
   const auto result = solve({}, input);
   ASSERT_EQ(result.exit_code, 0) << result.err;
-  const Table out = parse_table(result.out);
+  const Table out = parse_csv(result.out);
   // THEN every row carries the published angles
   ASSERT_EQ(out.rows.size(), expected.size());
   EXPECT_EQ(out.header.front(), "case");
@@ -120,7 +96,7 @@ TEST_F(MwdSolveTest, passes_other_columns_through_and_solves_inclinometer_rows) 
   const auto result = solve({}, input);
   ASSERT_EQ(result.exit_code, 0) << result.err;
   EXPECT_EQ(result.err, "");
-  const Table out = parse_table(result.out);
+  const Table out = parse_csv(result.out);
   ASSERT_EQ(out.rows.size(), truths.size());
   EXPECT_EQ(out.header.size(), 8u + 11u);
   for (std::size_t i = 0; i < truths.size(); ++i) {
@@ -145,7 +121,7 @@ TEST_F(MwdSolveTest, reports_a_malformed_row_and_keeps_going) {
       "\"unterminated,5,20000,1000,40000\n";
   const auto result = solve({}, input);
   EXPECT_EQ(result.exit_code, 0);
-  const Table out = parse_table(result.out);
+  const Table out = parse_csv(result.out);
   ASSERT_EQ(out.rows.size(), 5u);
   EXPECT_EQ(out.cell(0, "qc"), "ok");
   EXPECT_NE(out.cell(1, "qc").find("malformed_row"), std::string::npos);
@@ -172,7 +148,7 @@ TEST_F(MwdSolveTest, solves_each_row_on_its_own) {
              fixed(v.field_nT.z()) + "\n";
   }
   const auto result = solve({}, input);
-  const Table out = parse_table(result.out);
+  const Table out = parse_csv(result.out);
   ASSERT_EQ(out.rows.size(), 3u);
   EXPECT_EQ(out.cell(0, "tf_kind"), "magnetic");
   EXPECT_EQ(out.cell(1, "tf_kind"), "gravity");
@@ -184,14 +160,14 @@ TEST_F(MwdSolveTest, applies_model_reference_and_azimuth_corrections) {
   const std::string input = "ax_deg,ay_deg,hx,hy,hz\n30,30,20000,1000,40000\n";
   auto result = solve({"--model", "paper"}, input);
   ASSERT_EQ(result.exit_code, 0) << result.err;
-  EXPECT_NEAR(parse_table(result.out).number(0, "inc_deg"), 42.4264, 1e-4);  // eq. 4
+  EXPECT_NEAR(parse_csv(result.out).number(0, "inc_deg"), 42.4264, 1e-4);  // eq. 4
   result = solve({}, input);
-  const Table exact = parse_table(result.out);
+  const Table exact = parse_csv(result.out);
   EXPECT_NEAR(exact.number(0, "inc_deg"), 45.0, 1e-4);
   result = solve({"--declination-deg", "-4", "--convergence-deg", "1.5", "--ref-field-nt", "50000",
                   "--ref-dip-deg", "60"},
                  input);
-  const Table corrected = parse_table(result.out);
+  const Table corrected = parse_csv(result.out);
   const double mag = corrected.number(0, "azi_mag_deg");
   EXPECT_NEAR(core::angle_difference_deg(corrected.number(0, "azi_true_deg"), mag - 4.0), 0, 1e-3);
   EXPECT_NEAR(core::angle_difference_deg(corrected.number(0, "azi_grid_deg"), mag - 5.5), 0, 1e-3);
@@ -213,7 +189,7 @@ TEST_F(MwdSolveTest, maps_raw_counts_with_a_calibration_file) {
   // WHEN solved with it THEN the field and azimuth are those of the true field
   const auto result = solve({"--calibration", path}, input);
   ASSERT_EQ(result.exit_code, 0) << result.err;
-  const Table out = parse_table(result.out);
+  const Table out = parse_csv(result.out);
   EXPECT_NEAR(out.number(0, "azi_mag_deg"), 70.0, 1e-3);
   EXPECT_NEAR(out.number(0, "btotal"), 50000.0, 0.1);
   // AND a missing calibration file is an error, not a silent identity

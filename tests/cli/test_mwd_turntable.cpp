@@ -3,7 +3,7 @@
 
 #include <regex>
 
-#include "subprocess.hpp"
+#include "mwd/test/process.hpp"
 
 namespace mwd {
 namespace {

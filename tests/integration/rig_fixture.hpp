@@ -17,6 +17,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -24,9 +25,10 @@
 
 #include <gtest/gtest.h>
 
-#include "../support/child_process.hpp"
 #include "mwd/core/legacy_frame.hpp"
 #include "mwd/log_store/log_store.hpp"
+#include "mwd/test/process.hpp"
+#include "mwd/test/temp_dir.hpp"
 
 namespace mwd::test {
 
@@ -117,19 +119,17 @@ class RigTest : public ::testing::Test {
  protected:
   void SetUp() override {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = std::filesystem::temp_directory_path() /
-           ("mwd-rig-" + std::string(info->name()) + "-" + std::to_string(getpid()));
-    std::filesystem::remove_all(dir_);
-    std::filesystem::create_directories(dir_);
+    dir_.emplace("mwd-rig-" + std::string(info->name()));
     // A domain per test (and per process), so tests run in parallel without crosstalk.
     domain_id_ = 100 + static_cast<int>(getpid() % 100);
   }
   void TearDown() override {
-    processes_.clear();  // SIGKILL anything still running
-    if (!HasFailure()) std::filesystem::remove_all(dir_);
+    processes_.clear();              // SIGKILL anything still running
+    if (HasFailure()) dir_->keep();  // the services' output, for a look
+    dir_.reset();
   }
 
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  std::string path(const std::string& name) const { return dir_->file(name); }
   void write_file(const std::string& name, const std::string& text) const {
     std::ofstream(path(name)) << text;
   }
@@ -168,7 +168,7 @@ class RigTest : public ::testing::Test {
     return count.ok() ? *count : 0;
   }
 
-  std::filesystem::path dir_;
+  std::optional<TempDir> dir_;
   int domain_id_ = 0;
   std::vector<std::unique_ptr<ChildProcess>> processes_;
 };

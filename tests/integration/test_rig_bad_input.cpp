@@ -2,9 +2,9 @@
 #include <cmath>
 #include <mutex>
 
-#include "../support/subprocess.hpp"
 #include "mwd/core/qc_flags.hpp"
 #include "mwd/core/sensor_simulator.hpp"
+#include "mwd/test/process.hpp"
 #include "mwd/transport/fastdds_bus.hpp"
 #include "rig_fixture.hpp"
 

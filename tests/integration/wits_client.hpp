@@ -9,7 +9,7 @@
 #include <regex>
 #include <sstream>
 
-#include "../support/wits_decoder.hpp"
+#include "mwd/test/wits_decoder.hpp"
 #include "rig_fixture.hpp"
 
 namespace mwd::test {

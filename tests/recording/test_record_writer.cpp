@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <set>
 #include <thread>
 
@@ -12,6 +13,7 @@
 #include "mwd/recorder/channel_qos.hpp"
 #include "mwd/recorder/record_queue.hpp"
 #include "mwd/recorder/record_writer.hpp"
+#include "mwd/test/temp_dir.hpp"
 
 namespace mwd::recorder {
 namespace {
@@ -68,17 +70,14 @@ std::vector<Read> read_all(mcap::Reader& reader) {
 class RecordWriterTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("mwd-record-writer-" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "-" +
-            std::to_string(getpid()));
-    std::filesystem::remove_all(dir_);
-    std::filesystem::create_directories(dir_);
+    dir_.emplace("mwd-record-writer-" +
+                 std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
   }
   void TearDown() override {
-    if (!HasFailure()) std::filesystem::remove_all(dir_);
+    if (HasFailure()) dir_->keep();
+    dir_.reset();
   }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  std::string path(const std::string& name) const { return dir_->file(name); }
 
   RecordWriterOptions options(const std::string& name) const {
     RecordWriterOptions o;
@@ -87,7 +86,7 @@ class RecordWriterTest : public ::testing::Test {
     return o;
   }
 
-  std::filesystem::path dir_;
+  std::optional<mwd::test::TempDir> dir_;
 };
 
 TEST_F(RecordWriterTest, writes_schemas_channels_and_messages_as_dds_record_and_replay_does) {

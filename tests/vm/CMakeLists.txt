@@ -9,9 +9,8 @@ add_executable(mwd_vm_tests
   cases/test_can_utils.cpp
   cases/test_can_bridge.cpp
 )
-target_include_directories(mwd_vm_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cases
-  ${PROJECT_SOURCE_DIR}/tests/support)
-target_link_libraries(mwd_vm_tests PRIVATE GTest::gtest GTest::gtest_main mwd_version mwd_warnings
+target_include_directories(mwd_vm_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cases)
+target_link_libraries(mwd_vm_tests PRIVATE mwd::test_support GTest::gtest GTest::gtest_main mwd_version mwd_warnings
   mwd::can_bridge mwd::socketcan mwd::transport_fastdds mwd::log_store mwd::common)
 
 # The service executables go into the guest with the cases: building the cases builds them, and

@@ -10,7 +10,6 @@ target_compile_definitions(test_acquisition PRIVATE
 if(TARGET mwd-acquisition)
   mwd_add_unit_test(test_mwd_acquisition SOURCES test_mwd_acquisition.cpp
     LIBS mwd::acquisition LABEL integration)
-  target_include_directories(test_mwd_acquisition PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
   target_compile_definitions(test_mwd_acquisition PRIVATE
     MWD_ACQUISITION_BIN="$<TARGET_FILE:mwd-acquisition>")
   add_dependencies(test_mwd_acquisition mwd-acquisition)

@@ -2,12 +2,10 @@
 // SPI device, and a short simulator run whose truth CSV matches the library's truth.
 #include <gtest/gtest.h>
 
-#include <fcntl.h>
-#include <signal.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
+#include <optional>
 #include <thread>
 
 #include <cstdio>
@@ -15,7 +13,7 @@
 #include <sstream>
 
 #include "mwd/acquisition/scenario.hpp"
-#include "subprocess.hpp"
+#include "mwd/test/process.hpp"
 
 namespace mwd::acquisition {
 namespace {
@@ -118,16 +116,10 @@ TEST_F(MwdAcquisitionTest, sigterm_stops_a_running_service_cleanly) {
   const std::string csv =
       ::testing::TempDir() + "mwd_acq_sigterm_" + std::to_string(::getpid()) + ".csv";
   const std::string domain = std::to_string(100 + (::getpid() + 1) % 100);
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    const int null_fd = ::open("/dev/null", O_WRONLY);
-    ::dup2(null_fd, 1);
-    ::dup2(null_fd, 2);
-    ::execl(MWD_ACQUISITION_BIN, MWD_ACQUISITION_BIN, "--rate-hz", "100", "--truth-csv",
-            csv.c_str(), "--domain-id", domain.c_str(), static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
-  ASSERT_GT(pid, 0);
+  mwd::test::ChildProcess service(
+      {MWD_ACQUISITION_BIN, "--rate-hz", "100", "--truth-csv", csv, "--domain-id", domain},
+      "/dev/null", "/dev/null");
+  ASSERT_TRUE(service.started());
   // WHEN it is publishing (its truth CSV has data: the signals are blocked long before) and
   // gets SIGTERM
   for (int i = 0; i < 300; ++i) {
@@ -135,12 +127,9 @@ TEST_F(MwdAcquisitionTest, sigterm_stops_a_running_service_cleanly) {
     if (probe && probe.tellg() > 0) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
-  ASSERT_EQ(::kill(pid, SIGTERM), 0);
-  int status = 0;
-  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
-  // THEN it exits 0 and its truth CSV is complete (flushed, every line whole)
-  ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << WTERMSIG(status);
-  EXPECT_EQ(WEXITSTATUS(status), 0);
+  // THEN it exits 0 (not killed by the signal) and its truth CSV is complete (flushed, every
+  // line whole)
+  EXPECT_EQ(service.stop(std::chrono::seconds(60)), std::optional<int>(0));
   std::ifstream in(csv);
   std::stringstream text;
   text << in.rdbuf();

@@ -7,7 +7,6 @@ mwd_add_unit_test(test_calibrate
 mwd_add_unit_test(test_calibrate_cli
   SOURCES test_mwd_calibrate_cli.cpp
   LIBS mwd::core mwd::common nlohmann_json::nlohmann_json)
-target_include_directories(test_calibrate_cli PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 target_compile_definitions(test_calibrate_cli PRIVATE MWD_CALIBRATE_BIN="$<TARGET_FILE:mwd-calibrate>")
 add_dependencies(test_calibrate_cli mwd-calibrate)
 
@@ -16,7 +15,6 @@ mwd_add_unit_test(test_calibrate_bus
   SOURCES test_calibrate_bus.cpp
   LIBS mwd::core mwd::common mwd::transport_fastdds
   LABEL integration)
-target_include_directories(test_calibrate_bus PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 target_compile_definitions(test_calibrate_bus PRIVATE
   MWD_CALIBRATE_BIN="$<TARGET_FILE:mwd-calibrate>" MWD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_calibrate_bus mwd-calibrate)

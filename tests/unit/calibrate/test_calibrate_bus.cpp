@@ -7,8 +7,8 @@
 #include <thread>
 
 #include "calibrate_test_support.hpp"
-#include "child_process.hpp"
 #include "mwd/common/calibration_file.hpp"
+#include "mwd/test/process.hpp"
 #include "mwd/transport/fastdds_bus.hpp"
 
 namespace mwd::calibrate {
@@ -16,8 +16,6 @@ namespace {
 
 class CalibrateBusTest : public ::testing::Test {
  protected:
-  void SetUp() override { ASSERT_TRUE(dir_.ok()); }
-
   std::unique_ptr<transport::MessageBus> make_bus(int domain_id) {
     transport::FastDdsBusConfig config;
     config.domain_id = domain_id;

@@ -21,8 +21,6 @@ using test::write_file;
 
 class CalibrateRunTest : public ::testing::Test {
  protected:
-  void SetUp() override { ASSERT_TRUE(dir_.ok()); }
-
   int run(const CalibrateConfig& config, SampleSource* live = nullptr,
           transport::MessageBus* bus = nullptr, const std::string& answers = {}) {
     out_.str({});

@@ -5,14 +5,13 @@
 
 #include "calibrate_test_support.hpp"
 #include "mwd/common/calibration_file.hpp"
-#include "subprocess.hpp"
+#include "mwd/test/process.hpp"
 
 namespace mwd::calibrate {
 namespace {
 
 class MwdCalibrateCliTest : public ::testing::Test {
  protected:
-  void SetUp() override { ASSERT_TRUE(dir_.ok()); }
   test::TempDir dir_;
 };
 

@@ -9,6 +9,8 @@
 #include <fstream>
 #include <string>
 
+#include "mwd/test/temp_dir.hpp"
+
 namespace mwd::common {
 namespace {
 
@@ -18,21 +20,11 @@ using core::StatusCode;
 
 class CalibrationFileTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    std::string pattern = (fs::temp_directory_path() / "mwd-calfile-XXXXXX").string();
-    ASSERT_NE(::mkdtemp(pattern.data()), nullptr);
-    dir_ = pattern;
-  }
-  void TearDown() override {
-    std::error_code ignored;
-    fs::remove_all(dir_, ignored);
-  }
-
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  std::string path(const std::string& name) const { return dir_.file(name); }
 
   std::size_t entries_in_dir() const {
     return static_cast<std::size_t>(
-        std::distance(fs::directory_iterator(dir_), fs::directory_iterator()));
+        std::distance(fs::directory_iterator(dir_.path()), fs::directory_iterator()));
   }
 
   static MagCalibration sample_calibration(double seed) {
@@ -44,7 +36,7 @@ class CalibrationFileTest : public ::testing::Test {
     return calibration;
   }
 
-  fs::path dir_;
+  mwd::test::TempDir dir_{"mwd-calfile"};
 };
 
 TEST_F(CalibrationFileTest, round_trips_a_calibration_exactly) {
@@ -87,7 +79,7 @@ TEST_F(CalibrationFileTest, missing_file_gives_io_error_with_path_and_reason) {
 
 TEST_F(CalibrationFileTest, directory_gives_io_error) {
   // GIVEN a path that is a directory WHEN loaded THEN kIoError, not a parse error
-  const auto loaded = load_calibration_file(dir_.string());
+  const auto loaded = load_calibration_file(dir_.path());
   ASSERT_FALSE(loaded.ok());
   EXPECT_EQ(loaded.status().code(), StatusCode::kIoError);
   EXPECT_NE(loaded.status().message().find("Is a directory"), std::string::npos)

@@ -6,7 +6,6 @@ mwd_add_unit_test(test_gateway_service SOURCES test_gateway_service.cpp
 # The line's tools as real processes on real ptys.
 mwd_add_unit_test(test_mwd_monitor SOURCES test_mwd_monitor.cpp
   LIBS mwd::core mwd::gateway mwd::serial_test_support LABEL integration)
-target_include_directories(test_mwd_monitor PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 target_compile_definitions(test_mwd_monitor PRIVATE MWD_MONITOR_BIN="$<TARGET_FILE:mwd-monitor>")
 add_dependencies(test_mwd_monitor mwd-monitor)
 
@@ -14,7 +13,6 @@ if(MWD_WITH_FASTDDS)
   mwd_add_unit_test(test_mwd_gateway SOURCES test_mwd_gateway.cpp
     LIBS mwd::core mwd::log_store mwd::transport_fastdds mwd::serial_test_support
     LABEL integration)
-  target_include_directories(test_mwd_gateway PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
   target_compile_definitions(test_mwd_gateway PRIVATE
     MWD_GATEWAY_BIN="$<TARGET_FILE:mwd-gateway>"
     MWD_QOS_TEST_FILE="${PROJECT_SOURCE_DIR}/deploy/fastdds/mwd_test_loopback.xml")
@@ -24,4 +22,3 @@ endif()
 # WITS level 0 output: the records, the heartbeat, the item map, a TCP client and a pty.
 mwd_add_unit_test(test_wits_output SOURCES test_wits_output.cpp LIBS mwd::gateway LABEL unit)
 target_link_libraries(test_wits_output PRIVATE util)
-target_include_directories(test_wits_output PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)

@@ -17,9 +17,8 @@
 #include "mwd/core/qc_flags.hpp"
 #include "mwd/log_store/log_store.hpp"
 #include "mwd/serial/test_support/pty_pair.hpp"
+#include "mwd/test/process.hpp"
 #include "mwd/transport/fastdds_bus.hpp"
-#include "piped_process.hpp"
-#include "subprocess.hpp"
 
 namespace mwd {
 namespace {
@@ -118,7 +117,7 @@ TEST_F(MwdGatewayTest, frames_attitudes_from_the_bus_and_logs_every_tool) {
                       "\nserial:\n  device: " + pty.value().slave_path() +
                       "\n  baud: 9600\n  tool_id: wrong-tool\nlog_store:\n  path: " + store +
                       "\n  flush_interval_ms: 20\n");
-  test::PipedProcess gateway({MWD_GATEWAY_BIN, "--config", config, "--tool-id", "tool-1"});
+  test::ChildProcess gateway({MWD_GATEWAY_BIN, "--config", config, "--tool-id", "tool-1"});
   ASSERT_TRUE(gateway.started());
 
   transport::FastDdsBusConfig bus_config;
@@ -162,9 +161,9 @@ TEST_F(MwdGatewayTest, frames_attitudes_from_the_bus_and_logs_every_tool) {
   EXPECT_EQ(decoder.stats().bad_bytes, 0u);
 
   // WHEN it is stopped with SIGTERM
-  gateway.signal(SIGTERM);
+  gateway.send(SIGTERM);
   // THEN it exits 0, logs its counters, and the log store holds every attitude of every tool
-  EXPECT_EQ(gateway.wait(20000ms), 0) << gateway.err();
+  EXPECT_EQ(gateway.wait_for_exit(20000ms), 0) << gateway.err();
   EXPECT_NE(gateway.err().find("at shutdown: attitudes_received="), std::string::npos)
       << gateway.err();
   EXPECT_NE(gateway.err().find("rejected=1"), std::string::npos) << gateway.err();

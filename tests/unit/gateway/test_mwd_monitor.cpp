@@ -24,9 +24,8 @@
 #include "mwd/log_store/log_writer.hpp"
 #include "mwd/serial/serial_port.hpp"
 #include "mwd/serial/test_support/pty_pair.hpp"
+#include "mwd/test/process.hpp"
 #include "mwd/transport/in_process_bus.hpp"
-#include "piped_process.hpp"
-#include "subprocess.hpp"
 
 namespace mwd {
 namespace {
@@ -144,28 +143,28 @@ TEST_F(MwdMonitorTest, reads_the_line_from_a_config_file) {
 TEST_F(MwdMonitorTest, stops_cleanly_on_sigterm_and_sigint) {
   for (int sig : {SIGTERM, SIGINT}) {
     // GIVEN a monitor that has printed one frame and waits for more
-    test::PipedProcess monitor({MWD_MONITOR_BIN, "--device", pty_->slave_path(), "--stats"});
+    test::ChildProcess monitor({MWD_MONITOR_BIN, "--device", pty_->slave_path(), "--stats"});
     ASSERT_TRUE(monitor.started());
     ASSERT_TRUE(pty_->write_master(frame(1.0, 2.0, 3.0)).ok());
     ASSERT_TRUE(monitor.wait_for_output("frame 1:", 10000ms)) << monitor.out() << monitor.err();
     // WHEN it is signalled
-    monitor.signal(sig);
+    monitor.send(sig);
     // THEN it exits 0 and still prints its stats
-    EXPECT_EQ(monitor.wait(10000ms), 0) << monitor.err();
+    EXPECT_EQ(monitor.wait_for_exit(10000ms), 0) << monitor.err();
     EXPECT_EQ(stat(monitor.err(), "frames"), 1) << monitor.err();
   }
 }
 
 TEST_F(MwdMonitorTest, a_line_that_goes_away_is_exit_1_with_a_message) {
   // GIVEN a monitor reading a line
-  test::PipedProcess monitor({MWD_MONITOR_BIN, "--device", pty_->slave_path(), "--stats"});
+  test::ChildProcess monitor({MWD_MONITOR_BIN, "--device", pty_->slave_path(), "--stats"});
   ASSERT_TRUE(monitor.started());
   ASSERT_TRUE(pty_->write_master(frame(1.0, 2.0, 3.0)).ok());
   ASSERT_TRUE(monitor.wait_for_output("frame 1:", 10000ms)) << monitor.err();
   // WHEN the far end disappears (a pulled adapter)
   pty_->close_master();
   // THEN it stops with status 1, says why, and still reports its counts
-  EXPECT_EQ(monitor.wait(10000ms), 1) << monitor.err();
+  EXPECT_EQ(monitor.wait_for_exit(10000ms), 1) << monitor.err();
   EXPECT_NE(monitor.err().find(pty_->slave_path()), std::string::npos) << monitor.err();
   EXPECT_EQ(stat(monitor.err(), "frames"), 1) << monitor.err();
 }
@@ -209,7 +208,7 @@ TEST_F(MwdMonitorTest, decodes_what_the_gateway_writes_across_a_relayed_line) {
         }
       }
     });
-    test::PipedProcess monitor(
+    test::ChildProcess monitor(
         {MWD_MONITOR_BIN, "--device", pty_->slave_path(), "--csv", "--count", "3", "--stats"});
     ASSERT_TRUE(monitor.wait_for_output("frame,", 10000ms)) << monitor.err();
     // WHEN three attitudes are published, each after the previous one was shown
@@ -230,7 +229,7 @@ TEST_F(MwdMonitorTest, decodes_what_the_gateway_writes_across_a_relayed_line) {
           << monitor.out();
     }
     // THEN the monitor shows them, rounded to tenths, and counts nothing corrupt
-    EXPECT_EQ(monitor.wait(10000ms), 0) << monitor.err();
+    EXPECT_EQ(monitor.wait_for_exit(10000ms), 0) << monitor.err();
     relaying = false;
     relay.join();
     const auto lines = lines_of(monitor.out());
@@ -248,7 +247,7 @@ TEST_F(MwdMonitorTest, pty_link_gives_the_writer_a_line_that_survives_its_restar
   // GIVEN a monitor that makes its own pseudo-terminal, linked where the gateway will look
   const std::string link = ::testing::TempDir() + "mwd_monitor_link_" + std::to_string(::getpid());
   std::remove(link.c_str());
-  test::PipedProcess monitor(
+  test::ChildProcess monitor(
       {MWD_MONITOR_BIN, "--pty-link", link, "--csv", "--count", "2", "--stats"});
   ASSERT_TRUE(monitor.wait_for_output("frame,", 10000ms)) << monitor.err();
   char target[256] = {};
@@ -269,7 +268,7 @@ TEST_F(MwdMonitorTest, pty_link_gives_the_writer_a_line_that_survives_its_restar
         << monitor.out() << monitor.err();
   }
   // THEN both frames were read, the monitor ends cleanly and removes its link
-  EXPECT_EQ(monitor.wait(10000ms), 0) << monitor.err();
+  EXPECT_EQ(monitor.wait_for_exit(10000ms), 0) << monitor.err();
   const auto lines = lines_of(monitor.out());
   ASSERT_EQ(lines.size(), 3u) << monitor.out();
   EXPECT_NE(lines[1].find(",10.0,20.0,30.0"), std::string::npos);

@@ -22,7 +22,7 @@
 
 #include "mwd/gateway/gateway_config.hpp"
 #include "mwd/gateway/wits_output.hpp"
-#include "wits_decoder.hpp"
+#include "mwd/test/wits_decoder.hpp"
 
 namespace mwd::gateway {
 namespace {

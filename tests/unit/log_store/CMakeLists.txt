@@ -1,6 +1,7 @@
 # The log store and mwd-log on real SQLite files.
 mwd_add_unit_test(test_log_store
-  SOURCES test_log_store.cpp test_log_writer.cpp test_log_export.cpp test_survey_edits.cpp
+  SOURCES test_log_store.cpp test_log_store_migrations.cpp test_log_writer.cpp test_log_export.cpp
+    test_survey_edits.cpp
   LIBS mwd::log_store mwd::log_export SQLite::SQLite3 nlohmann_json::nlohmann_json spdlog::spdlog)
 
 # mwd-log as a real process.
@@ -8,6 +9,5 @@ mwd_add_unit_test(test_mwd_log
   SOURCES test_mwd_log.cpp
   LIBS mwd::log_store mwd::common SQLite::SQLite3 nlohmann_json::nlohmann_json mwd_version
   LABEL integration)
-target_include_directories(test_mwd_log PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 target_compile_definitions(test_mwd_log PRIVATE MWD_LOG_BIN="$<TARGET_FILE:mwd-log>")
 add_dependencies(test_mwd_log mwd-log)

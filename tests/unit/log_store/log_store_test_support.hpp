@@ -1,5 +1,5 @@
 #pragma once
-// Shared by the log store tests: a scratch directory, raw SQLite access to the files the store
+// Shared by the log store tests: the temporary directory, raw SQLite access to the files the store
 // writes (so tests check the file itself, not only what the store says), attitude builders.
 
 #include <gtest/gtest.h>
@@ -7,34 +7,35 @@
 #include <stdlib.h>
 
 #include <filesystem>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "mwd/log_store/log_store.hpp"
+#include "mwd/test/temp_dir.hpp"
 #include "mwd/transport/messages.hpp"
 
 namespace mwd::log_store::test {
 
-// A fresh directory, removed with everything in it at the end.
-class ScratchDir {
- public:
-  ScratchDir() {
-    std::string pattern =
-        (std::filesystem::temp_directory_path() / "mwd-log-store-XXXXXX").string();
-    if (mkdtemp(pattern.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
-    path_ = pattern;
-  }
-  ~ScratchDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  ScratchDir(const ScratchDir&) = delete;
-  ScratchDir& operator=(const ScratchDir&) = delete;
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
+using mwd::test::TempDir;
 
- private:
-  std::filesystem::path path_;
+// A store file in a fresh directory, for the LogStore tests (one fixture for every file of them).
+class LogStoreTest : public ::testing::Test {
+ protected:
+  TempDir dir_;
+  std::string path_ = dir_.file("attitude.db");
 };
+
+// Opens (and creates or migrates) the store at path; null, with a test failure, when it fails.
+inline std::unique_ptr<LogStore> open_or_fail(const std::string& path, int busy_timeout_ms = 5000) {
+  LogStoreConfig config;
+  config.path = path;
+  config.busy_timeout_ms = busy_timeout_ms;
+  auto store = LogStore::open(config);
+  EXPECT_TRUE(store.ok()) << store.status().message();
+  return store.ok() ? std::move(store).value() : nullptr;
+}
 
 // A plain SQLite connection of the test's own, beside the store's.
 class RawDb {

@@ -16,7 +16,7 @@ namespace {
 using namespace std::chrono_literals;
 using test::make_attitude;
 using test::RawDb;
-using test::ScratchDir;
+using test::TempDir;
 
 std::unique_ptr<LogStore> open_store(const std::string& path, int busy_timeout_ms) {
   LogStoreConfig config;
@@ -41,7 +41,7 @@ class LogWriterTest : public ::testing::Test {
     logger_->set_level(spdlog::level::info);
   }
 
-  ScratchDir dir_;
+  TempDir dir_;
   std::string path_ = dir_.file("attitude.db");
   std::shared_ptr<spdlog::sinks::ringbuffer_sink_mt> sink_;
   std::shared_ptr<spdlog::logger> logger_;

@@ -9,43 +9,22 @@
 #include <nlohmann/json.hpp>
 
 #include "log_store_test_support.hpp"
-#include "mwd/common/csv.hpp"
 #include "mwd/log_store/log_store.hpp"
-#include "subprocess.hpp"
+#include "mwd/test/csv_table.hpp"
+#include "mwd/test/process.hpp"
 
 namespace mwd::log_store {
 namespace {
 
 using test::make_attitude;
 using test::RawDb;
-using test::ScratchDir;
+using test::TempDir;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr std::int64_t kT0 = 1797242400LL * 1'000'000'000;  // 2026-12-14T10:00:00Z
 
-struct Table {
-  std::vector<std::string> header;
-  std::vector<std::vector<std::string>> rows;
-  const std::string& cell(std::size_t row, const std::string& column) const {
-    for (std::size_t i = 0; i < header.size(); ++i) {
-      if (header[i] == column) return rows.at(row).at(i);
-    }
-    throw std::out_of_range("no column " + column);
-  }
-};
-
-Table parse_csv(const std::string& text) {
-  std::istringstream in(text);
-  common::CsvReader reader(in);
-  Table table;
-  if (auto header = reader.next()) table.header = header->fields;
-  while (auto record = reader.next()) {
-    EXPECT_TRUE(record->status.ok()) << record->status.message();
-    EXPECT_EQ(record->fields.size(), table.header.size()) << "line " << record->line_number;
-    table.rows.push_back(record->fields);
-  }
-  return table;
-}
+using Table = mwd::test::CsvTable;
+using mwd::test::parse_csv;
 
 mwd::test::ProcessResult mwd_log(const std::vector<std::string>& args) {
   std::vector<std::string> argv{MWD_LOG_BIN};
@@ -78,7 +57,7 @@ class MwdLogTest : public ::testing::Test {
     ASSERT_TRUE(store.value()->append(batch).ok());
   }
 
-  ScratchDir dir_;
+  TempDir dir_;
   std::string path_ = dir_.file("attitude.db");
 };
 

@@ -11,7 +11,7 @@ namespace mwd::log_store {
 namespace {
 
 using test::RawDb;
-using test::ScratchDir;
+using test::TempDir;
 
 transport::SurveyStationMsg station(const std::string& tool, std::int64_t t_last_ns, double md) {
   transport::SurveyStationMsg s;
@@ -38,7 +38,7 @@ class SurveyEditsTest : public ::testing::Test {
     EXPECT_TRUE(rows.ok()) << rows.status().message();
     return rows.ok() ? rows.value() : std::vector<StoredSurveyStation>{};
   }
-  ScratchDir dir_;
+  TempDir dir_;
   std::unique_ptr<LogStore> store_;
 };
 

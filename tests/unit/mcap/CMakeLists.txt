@@ -8,7 +8,6 @@ if(TARGET mwd-mcap)
   mwd_add_unit_test(test_mcap_cli
     SOURCES test_mcap_cli.cpp
     LIBS mwd::mcap nlohmann_json::nlohmann_json mwd_version)
-  target_include_directories(test_mcap_cli PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
   target_compile_definitions(test_mcap_cli PRIVATE MWD_MCAP_TOOL="$<TARGET_FILE:mwd-mcap>")
   add_dependencies(test_mcap_cli mwd-mcap)
 endif()

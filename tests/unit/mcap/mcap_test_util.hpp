@@ -1,5 +1,5 @@
 #pragma once
-// Shared by the MCAP tests: a scratch directory, whole-file bytes, an independent bitwise CRC-32
+// Shared by the MCAP tests: whole-file bytes, an independent bitwise CRC-32
 // and an independent little-endian record walker (not the library's), and a sample writer.
 
 #include <gtest/gtest.h>
@@ -14,32 +14,13 @@
 
 #include "mwd/mcap/mcap_reader.hpp"
 #include "mwd/mcap/mcap_writer.hpp"
+#include "mwd/test/temp_dir.hpp"
 
 namespace mwd::mcap::test {
 
 using Bytes = std::vector<std::uint8_t>;
 
-class ScratchDir {
- public:
-  ScratchDir() {
-    path_ = std::filesystem::temp_directory_path() /
-            ("mwd_mcap_test_" + std::to_string(::getpid()) + "_" + std::to_string(counter()++));
-    std::filesystem::remove_all(path_);
-    std::filesystem::create_directories(path_);
-  }
-  ~ScratchDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
-
- private:
-  static int& counter() {
-    static int n = 0;
-    return n;
-  }
-  std::filesystem::path path_;
-};
+using mwd::test::TempDir;
 
 inline Bytes read_bytes(const std::string& path) {
   std::ifstream in(path, std::ios::binary);

@@ -4,7 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "mcap_test_util.hpp"
-#include "subprocess.hpp"
+#include "mwd/test/process.hpp"
 
 namespace mwd::mcap {
 namespace {
@@ -13,7 +13,7 @@ using mwd::test::run_process;
 
 class McapCliTest : public ::testing::Test {
  protected:
-  test::ScratchDir dir_;
+  test::TempDir dir_;
   const std::string tool_ = MWD_MCAP_TOOL;
 };
 

@@ -26,7 +26,7 @@ class McapDamageTest : public ::testing::TestWithParam<Compression> {
     o.compression = GetParam();
     return o;
   }
-  test::ScratchDir dir_;
+  test::TempDir dir_;
 };
 
 TEST_P(McapDamageTest, a_chunk_declaring_an_implausible_size_is_skipped_not_allocated) {
@@ -228,7 +228,7 @@ INSTANTIATE_TEST_SUITE_P(AllCompressions, McapDamageTest,
 
 class McapBadInputTest : public ::testing::Test {
  protected:
-  test::ScratchDir dir_;
+  test::TempDir dir_;
 };
 
 TEST_F(McapBadInputTest, refuses_a_file_that_is_not_mcap_with_a_clear_error) {

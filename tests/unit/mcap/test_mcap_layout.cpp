@@ -34,7 +34,7 @@ class McapLayoutTest : public ::testing::Test {
     EXPECT_TRUE(w.value().close().ok());
     return test::read_bytes(path);
   }
-  test::ScratchDir dir_;
+  test::TempDir dir_;
 };
 
 TEST_F(McapLayoutTest, starts_with_magic_and_the_header_record) {

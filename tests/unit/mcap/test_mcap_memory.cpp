@@ -50,7 +50,7 @@ void expect_same_as_file(const Bytes& bytes, const std::string& path, const std:
 
 class McapMemoryTest : public ::testing::Test {
  protected:
-  test::ScratchDir dir_;
+  test::TempDir dir_;
 };
 
 TEST_F(McapMemoryTest, a_buffer_reads_as_the_file_of_the_same_bytes_whole_cut_and_damaged) {

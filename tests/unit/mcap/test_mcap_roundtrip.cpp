@@ -19,7 +19,7 @@ class McapRoundTripTest : public ::testing::TestWithParam<Compression> {
     o.profile = "";
     return o;
   }
-  test::ScratchDir dir_;
+  test::TempDir dir_;
 };
 
 TEST_P(McapRoundTripTest, reads_back_every_message_schema_and_channel) {

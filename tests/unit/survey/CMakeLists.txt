@@ -7,7 +7,6 @@ mwd_add_unit_test(test_survey
 if(TARGET mwd-survey)
   mwd_add_unit_test(test_survey_cli SOURCES test_mwd_survey_cli.cpp LIBS mwd::common
     LABEL integration)
-  target_include_directories(test_survey_cli PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
   target_compile_definitions(test_survey_cli PRIVATE MWD_SURVEY_BIN="$<TARGET_FILE:mwd-survey>")
   add_dependencies(test_survey_cli mwd-survey)
 endif()
@@ -16,7 +15,6 @@ endif()
 if(TARGET mwd-survey AND TARGET mwd::log_store)
   mwd_add_unit_test(test_survey_log_store SOURCES test_mwd_survey_log_store.cpp
     LIBS mwd::common mwd::log_store LABEL integration)
-  target_include_directories(test_survey_log_store PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
   target_compile_definitions(test_survey_log_store PRIVATE
     MWD_SURVEY_BIN="$<TARGET_FILE:mwd-survey>")
   add_dependencies(test_survey_log_store mwd-survey)

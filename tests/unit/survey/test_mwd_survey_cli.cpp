@@ -12,43 +12,16 @@
 #include <string>
 #include <vector>
 
-#include "mwd/common/csv.hpp"
 #include "mwd/core/survey/trajectory.hpp"
-#include "subprocess.hpp"
+#include "mwd/test/csv_table.hpp"
+#include "mwd/test/process.hpp"
+#include "mwd/test/temp_dir.hpp"
 
 namespace mwd {
 namespace {
 
-struct Table {
-  std::vector<std::string> header;
-  std::vector<std::vector<std::string>> rows;
-
-  std::size_t column(const std::string& name) const {
-    for (std::size_t i = 0; i < header.size(); ++i) {
-      if (header[i] == name) return i;
-    }
-    ADD_FAILURE() << "no column " << name;
-    return 0;
-  }
-  const std::string& cell(std::size_t row, const std::string& name) const {
-    return rows.at(row).at(column(name));
-  }
-  double number(std::size_t row, const std::string& name) const {
-    return std::stod(cell(row, name));
-  }
-};
-
-Table parse_table(const std::string& text) {
-  std::istringstream in(text);
-  common::CsvReader reader(in);
-  Table table;
-  if (auto header = reader.next()) table.header = header->fields;
-  while (auto record = reader.next()) {
-    EXPECT_TRUE(record->status.ok()) << record->status.message();
-    table.rows.push_back(record->fields);
-  }
-  return table;
-}
+using Table = mwd::test::CsvTable;
+using mwd::test::parse_csv;
 
 std::string read_text(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -136,21 +109,7 @@ std::string xml_problem(const std::string& xml) {
   return roots == 1 ? "" : "no root element";
 }
 
-class TempDir {
- public:
-  TempDir() {
-    std::string pattern = (std::filesystem::temp_directory_path() / "mwd-survey-XXXXXX").string();
-    if (mkdtemp(pattern.data()) != nullptr) path_ = pattern;
-  }
-  ~TempDir() {
-    std::error_code ignored;
-    if (!path_.empty()) std::filesystem::remove_all(path_, ignored);
-  }
-  const std::string& path() const { return path_; }
-
- private:
-  std::string path_;
-};
+using test::TempDir;
 
 // Sets PATH for the children started while it lives.
 class ScopedPath {
@@ -184,7 +143,7 @@ TEST_F(MwdSurveyTest, reproduces_the_vendor_report_through_the_command_line) {
   // WHEN mwd-survey computes the trajectory with the section on 302.38 deg
   const auto result = survey({"trajectory", "--units", "m", "--vs-azimuth", "302.38"}, input);
   ASSERT_EQ(result.exit_code, 0) << result.err;
-  const Table out = parse_table(result.out);
+  const Table out = parse_csv(result.out);
   // THEN the input columns come first, then the trajectory's, then the status
   const std::vector<std::string> expected_header{"md",
                                                  "inc",
@@ -246,7 +205,7 @@ TEST_F(MwdSurveyTest, reports_bad_rows_with_their_line_numbers_and_skips_them) {
   EXPECT_NE(result.err.find("4 of 7 station(s) skipped"), std::string::npos) << result.err;
   EXPECT_EQ(count(result.err, "station skipped"), 4U);
   // AND the output keeps every row, says which were skipped, and leaves their values empty
-  const Table out = parse_table(result.out);
+  const Table out = parse_csv(result.out);
   ASSERT_EQ(out.rows.size(), 7U);
   for (std::size_t r : {2U, 3U, 4U, 5U}) {
     EXPECT_EQ(out.cell(r, "status").rfind("skipped: ", 0), 0U) << out.cell(r, "status");
@@ -276,7 +235,7 @@ TEST_F(MwdSurveyTest, passes_through_quoted_columns_with_commas_quotes_and_line_
   // WHEN computed
   const auto result = survey({"trajectory", "--units", "m"}, input);
   ASSERT_EQ(result.exit_code, 0) << result.err;
-  const Table out = parse_table(result.out);
+  const Table out = parse_csv(result.out);
   // THEN the cells come back unchanged, in their columns
   ASSERT_EQ(out.rows.size(), 3U);
   EXPECT_EQ(out.cell(0, "name"), "tie, top");
@@ -300,7 +259,7 @@ TEST_F(MwdSurveyTest, joins_a_sidetrack_to_the_tie_on_given_on_the_command_line)
       {"trajectory", "--units", "m", "--azimuth-north", "grid", "--tie-on", "900,0,180,900,0,0"},
       input);
   ASSERT_EQ(result.exit_code, 0) << result.err;
-  const Table out = parse_table(result.out);
+  const Table out = parse_csv(result.out);
   // THEN every station is on the published path within 6 mm
   ASSERT_EQ(out.rows.size(), 51U);
   for (std::size_t r = 0; r < out.rows.size(); ++r) {
@@ -316,7 +275,7 @@ TEST_F(MwdSurveyTest, says_positions_are_relative_when_there_is_no_tie_on) {
   EXPECT_NE(result.err.find("no tie-on: positions are relative to the first station (md 500)"),
             std::string::npos)
       << result.err;
-  const Table out = parse_table(result.out);
+  const Table out = parse_csv(result.out);
   EXPECT_EQ(out.cell(0, "tvd"), "0.000000");
   EXPECT_NEAR(out.number(1, "dls"), 1.0, 1e-6);  // per 100 ft
 }
@@ -328,7 +287,7 @@ TEST_F(MwdSurveyTest, converts_magnetic_azimuths_and_appends_grid_azimuth_and_cl
               "--declination", "6", "--convergence", "1", "--closure"},
              "md,inc,azi\n0,90,85\n100,90,85\n");
   ASSERT_EQ(result.exit_code, 0) << result.err;
-  const Table out = parse_table(result.out);
+  const Table out = parse_csv(result.out);
   // THEN the grid azimuth and the closure are appended and the hole runs due grid east
   EXPECT_EQ(out.header.back(), "status");
   EXPECT_NEAR(out.number(1, "azi_grid_deg"), 90.0, 1e-6);
@@ -373,7 +332,6 @@ TEST_F(MwdSurveyTest, prints_help_and_version) {
 TEST_F(MwdSurveyTest, plot_writes_valid_svg_with_one_marker_per_station) {
   // GIVEN the vendor report with one bad row added, and no PNG converter on PATH
   TempDir dir;
-  ASSERT_FALSE(dir.path().empty());
   std::string input = reference_as_input("vendor_wellpath_report_302az.csv");
   input += "10,1,1,,,,,,no\n";  // md does not increase: skipped, not drawn
   const ScopedPath no_converter(dir.path());
@@ -402,7 +360,6 @@ TEST_F(MwdSurveyTest, plot_writes_valid_svg_with_one_marker_per_station) {
 TEST_F(MwdSurveyTest, plot_runs_the_png_converter_found_on_path) {
   // GIVEN an rsvg-convert on PATH that records its arguments in the file it is told to write
   TempDir dir;
-  ASSERT_FALSE(dir.path().empty());
   const std::string stub = dir.path() + "/rsvg-convert";
   {
     std::ofstream script(stub);
@@ -427,7 +384,6 @@ TEST_F(MwdSurveyTest, plot_runs_the_png_converter_found_on_path) {
 
 TEST_F(MwdSurveyTest, plot_fails_when_the_png_converter_fails) {
   TempDir dir;
-  ASSERT_FALSE(dir.path().empty());
   const std::string stub = dir.path() + "/rsvg-convert";
   {
     std::ofstream script(stub);
@@ -444,7 +400,6 @@ TEST_F(MwdSurveyTest, plot_fails_when_the_png_converter_fails) {
 TEST_F(MwdSurveyTest, plot_refuses_a_survey_without_a_good_station) {
   // GIVEN only bad stations
   TempDir dir;
-  ASSERT_FALSE(dir.path().empty());
   const std::string base = dir.path() + "/well";
   const auto result = survey({"plot", "--units", "m", "-o", base}, "md,inc,azi\n0,nan,0\n");
   // THEN nothing is drawn and the exit status says the input was unusable
@@ -458,7 +413,6 @@ TEST_F(MwdSurveyTest, plot_refuses_a_survey_without_a_good_station) {
 TEST_F(MwdSurveyTest, plot_makes_real_png_files_when_rsvg_convert_is_installed) {
   if (!on_path("rsvg-convert")) GTEST_SKIP() << "rsvg-convert is not installed";
   TempDir dir;
-  ASSERT_FALSE(dir.path().empty());
   const std::string base = dir.path() + "/well";
   const auto result =
       survey({"plot", "--units", "m", "-o", base}, reference_as_input("iscwsa_clearance_ref.csv"));

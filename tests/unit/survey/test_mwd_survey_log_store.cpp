@@ -10,7 +10,8 @@
 
 #include "mwd/common/csv.hpp"
 #include "mwd/log_store/log_store.hpp"
-#include "subprocess.hpp"
+#include "mwd/test/process.hpp"
+#include "mwd/test/temp_dir.hpp"
 
 namespace mwd {
 namespace {
@@ -41,10 +42,7 @@ std::vector<std::map<std::string, std::string>> rows_of(const std::string& text)
 class SurveyLogStoreTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    std::string pattern = (std::filesystem::temp_directory_path() / "mwd-survey-XXXXXX").string();
-    ASSERT_NE(mkdtemp(pattern.data()), nullptr);
-    dir_ = pattern;
-    path_ = (dir_ / "log.sqlite").string();
+    path_ = dir_.file("log.sqlite");
     log_store::LogStoreConfig config;
     config.path = path_;
     auto store = log_store::LogStore::open(config);
@@ -65,9 +63,8 @@ class SurveyLogStoreTest : public ::testing::Test {
       ASSERT_TRUE(store.value()->append_survey_station(s).ok());
     }
   }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
 
-  std::filesystem::path dir_;
+  test::TempDir dir_{"mwd-survey"};
   std::string path_;
 };
 
@@ -132,7 +129,7 @@ TEST_F(SurveyLogStoreTest, refuses_an_unknown_station_a_missing_reason_and_a_mis
   EXPECT_EQ(unknown.exit_code, 2);
   EXPECT_NE(unknown.err.find("no survey station 999"), std::string::npos) << unknown.err;
   EXPECT_NE(survey({"exclude", "--log-store", path_, "--station", "1"}).exit_code, 0);
-  const auto missing = survey({"stations", "--log-store", (dir_ / "nowhere.sqlite").string()});
+  const auto missing = survey({"stations", "--log-store", dir_.file("nowhere.sqlite")});
   EXPECT_NE(missing.exit_code, 0);
   EXPECT_FALSE(missing.err.empty());
 }

@@ -12,51 +12,16 @@
 #include <vector>
 
 #include "mwd/core/survey/trajectory.hpp"
+#include "mwd/test/csv_table.hpp"
 
 namespace mwd::core::survey {
 namespace {
 
-struct Table {
-  std::vector<std::string> header;
-  std::vector<std::vector<std::string>> rows;
+using Table = mwd::test::CsvTable;
 
-  std::size_t column(const std::string& name) const {
-    for (std::size_t i = 0; i < header.size(); ++i) {
-      if (header[i] == name) return i;
-    }
-    ADD_FAILURE() << "no column " << name;
-    return 0;
-  }
-  double number(std::size_t row, const std::string& name) const {
-    return std::stod(rows.at(row).at(column(name)));
-  }
-};
-
-// The files are plain numeric CSV (no quotes), so a split on commas reads them.
+// A reference file of tests/data/refs/mwd/.
 Table load(const std::string& file) {
-  std::ifstream in(std::string(MWD_REFS_DIR) + "/mwd/" + file);
-  EXPECT_TRUE(in) << file;
-  Table table;
-  std::string line;
-  auto split = [](const std::string& text) {
-    std::vector<std::string> cells;
-    std::stringstream ss(text);
-    std::string cell;
-    while (std::getline(ss, cell, ',')) cells.push_back(cell);
-    return cells;
-  };
-  auto chomp = [](std::string& text) {
-    if (!text.empty() && text.back() == '\r') text.pop_back();  // CRLF files
-  };
-  if (std::getline(in, line)) {
-    chomp(line);
-    table.header = split(line);
-  }
-  while (std::getline(in, line)) {
-    chomp(line);
-    if (!line.empty()) table.rows.push_back(split(line));
-  }
-  return table;
+  return mwd::test::load_csv(std::string(MWD_REFS_DIR) + "/mwd/" + file);
 }
 
 std::vector<Station> stations_of(const Table& table, const std::string& md, const std::string& azi,

@@ -21,15 +21,13 @@
 #include <thread>
 #include <vector>
 
-#include "child_process.hpp"
 #include "mwd/can/socketcan_port.hpp"
 #include "mwd/can_bridge/can_output_bus.hpp"
 #include "mwd/can_bridge/sample_conversion.hpp"
 #include "mwd/common/csv.hpp"
 #include "mwd/log_store/log_store.hpp"
+#include "mwd/test/process.hpp"
 #include "mwd/transport/fastdds_bus.hpp"
-#include "piped_process.hpp"
-#include "subprocess.hpp"
 #include "vm_support.hpp"
 
 namespace mwd::vm {
@@ -204,7 +202,7 @@ class CanBridgeVmTest : public ::testing::Test {
 
 TEST_F(CanBridgeVmTest, publishes_every_sample_sent_on_vcan0_and_candump_sees_its_frames) {
   // GIVEN candump, the bridge and a DDS listener on the rig's topics
-  test::PipedProcess candump({can_util("candump"), "-L", kInterface});
+  test::ChildProcess candump({can_util("candump"), "-L", kInterface});
   RigListener listener(domain_id_);
   ASSERT_TRUE(listener.ok()) << listener.error();
   start_bridge();

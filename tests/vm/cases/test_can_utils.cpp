@@ -13,8 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "child_process.hpp"
-#include "piped_process.hpp"
+#include "mwd/test/process.hpp"
 #include "vm_support.hpp"
 
 namespace mwd::vm {
@@ -39,7 +38,7 @@ std::string compact_of_log_line(const std::string& line) {
 class CanUtilsTest : public ::testing::Test {
  protected:
   // Sends probe frames until candump prints one: then it is bound and listening.
-  static bool wait_until_listening(test::PipedProcess& candump) {
+  static bool wait_until_listening(test::ChildProcess& candump) {
     for (int attempt = 0; attempt < 50; ++attempt) {
       const auto probe = test::run_process({can_util("cansend"), kInterface, kProbeFrame});
       if (probe.exit_code != 0) return false;
@@ -49,7 +48,7 @@ class CanUtilsTest : public ::testing::Test {
   }
 
   // Sends the end frame and waits until candump has printed it.
-  static bool wait_until_caught_up(test::PipedProcess& candump) {
+  static bool wait_until_caught_up(test::ChildProcess& candump) {
     const auto end = test::run_process({can_util("cansend"), kInterface, kEndFrame});
     return end.exit_code == 0 && candump.wait_for_output(kEndFrame, seconds(10));
   }
@@ -57,7 +56,7 @@ class CanUtilsTest : public ::testing::Test {
 
 TEST_F(CanUtilsTest, candump_sees_every_frame_cangen_sends) {
   // GIVEN candump -L listening on vcan0
-  test::PipedProcess candump({can_util("candump"), "-L", kInterface});
+  test::ChildProcess candump({can_util("candump"), "-L", kInterface});
   ASSERT_TRUE(candump.started());
   ASSERT_TRUE(wait_until_listening(candump)) << "candump never showed the probe: " << candump.err();
 
@@ -66,8 +65,8 @@ TEST_F(CanUtilsTest, candump_sees_every_frame_cangen_sends) {
       {can_util("cangen"), kInterface, "-n", "100", "-g", "1", "-I", "181", "-L", "8"});
   ASSERT_EQ(cangen.exit_code, 0) << cangen.err;
   ASSERT_TRUE(wait_until_caught_up(candump)) << candump.err();
-  candump.signal(SIGINT);
-  EXPECT_EQ(candump.wait(seconds(10)), 0) << candump.err();
+  candump.send(SIGINT);
+  EXPECT_EQ(candump.wait_for_exit(seconds(10)), 0) << candump.err();
 
   // THEN candump printed exactly 100 lines "(timestamp) vcan0 181#<16 hex digits>"
   static const std::regex kGenerated(R"(^181#[0-9A-F]{16}$)");
@@ -97,7 +96,7 @@ TEST_F(CanUtilsTest, canplayer_replays_what_candump_logged) {
   ASSERT_EQ(chdir(directory), 0);  // candump -l writes candump-<date>.log in its working directory
   const int receivers_before = kernel_can_receivers(kInterface);
   ASSERT_GE(receivers_before, 0) << "no /proc/net/can/rcvlist_all";
-  test::PipedProcess candump(
+  test::ChildProcess candump(
       {can_util("candump"), "-l", "-n", std::to_string(sent.size()), kInterface});
   ASSERT_EQ(chdir(previous_directory), 0);
   ASSERT_TRUE(candump.started());
@@ -111,7 +110,7 @@ TEST_F(CanUtilsTest, canplayer_replays_what_candump_logged) {
     const auto send = test::run_process({can_util("cansend"), kInterface, frame});
     ASSERT_EQ(send.exit_code, 0) << frame << ": " << send.err;
   }
-  ASSERT_EQ(candump.wait(seconds(10)), 0) << candump.err();
+  ASSERT_EQ(candump.wait_for_exit(seconds(10)), 0) << candump.err();
 
   // THEN the log has one "(timestamp) vcan0 <frame>" line per frame sent, in order
   std::string log_path;

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "child_process.hpp"
+#include "mwd/test/process.hpp"
 #include "vm_support.hpp"
 
 namespace mwd::vm {

@@ -23,7 +23,7 @@
 #include <string>
 #include <vector>
 
-#include "subprocess.hpp"
+#include "mwd/test/process.hpp"
 
 namespace mwd::vm {
 
