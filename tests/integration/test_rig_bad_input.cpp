@@ -4,9 +4,9 @@
 #include <regex>
 #include <sstream>
 
-#include "../support/subprocess.hpp"
 #include "mwd/core/qc_flags.hpp"
 #include "mwd/core/sensor_simulator.hpp"
+#include "mwd/test/process.hpp"
 #include "mwd/transport/fastdds_bus.hpp"
 #include "rig_fixture.hpp"
 

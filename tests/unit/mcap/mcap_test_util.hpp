@@ -1,5 +1,5 @@
 #pragma once
-// Shared by the MCAP tests: a scratch directory, whole-file bytes, an independent bitwise CRC-32
+// Shared by the MCAP tests: whole-file bytes, an independent bitwise CRC-32
 // and an independent little-endian record walker (not the library's), and a sample writer.
 
 #include <gtest/gtest.h>
@@ -14,32 +14,13 @@
 
 #include "mwd/mcap/mcap_reader.hpp"
 #include "mwd/mcap/mcap_writer.hpp"
+#include "mwd/test/temp_dir.hpp"
 
 namespace mwd::mcap::test {
 
 using Bytes = std::vector<std::uint8_t>;
 
-class ScratchDir {
- public:
-  ScratchDir() {
-    path_ = std::filesystem::temp_directory_path() /
-            ("mwd_mcap_test_" + std::to_string(::getpid()) + "_" + std::to_string(counter()++));
-    std::filesystem::remove_all(path_);
-    std::filesystem::create_directories(path_);
-  }
-  ~ScratchDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
-
- private:
-  static int& counter() {
-    static int n = 0;
-    return n;
-  }
-  std::filesystem::path path_;
-};
+using mwd::test::TempDir;
 
 inline Bytes read_bytes(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -132,14 +113,10 @@ inline Bytes payload(std::uint32_t i, std::size_t size) {
 // Writes `count` messages round-robin on the topics /a (schema A), /b (schema A), /c (schema B),
 // log time 1000 + 10 i, publish time log - 3, flushed every `flush_every` messages. Returns the
 // offsets bytes_written() reported after each flush (the end of each complete chunk).
-inline std::vector<std::uint64_t> write_sample(const std::string& path,
-                                               const WriterOptions& options, std::uint32_t count,
-                                               std::uint32_t flush_every,
-                                               std::vector<ReadMessage>* expected) {
-  auto writer = Writer::open(path, options);
-  EXPECT_TRUE(writer.ok()) << writer.status().message();
-  if (!writer.ok()) return {};
-  Writer& w = writer.value();
+// write_sample_to writes them with a writer the caller opened (and closes it).
+inline std::vector<std::uint64_t> write_sample_to(Writer& w, std::uint32_t count,
+                                                  std::uint32_t flush_every,
+                                                  std::vector<ReadMessage>* expected) {
   const std::uint16_t a = *w.add_schema("mwd::idl::RawSample", "omgidl", "struct RawSample {};");
   const std::uint16_t b = *w.add_schema("mwd::idl::Attitude", "omgidl", "struct Attitude {};");
   const std::uint16_t ch[3] = {
@@ -171,6 +148,16 @@ inline std::vector<std::uint64_t> write_sample(const std::string& path,
   }
   EXPECT_TRUE(w.close().ok());
   return flushes;
+}
+
+inline std::vector<std::uint64_t> write_sample(const std::string& path,
+                                               const WriterOptions& options, std::uint32_t count,
+                                               std::uint32_t flush_every,
+                                               std::vector<ReadMessage>* expected) {
+  auto writer = Writer::open(path, options);
+  EXPECT_TRUE(writer.ok()) << writer.status().message();
+  if (!writer.ok()) return {};
+  return write_sample_to(writer.value(), count, flush_every, expected);
 }
 
 }  // namespace mwd::mcap::test

@@ -1,42 +1,23 @@
-#pragma once
-// Runs a program as a real child process: feeds it stdin, captures stdout and stderr, and
-// returns its exit status. For tests of the project's executables.
-
+// run_process: one child run to completion, its stdin fed and its output drained together so
+// neither side blocks on a full pipe.
 #include <poll.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
-#include <string>
-#include <vector>
+
+#include "mwd/test/process.hpp"
+#include "spawn.hpp"
 
 namespace mwd::test {
 
-struct ProcessResult {
-  int exit_code = -1;  // -1 when it did not exit normally (signal)
-  std::string out;
-  std::string err;
-};
-
-inline ProcessResult run_process(const std::vector<std::string>& argv,
-                                 const std::string& stdin_text = {}) {
+ProcessResult run_process(const std::vector<std::string>& argv, const std::string& stdin_text) {
   int in_pipe[2], out_pipe[2], err_pipe[2];
   if (pipe(in_pipe) != 0 || pipe(out_pipe) != 0 || pipe(err_pipe) != 0) return {};
-  const pid_t pid = fork();
-  if (pid == 0) {
-    dup2(in_pipe[0], 0);
-    dup2(out_pipe[1], 1);
-    dup2(err_pipe[1], 2);
-    for (int fd : {in_pipe[0], in_pipe[1], out_pipe[0], out_pipe[1], err_pipe[0], err_pipe[1]}) {
-      close(fd);
-    }
-    std::vector<char*> args;
-    for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-    args.push_back(nullptr);
-    execv(args[0], args.data());
-    _exit(127);
-  }
+  const pid_t pid =
+      detail::spawn(argv, in_pipe[0], out_pipe[1], err_pipe[1],
+                    {in_pipe[0], in_pipe[1], out_pipe[0], out_pipe[1], err_pipe[0], err_pipe[1]});
   close(in_pipe[0]);
   close(out_pipe[1]);
   close(err_pipe[1]);
@@ -45,11 +26,11 @@ inline ProcessResult run_process(const std::vector<std::string>& argv,
   ProcessResult result;
   std::size_t written = 0;
   int in_fd = in_pipe[1];
-  if (stdin_text.empty()) {
+  if (stdin_text.empty() || pid < 0) {
     close(in_fd);
     in_fd = -1;
   }
-  bool out_open = true, err_open = true;
+  bool out_open = pid > 0, err_open = pid > 0;
   while (out_open || err_open) {
     pollfd fds[3] = {{out_pipe[0], POLLIN, 0}, {err_pipe[0], POLLIN, 0}, {in_fd, POLLOUT, 0}};
     const int n = poll(fds, in_fd >= 0 ? 3 : 2, 30000);
@@ -81,6 +62,7 @@ inline ProcessResult run_process(const std::vector<std::string>& argv,
   if (in_fd >= 0) close(in_fd);
   close(out_pipe[0]);
   close(err_pipe[0]);
+  if (pid < 0) return result;
   int status = 0;
   waitpid(pid, &status, 0);
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
