@@ -1,5 +1,6 @@
 // mwd-survey: the wellbore trajectory from survey stations (CSV on stdin), as CSV or as plots.
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -9,12 +10,15 @@
 #include <vector>
 
 #include "mwd/common/csv.hpp"
+#include "mwd/common/error_model_file.hpp"
 #ifdef MWD_SURVEY_WITH_LOG_STORE
 #include "log_store_commands.hpp"
 #endif
+#include "msa_command.hpp"
 #include "plot_svg.hpp"
 #include "png_converter.hpp"
 #include "survey_table.hpp"
+#include "uncertainty_command.hpp"
 
 namespace {
 
@@ -201,6 +205,137 @@ int run_plot(const cs::TrajectoryOptions& options, const std::string& base,
   return 0;
 }
 
+struct UncertaintyFlags {
+  std::string units;
+  std::string azimuth_north = "true";
+  double convergence_deg = 0.0;
+  std::optional<double> latitude_deg;
+  double gravity_ms2 = 9.80665;
+  double btotal_nT = 0.0;
+  double dip_deg = 0.0;
+  double declination_deg = 0.0;
+  std::string model;
+  std::string model_file;
+  double sigma = 1.0;
+};
+
+void add_uncertainty_flags(CLI::App& command, UncertaintyFlags& flags) {
+  command.add_option("--units", flags.units, "m | ft (the unit of md)")->required();
+  command
+      .add_option("--azimuth-north", flags.azimuth_north,
+                  "what the azi column is measured from: magnetic | true | grid")
+      ->capture_default_str();
+  command.add_option("--convergence", flags.convergence_deg, "deg: grid = true - convergence")
+      ->capture_default_str();
+  command.add_option("--latitude-deg", flags.latitude_deg,
+                     "site latitude, deg (checked; no MWD term depends on it)");
+  command.add_option("--gravity-ms2", flags.gravity_ms2, "reference gravity, m/s^2")
+      ->capture_default_str();
+  command.add_option("--btotal-nt", flags.btotal_nT, "reference total field, nT")->required();
+  command.add_option("--dip-deg", flags.dip_deg, "reference dip, deg")->required();
+  command
+      .add_option("--declination-deg", flags.declination_deg,
+                  "deg, east positive: true = magnetic + declination")
+      ->required();
+  command
+      .add_option("--model", flags.model,
+                  "error model: \"MWD Rev4\" | \"MWD Rev5.04\" | \"MWD Rev5.10\" (or one "
+                  "of --model-file)")
+      ->required();
+  command.add_option("--model-file", flags.model_file,
+                     "a terms table like deploy/iscwsa/model_terms.csv (default: the installed "
+                     "one)");
+  command.add_option("--sigma", flags.sigma, "ellipse scale, standard deviations (> 0)")
+      ->capture_default_str();
+}
+
+// The request the flags describe, or a message.
+core::Result<survey::UncertaintyRequest> uncertainty_request_from(const UncertaintyFlags& flags) {
+  auto invalid = [](const std::string& message) {
+    return core::Status(core::StatusCode::kInvalidArgument, message);
+  };
+  survey::UncertaintyRequest request;
+  auto units = cs::parse_length_unit(flags.units);
+  if (!units.ok()) return units.status();
+  request.options.units = *units;
+  auto north = cs::parse_north_kind(flags.azimuth_north);
+  if (!north.ok()) return north.status();
+  request.options.north.station_north = *north;
+  request.options.north.declination_deg = flags.declination_deg;
+  request.options.north.convergence_deg = flags.convergence_deg;
+  if (core::Status status = cs::validate_options(request.options); !status.ok()) return status;
+  if (flags.latitude_deg && !(std::abs(*flags.latitude_deg) <= 90.0)) {
+    return invalid("--latitude-deg must be within [-90, 90]");
+  }
+  if (!(flags.sigma > 0.0) || !std::isfinite(flags.sigma)) return invalid("--sigma must be > 0");
+  request.sigma = flags.sigma;
+  request.field = {flags.gravity_ms2, flags.btotal_nT, flags.dip_deg, flags.declination_deg};
+  core::Result<std::vector<cs::ErrorModel>> models =
+      flags.model_file.empty() ? [] {
+        std::istringstream text(survey::installed_error_models_csv());
+        return common::read_error_models(text);
+      }()
+                               : common::load_error_models(flags.model_file);
+  if (!models.ok()) return models.status();
+  auto model = common::find_error_model(*models, flags.model);
+  if (!model.ok()) return model.status();
+  request.model = *model;
+  return request;
+}
+
+struct MsaFlags {
+  double btotal_nT = 0.0;
+  double dip_deg = 0.0;
+  double declination_deg = 0.0;
+  std::string azimuth_north = "magnetic";
+  bool bias_only = false;
+  bool transverse = false;
+  double max_correlation = core::MsaOptions{}.max_correlation;
+};
+
+void add_msa_flags(CLI::App& command, MsaFlags& flags) {
+  command.add_option("--btotal-nt", flags.btotal_nT, "reference total field, nT")->required();
+  command.add_option("--dip-deg", flags.dip_deg, "reference dip, deg")->required();
+  command
+      .add_option("--declination-deg", flags.declination_deg,
+                  "deg, east positive: true = magnetic + declination")
+      ->capture_default_str();
+  command
+      .add_option("--azimuth-north", flags.azimuth_north,
+                  "north of the azi column and of the azimuths written: magnetic | true")
+      ->capture_default_str();
+  command.add_flag("--bias-only", flags.bias_only, "estimate the axial bias only, not its scale");
+  command.add_flag("--transverse", flags.transverse, "estimate the transverse biases too");
+  command
+      .add_option("--max-correlation", flags.max_correlation,
+                  "refuse when two estimated terms correlate beyond this (0..1)")
+      ->capture_default_str();
+}
+
+core::Result<survey::MsaRequest> msa_request_from(const MsaFlags& flags) {
+  survey::MsaRequest request;
+  auto north = cs::parse_north_kind(flags.azimuth_north);
+  if (!north.ok()) return north.status();
+  if (*north == cs::NorthKind::kGrid) {
+    return core::Status(core::StatusCode::kInvalidArgument,
+                        "msa --azimuth-north is magnetic or true");
+  }
+  if (!(flags.max_correlation > 0.0 && flags.max_correlation <= 1.0)) {
+    return core::Status(core::StatusCode::kInvalidArgument, "--max-correlation must be in (0, 1]");
+  }
+  if (!(std::abs(flags.declination_deg) <= 180.0)) {
+    return core::Status(core::StatusCode::kInvalidArgument,
+                        "--declination-deg must be within [-180, 180]");
+  }
+  request.azimuth_north = *north;
+  request.declination_deg = flags.declination_deg;
+  request.reference = {flags.btotal_nT, flags.dip_deg};
+  request.options.estimate_axial_scale = !flags.bias_only;
+  request.options.estimate_transverse_bias = flags.transverse;
+  request.options.max_correlation = flags.max_correlation;
+  return request;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -241,6 +376,31 @@ int main(int argc, char** argv) {
   plot->add_option("--title", title, "printed above the plots");
   plot->add_flag("--no-png", no_png, "SVG only, even when a converter is installed");
 
+  UncertaintyFlags uncertainty_flags;
+  auto* uncertainty = app.add_subcommand(
+      "uncertainty",
+      "CSV out: the input columns, then each station's NEV position covariance by an ISCWSA "
+      "error model (nn,ee,vv,ne,nv,ev in m^2; the first station is the tie-on), its error "
+      "ellipse at --sigma (semi_major_m,semi_minor_m,major_azi_deg,vertical_m) and status");
+  add_uncertainty_flags(*uncertainty, uncertainty_flags);
+#ifdef MWD_SURVEY_WITH_LOG_STORE
+  std::string uncertainty_log_store, uncertainty_tool = "tool-1";
+  uncertainty->add_option("--log-store", uncertainty_log_store,
+                          "read the stations of --tool from the gateway's log store instead of "
+                          "stdin (those with a depth, not excluded; --azimuth-north from them)");
+  uncertainty->add_option("--tool", uncertainty_tool, "tool id, with --log-store")
+      ->capture_default_str();
+#endif
+
+  MsaFlags msa_flags;
+  auto* msa = app.add_subcommand(
+      "msa",
+      "multi-station analysis: the axial magnetometer bias and scale (--transverse: the "
+      "transverse biases too) that make the stations' field agree with the reference; CSV out: "
+      "the input columns, then azi_raw_deg, azi_msa_deg, total_field_msa_nt, dip_msa_deg, "
+      "status; the estimate on stderr; exit 3 when refused");
+  add_msa_flags(*msa, msa_flags);
+
   CLI11_PARSE(app, argc, argv);
   std::ios::sync_with_stdio(false);
 #ifdef MWD_SURVEY_WITH_LOG_STORE
@@ -248,20 +408,46 @@ int main(int argc, char** argv) {
     return *status;
   }
   std::istringstream from_store;
-  if (trajectory->parsed() && !trajectory_log_store.empty()) {
+  const bool store_trajectory = trajectory->parsed() && !trajectory_log_store.empty();
+  const bool store_uncertainty = uncertainty->parsed() && !uncertainty_log_store.empty();
+  if (store_trajectory || store_uncertainty) {
     std::string north;
-    auto csv = survey::stations_csv(trajectory_log_store, trajectory_tool, false, north);
+    auto csv =
+        survey::stations_csv(store_trajectory ? trajectory_log_store : uncertainty_log_store,
+                             store_trajectory ? trajectory_tool : uncertainty_tool, false, north);
     if (!csv.ok()) {
       std::cerr << "mwd-survey: " << csv.status().message() << "\n";
       return csv.status().code() == core::StatusCode::kInvalidArgument ? 2 : 1;
     }
-    if (trajectory->count("--azimuth-north") == 0) trajectory_flags.azimuth_north = north;
+    if (store_trajectory && trajectory->count("--azimuth-north") == 0) {
+      trajectory_flags.azimuth_north = north;
+    }
+    if (store_uncertainty && uncertainty->count("--azimuth-north") == 0) {
+      uncertainty_flags.azimuth_north = north;
+    }
     from_store.str(csv.value());
   }
   std::istream& stations_in = from_store.str().empty() ? std::cin : from_store;
 #else
   std::istream& stations_in = std::cin;
 #endif
+
+  if (msa->parsed()) {
+    const auto request = msa_request_from(msa_flags);
+    if (!request.ok()) {
+      std::cerr << "mwd-survey: " << request.status().message() << "\n";
+      return 2;
+    }
+    return survey::run_msa(*request, std::cin, std::cout, std::cerr);
+  }
+  if (uncertainty->parsed()) {
+    const auto request = uncertainty_request_from(uncertainty_flags);
+    if (!request.ok()) {
+      std::cerr << "mwd-survey: " << request.status().message() << "\n";
+      return 2;
+    }
+    return survey::run_uncertainty(*request, stations_in, std::cout, std::cerr);
+  }
 
   const bool is_plot = plot->parsed();
   const auto options = options_from(is_plot ? plot_flags : trajectory_flags);

@@ -2,6 +2,7 @@
 add_library(mwd_common
   source/csv.cpp
   source/calibration_file.cpp
+  source/error_model_file.cpp
 )
 add_library(mwd::common ALIAS mwd_common)
 target_include_directories(mwd_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

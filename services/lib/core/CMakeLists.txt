@@ -10,8 +10,10 @@ add_library(mwd_core
   source/legacy_frame.cpp
   source/survey_detector.cpp
   source/sensor_simulator.cpp
+  source/multi_station.cpp
   source/survey/minimum_curvature.cpp
   source/survey/trajectory.cpp
+  source/survey/error_model.cpp
 )
 add_library(mwd::core ALIAS mwd_core)
 target_include_directories(mwd_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -10,4 +10,5 @@ mwd_add_unit_test(test_core
     test_mag_calibration.cpp
     test_legacy_frame.cpp
     test_survey_detector.cpp
+    test_multi_station.cpp
   LIBS mwd::core)

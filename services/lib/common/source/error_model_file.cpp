@@ -17,7 +17,9 @@ core::Status parse_error(std::size_t line, const std::string& message) {
 
 // Rev 4 spreads the first station's errors over half the first leg like every other station's;
 // the Rev 5 workbooks over all of it.
-bool first_leg_whole(const std::string& model_name) { return model_name != "MWD Rev4"; }
+bool first_leg_whole(const std::string& model_name) {
+  return model_name != "MWD Rev4";
+}
 
 }  // namespace
 
@@ -39,8 +41,7 @@ core::Result<std::vector<cs::ErrorModel>> read_error_models(std::istream& in) {
   while (auto record = reader.next()) {
     if (!record->status.ok()) return parse_error(record->line_number, record->status.message());
     if (record->fields.size() != header->fields.size()) {
-      return parse_error(record->line_number, "expected " +
-                                                  std::to_string(header->fields.size()) +
+      return parse_error(record->line_number, "expected " + std::to_string(header->fields.size()) +
                                                   " fields, got " +
                                                   std::to_string(record->fields.size()));
     }
@@ -50,25 +51,25 @@ core::Result<std::vector<cs::ErrorModel>> read_error_models(std::istream& in) {
     term.weighting = field(2);
     if (term.code.empty()) return parse_error(record->line_number, "empty code");
     if (!cs::is_known_weighting(term.weighting)) {
-      return parse_error(record->line_number, "term " + term.code +
-                                                  ": unknown weighting function '" +
-                                                  term.weighting + "'");
+      return parse_error(
+          record->line_number,
+          "term " + term.code + ": unknown weighting function '" + term.weighting + "'");
     }
     auto value = parse_csv_number(field(3));
     if (!value.ok()) {
-      return parse_error(record->line_number, "term " + term.code + " magnitude: " +
-                                                  value.status().message());
+      return parse_error(record->line_number,
+                         "term " + term.code + " magnitude: " + value.status().message());
     }
     auto magnitude = cs::magnitude_in_model_units(*value, field(4));
     if (!magnitude.ok()) {
-      return parse_error(record->line_number, "term " + term.code + ": " +
-                                                  magnitude.status().message());
+      return parse_error(record->line_number,
+                         "term " + term.code + ": " + magnitude.status().message());
     }
     term.magnitude = *magnitude;
     auto propagation = cs::parse_error_propagation(field(5));
     if (!propagation.ok()) {
-      return parse_error(record->line_number, "term " + term.code + ": " +
-                                                  propagation.status().message());
+      return parse_error(record->line_number,
+                         "term " + term.code + ": " + propagation.status().message());
     }
     term.propagation = *propagation;
     const std::string name = field(0);

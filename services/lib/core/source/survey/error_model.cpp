@@ -5,15 +5,14 @@
 #include <cmath>
 #include <functional>
 #include <map>
-#include <numbers>
 
+#include "mwd/core/angles.hpp"
 #include "mwd/core/survey/minimum_curvature.hpp"
 
 namespace mwd::core::survey {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
-constexpr double kDegToRad = kPi / 180.0;
+constexpr double kDegToRad = kRadPerDeg;
 // The long-course-length terms' least curvature per metre, 1 deg/100 ft (the workbooks'
 // 0.0328084 deg/m).
 constexpr double kXclTortuosityRadPerM = 0.0328084 * kDegToRad;
@@ -61,8 +60,12 @@ Weight with_vertical(Weight w, double n, double e) {
 }
 
 // cot I, 0 at a vertical station (where the lateral vector takes over).
-double cot(double inc) { return std::sin(inc) == 0.0 ? 0.0 : std::cos(inc) / std::sin(inc); }
-double over_sin(double x, double inc) { return std::sin(inc) == 0.0 ? 0.0 : x / std::sin(inc); }
+double cot(double inc) {
+  return std::sin(inc) == 0.0 ? 0.0 : std::cos(inc) / std::sin(inc);
+}
+double over_sin(double x, double inc) {
+  return std::sin(inc) == 0.0 ? 0.0 : x / std::sin(inc);
+}
 
 // Course-length factor of the Rev 5 misalignment terms: stations closer than 10 m get more.
 double short_leg_factor(const StationContext& s) {
@@ -106,9 +109,9 @@ const std::map<std::string, WeightingFunction, std::less<>>& weighting_table() {
       return dia(0.0, sc / 2.0, -std::tan(s.dip) * sc * std::sin(s.azi_magnetic) / 2.0);
     };
     t["ASXY-TI3"] = [](const StationContext& s) {
-      return dia(0.0, 0.0,
-                 (std::tan(s.dip) * std::sin(s.inc) * std::cos(s.azi_magnetic) - std::cos(s.inc)) /
-                     2.0);
+      return dia(
+          0.0, 0.0,
+          (std::tan(s.dip) * std::sin(s.inc) * std::cos(s.azi_magnetic) - std::cos(s.inc)) / 2.0);
     };
     t["ASZ"] = [](const StationContext& s) {
       const double sc = std::sin(s.inc) * std::cos(s.inc);
@@ -116,24 +119,24 @@ const std::map<std::string, WeightingFunction, std::less<>>& weighting_table() {
     };
     // Magnetometers.
     t["MBXY-TI1"] = [](const StationContext& s) {
-      return dia(0.0, 0.0,
-                 -std::cos(s.inc) * std::sin(s.azi_magnetic) /
-                     (s.total_field_nT * std::cos(s.dip)));
+      return dia(
+          0.0, 0.0,
+          -std::cos(s.inc) * std::sin(s.azi_magnetic) / (s.total_field_nT * std::cos(s.dip)));
     };
     t["MBXY-TI2"] = [](const StationContext& s) {
       return dia(0.0, 0.0, std::cos(s.azi_magnetic) / (s.total_field_nT * std::cos(s.dip)));
     };
     t["MBZ"] = [](const StationContext& s) {
-      return dia(0.0, 0.0,
-                 -std::sin(s.inc) * std::sin(s.azi_magnetic) /
-                     (s.total_field_nT * std::cos(s.dip)));
+      return dia(
+          0.0, 0.0,
+          -std::sin(s.inc) * std::sin(s.azi_magnetic) / (s.total_field_nT * std::cos(s.dip)));
     };
     t["MSXY-TI1"] = [r2](const StationContext& s) {
-      return dia(0.0, 0.0,
-                 std::sin(s.inc) * std::sin(s.azi_magnetic) *
-                     (std::tan(s.dip) * std::cos(s.inc) +
-                      std::sin(s.inc) * std::cos(s.azi_magnetic)) /
-                     r2);
+      return dia(
+          0.0, 0.0,
+          std::sin(s.inc) * std::sin(s.azi_magnetic) *
+              (std::tan(s.dip) * std::cos(s.inc) + std::sin(s.inc) * std::cos(s.azi_magnetic)) /
+              r2);
     };
     t["MSXY-TI2"] = [](const StationContext& s) {
       const double ci = std::cos(s.inc), cm = std::cos(s.azi_magnetic);
@@ -149,8 +152,7 @@ const std::map<std::string, WeightingFunction, std::less<>>& weighting_table() {
     };
     t["MSZ"] = [](const StationContext& s) {
       return dia(0.0, 0.0,
-                 -(std::sin(s.inc) * std::cos(s.azi_magnetic) +
-                   std::tan(s.dip) * std::cos(s.inc)) *
+                 -(std::sin(s.inc) * std::cos(s.azi_magnetic) + std::tan(s.dip) * std::cos(s.inc)) *
                      std::sin(s.inc) * std::sin(s.azi_magnetic));
     };
     // Declination and the field.
@@ -171,15 +173,15 @@ const std::map<std::string, WeightingFunction, std::less<>>& weighting_table() {
     t["XYM2"] = [](const StationContext&) { return dia(0.0, 0.0, -1.0); };
     t["XYM3"] = [](const StationContext& s) {
       const double ci = std::abs(std::cos(s.inc));
-      return with_vertical(dia(0.0, ci * std::cos(s.azi_true),
-                               over_sin(-ci * std::sin(s.azi_true), s.inc)),
-                           1.0, 0.0);
+      return with_vertical(
+          dia(0.0, ci * std::cos(s.azi_true), over_sin(-ci * std::sin(s.azi_true), s.inc)), 1.0,
+          0.0);
     };
     t["XYM4"] = [](const StationContext& s) {
       const double ci = std::abs(std::cos(s.inc));
-      return with_vertical(dia(0.0, ci * std::sin(s.azi_true),
-                               over_sin(ci * std::cos(s.azi_true), s.inc)),
-                           0.0, 1.0);
+      return with_vertical(
+          dia(0.0, ci * std::sin(s.azi_true), over_sin(ci * std::cos(s.azi_true), s.inc)), 0.0,
+          1.0);
     };
     // Rev 5 misalignment with the short-leg factor (5.04 names XYM3L/XYM4L, 5.10 XYM3E/XYM4E).
     const WeightingFunction xym3e = [](const StationContext& s) {
@@ -234,7 +236,9 @@ const WeightingFunction* find_weighting(const ErrorTerm& term) {
   return it == table.end() ? nullptr : &it->second;
 }
 
-bool is_finite(double x) { return std::isfinite(x); }
+bool is_finite(double x) {
+  return std::isfinite(x);
+}
 
 Status check_inputs(const std::vector<UncertaintyStation>& stations, const UncertaintyField& field,
                     const ErrorModel& model) {
@@ -248,7 +252,8 @@ Status check_inputs(const std::vector<UncertaintyStation>& stations, const Uncer
     if (!is_finite(s.md_m) || !is_finite(s.inc_deg) || !is_finite(s.azi_true_deg)) {
       return invalid(where + "a value is not finite");
     }
-    if (s.inc_deg < 0.0 || s.inc_deg > 180.0) return invalid(where + "inclination outside [0, 180]");
+    if (s.inc_deg < 0.0 || s.inc_deg > 180.0)
+      return invalid(where + "inclination outside [0, 180]");
     if (s.azi_true_deg < 0.0 || s.azi_true_deg > 360.0) {
       return invalid(where + "azimuth outside [0, 360]");
     }
@@ -287,7 +292,9 @@ Eigen::Vector3d d_azi(double inc, double azi) {
   return {-std::sin(inc) * std::sin(azi), std::sin(inc) * std::cos(azi), 0.0};
 }
 
-Eigen::Matrix3d outer(const Eigen::Vector3d& v) { return v * v.transpose(); }
+Eigen::Matrix3d outer(const Eigen::Vector3d& v) {
+  return v * v.transpose();
+}
 
 }  // namespace
 
@@ -309,7 +316,9 @@ const std::vector<std::string>& weighting_functions() {
   return names;
 }
 
-bool is_known_weighting(std::string_view name) { return weighting_table().count(name) > 0; }
+bool is_known_weighting(std::string_view name) {
+  return weighting_table().count(name) > 0;
+}
 
 Result<double> magnitude_in_model_units(double value, std::string_view unit) {
   if (!std::isfinite(value) || value < 0.0) {
@@ -321,8 +330,7 @@ Result<double> magnitude_in_model_units(double value, std::string_view unit) {
 }
 
 Result<SurveyUncertainty> survey_uncertainty(const std::vector<UncertaintyStation>& stations,
-                                             const UncertaintyField& field,
-                                             const ErrorModel& model,
+                                             const UncertaintyField& field, const ErrorModel& model,
                                              const UncertaintyOptions& options) {
   if (Status status = check_inputs(stations, field, model); !status.ok()) return status;
   const std::size_t n = stations.size();
@@ -373,8 +381,8 @@ Result<SurveyUncertainty> survey_uncertainty(const std::vector<UncertaintyStatio
   for (std::size_t k = 1; k < n; ++k) {
     const auto& c = context[k];
     const double first = (k == 1 && model.first_leg_whole) ? 2.0 : 1.0;
-    this_leg[k].col(0) = 0.5 * (tangent(context[k - 1].inc, context[k - 1].azi_true) +
-                                tangent(c.inc, c.azi_true));
+    this_leg[k].col(0) =
+        0.5 * (tangent(context[k - 1].inc, context[k - 1].azi_true) + tangent(c.inc, c.azi_true));
     this_leg[k].col(1) = 0.5 * first * c.leg_md * d_inc(c.inc, c.azi_true);
     this_leg[k].col(2) = 0.5 * first * c.leg_md * d_azi(c.inc, c.azi_true);
     lateral_this[k] = 0.5 * first * c.leg_md;
@@ -395,7 +403,7 @@ Result<SurveyUncertainty> survey_uncertainty(const std::vector<UncertaintyStatio
     const WeightingFunction& weigh = *find_weighting(term);
     std::vector<Eigen::Matrix3d> covariance(n, Eigen::Matrix3d::Zero());
     const bool random = term.propagation == ErrorPropagation::kRandom;
-    Eigen::Vector3d sum = Eigen::Vector3d::Zero();   // systematic: sum of e_nev so far
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();        // systematic: sum of e_nev so far
     Eigen::Matrix3d sum_outer = Eigen::Matrix3d::Zero();  // random: sum of e_nev e_nev^T
     for (std::size_t k = 1; k < n; ++k) {
       const Weight w = weigh(context[k]);

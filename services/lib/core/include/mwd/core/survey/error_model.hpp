@@ -101,8 +101,7 @@ struct SurveyUncertainty {
 // |dip| < 90), a term has an unknown weighting function or a magnitude not finite, or a
 // dogleg is a U-turn (minimum_curvature.hpp).
 Result<SurveyUncertainty> survey_uncertainty(const std::vector<UncertaintyStation>& stations,
-                                             const UncertaintyField& field,
-                                             const ErrorModel& model,
+                                             const UncertaintyField& field, const ErrorModel& model,
                                              const UncertaintyOptions& options = {});
 
 // The horizontal error ellipse and the vertical error at `sigma` standard deviations.
