@@ -1,3 +1,3 @@
-add_executable(mwd-turntable main.cpp turntable.cpp)
+add_executable(mwd-turntable main.cpp turntable.cpp station_accuracy.cpp)
 target_include_directories(mwd-turntable PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(mwd-turntable PRIVATE mwd::core CLI11::CLI11 mwd_version mwd_warnings)

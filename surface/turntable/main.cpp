@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 
+#include "station_accuracy.hpp"
 #include "turntable.hpp"
 
 int main(int argc, char** argv) {
@@ -15,8 +16,9 @@ int main(int argc, char** argv) {
   std::string section = "all";
   std::uint64_t seed = 2010;
   double dip_deg = 60.0, field_nT = 50000.0;
-  app.add_option("--section", section, "spin | grid | all")
-      ->check(CLI::IsMember({"spin", "grid", "all"}))
+  app.add_option("--section", section,
+                 "spin | grid | all | station (survey stations, with MSA on interference)")
+      ->check(CLI::IsMember({"spin", "grid", "all", "station"}))
       ->capture_default_str();
   app.add_option("--spin-inc-deg", spin.inclination_deg, "spin test inclination")
       ->check(CLI::Range(0.0, 180.0))
@@ -72,6 +74,18 @@ int main(int argc, char** argv) {
                 << " wrong hemisphere, " << h.flagged_ambiguous << " flagged ambiguous, "
                 << h.wrong_unflagged << " wrong and not flagged.\n\n";
     }
+  }
+  if (section == "station") {
+    turntable::StationGridConfig station;
+    station.earth = grid.earth;
+    station.seed = seed;
+    const auto result = turntable::run_station_grid(station);
+    if (!result.ok()) {
+      std::cerr << "mwd-turntable: " << result.status().message() << "\n";
+      return 1;
+    }
+    std::cout << "## Survey stations: calibrated ADIS16209 + HMC5843, station averaging, MSA\n\n"
+              << turntable::format_station_grid(station, *result) << '\n';
   }
   return 0;
 }

@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <regex>
+#include <string>
+#include <vector>
 
 #include "subprocess.hpp"
 
@@ -59,6 +61,38 @@ TEST(MwdTurntableTest, grid_covers_every_model_and_band) {
     ++unflagged_lines;
   }
   EXPECT_EQ(unflagged_lines, 2u);
+}
+
+// The cells of the station table's row for an inclination band ("30–60", "≥ 5 (all)").
+std::vector<double> station_row(const std::string& text, const std::string& band) {
+  const std::size_t row = text.find("\n| " + band + " |");
+  EXPECT_NE(row, std::string::npos) << band;
+  const std::string line = text.substr(row + 1, text.find('\n', row + 1) - row - 1);
+  std::vector<double> cells;
+  std::size_t start = line.find('|', 1) + 1;
+  for (std::size_t bar; (bar = line.find('|', start)) != std::string::npos; start = bar + 1) {
+    cells.push_back(std::stod(line.substr(start, bar - start)));
+  }
+  return cells;  // stations, inc RMS, P99.7, max, azi RMS, P99.7, max, interfered P99.7, max,
+                 // after MSA P99.7, max
+}
+
+TEST(MwdTurntableTest, station_grid_shows_msa_taking_the_interference_out) {
+  // GIVEN the station grid with 500 nT / 0.5 % axial interference
+  const auto result = test::run_process({MWD_TURNTABLE_BIN, "--section", "station"});
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  // THEN away from vertical and horizontal MSA brings the azimuth error (P99.7) back within
+  // 10 % of the calibrated tool's own, where interference had made it 1.5 times worse or more
+  for (const std::string band : {"10–30", "30–60", "60–90", "120–150"}) {
+    const auto cells = station_row(result.out, band);
+    ASSERT_EQ(cells.size(), 11u) << band;
+    EXPECT_LT(cells[9], 1.1 * cells[5]) << band;
+  }
+  for (const std::string band : {"30–60", "60–90", "120–150"}) {
+    const auto cells = station_row(result.out, band);
+    EXPECT_GT(cells[7], 1.5 * cells[5]) << band;
+  }
+  EXPECT_NE(result.out.find("MSA from a run of 40 stations"), std::string::npos);
 }
 
 TEST(MwdTurntableTest, rejects_bad_options) {

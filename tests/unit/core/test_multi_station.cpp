@@ -160,17 +160,19 @@ TEST(Msa, RefusesStationsOfOneHoleDirection) {
   EXPECT_TRUE(multi_station_analysis(run.stations, {50000.0, 60.0}, bias_only).ok());
 }
 
-TEST(Msa, RefusesTransverseBiasesFromOneToolface) {
-  // GIVEN stations all at one toolface
-  std::vector<TrueAttitude> attitudes;
-  for (int i = 0; i < 12; ++i) attitudes.push_back({20.0 + 5.0 * i, 10.0 * i, 0.0});
+TEST(Msa, RefusesTransverseBiasesWhenTheToolNeverTurns) {
+  // GIVEN stations all at one attitude: hole direction and toolface never change
+  std::vector<TrueAttitude> attitudes(12, TrueAttitude{45.0, 120.0, 0.0});
   const SurveyRun run = survey(attitudes, {50000.0, 60.0, 1.0}, 500.0, 0.0, 5);
   MsaOptions options;
+  options.estimate_axial_scale = false;
   options.estimate_transverse_bias = true;
-  // THEN the transverse biases are refused
+  // THEN the axial and transverse biases are refused
   auto result = multi_station_analysis(run.stations, {50000.0, 60.0}, options);
   ASSERT_FALSE(result.ok());
   EXPECT_EQ(result.status().code(), StatusCode::kInsufficientData);
+  EXPECT_NE(result.status().message().find("do not separate"), std::string::npos)
+      << result.status().message();
 }
 
 TEST(Msa, RefusesTooFewStationsAndBadInput) {
