@@ -58,6 +58,7 @@ std::optional<double> azimuth_with(const core::SensorReading& reading,
 }
 
 std::string fixed3(double value) {
+  if (std::isnan(value)) return "—";
   char buffer[32];
   std::snprintf(buffer, sizeof buffer, "%.3f", value);
   return buffer;
@@ -66,17 +67,18 @@ std::string fixed3(double value) {
 }  // namespace
 
 double StationErrors::rms() const {
+  if (values.empty()) return std::nan("");
   double sum = 0.0;
   for (double v : values) sum += v * v;
-  return values.empty() ? 0.0 : std::sqrt(sum / static_cast<double>(values.size()));
+  return std::sqrt(sum / static_cast<double>(values.size()));
 }
 
 double StationErrors::max() const {
-  return values.empty() ? 0.0 : *std::max_element(values.begin(), values.end());
+  return values.empty() ? std::nan("") : *std::max_element(values.begin(), values.end());
 }
 
 double StationErrors::percentile(double p) const {
-  if (values.empty()) return 0.0;
+  if (values.empty()) return std::nan("");
   std::vector<double> sorted = values;
   std::sort(sorted.begin(), sorted.end());
   const auto index = static_cast<std::size_t>(std::ceil(p * static_cast<double>(sorted.size())));

@@ -24,7 +24,7 @@ struct StationGridConfig {
   std::uint64_t seed = 2010;
 };
 
-// Absolute errors of a set of stations, deg.
+// Absolute errors of a set of stations, deg; NaN (printed as a dash) when there are none.
 struct StationErrors {
   std::vector<double> values;
   void add(double error) { values.push_back(std::abs(error)); }
