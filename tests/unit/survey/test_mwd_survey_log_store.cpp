@@ -126,6 +126,37 @@ TEST_F(SurveyLogStoreTest, a_depth_entered_by_hand_puts_a_station_into_the_traje
   EXPECT_EQ(rows[3].at("depth_source"), "manual");
 }
 
+TEST_F(SurveyLogStoreTest, uncertainty_reads_the_stations_of_the_store) {
+  // GIVEN the stations with a depth, once from the store and once typed in (true azimuths)
+  const std::vector<std::string> flags{
+      "uncertainty", "--units",           "m",  "--btotal-nt", "50000",      "--dip-deg",
+      "72",          "--declination-deg", "-4", "--model",     "MWD Rev5.10"};
+  std::vector<std::string> from_store = flags;
+  from_store.insert(from_store.end(), {"--log-store", path_});
+  const auto stored = survey(from_store);
+  const auto typed = test::run_process(
+      [&] {
+        std::vector<std::string> argv{MWD_SURVEY_BIN};
+        argv.insert(argv.end(), flags.begin(), flags.end());
+        return argv;
+      }(),
+      "md,inc,azi\n100,0,45\n130,10,45\n160,55,45\n");
+  ASSERT_EQ(stored.exit_code, 0) << stored.err;
+  ASSERT_EQ(typed.exit_code, 0) << typed.err;
+  // THEN both give the same covariance at each station, none at the first (the tie-on)
+  const auto a = rows_of(stored.out), b = rows_of(typed.out);
+  ASSERT_EQ(a.size(), 3u);
+  ASSERT_EQ(b.size(), 3u);
+  EXPECT_EQ(a[0].at("ee"), "0.000000");
+  for (std::size_t r = 0; r < 3; ++r) {
+    for (const char* c : {"nn", "ee", "vv", "ne", "nv", "ev", "semi_major_m"}) {
+      EXPECT_EQ(a[r].at(c), b[r].at(c)) << r << " " << c;
+    }
+    EXPECT_EQ(a[r].at("status"), "ok");
+  }
+  EXPECT_NE(a[2].at("ee"), "0.000000");
+}
+
 TEST_F(SurveyLogStoreTest, refuses_an_unknown_station_a_missing_reason_and_a_missing_store) {
   const auto unknown =
       survey({"exclude", "--log-store", path_, "--station", "999", "--reason", "x"});
