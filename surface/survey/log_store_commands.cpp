@@ -77,7 +77,7 @@ core::Result<std::string> stations_csv(const std::string& path, const std::strin
   std::ostringstream csv;
   csv << common::format_csv_row({"id", "tool", "t_last_ns", "md", "inc", "azi", "azi_north",
                                  "gravity_toolface_deg", "magnetic_toolface_deg", "depth_source",
-                                 "excluded", "exclude_reason"})
+                                 "excluded", "exclude_reason", "total_field_nt", "dip"})
       << "\n";
   azimuth_north.clear();
   for (const auto& row : rows.value()) {
@@ -90,7 +90,8 @@ core::Result<std::string> stations_csv(const std::string& path, const std::strin
                                    number(s.attitude.inclination_deg), number(azimuth), north,
                                    number(s.attitude.gravity_toolface_deg),
                                    number(s.attitude.magnetic_toolface_deg), row.depth_source,
-                                   row.excluded ? "1" : "0", row.exclude_reason})
+                                   row.excluded ? "1" : "0", row.exclude_reason,
+                                   number(s.attitude.total_field_nT), number(s.attitude.dip_deg)})
         << "\n";
   }
   if (azimuth_north.empty()) azimuth_north = "true";

@@ -32,8 +32,9 @@ std::optional<int> run_log_store_command(const CLI::App& app, const LogStoreFlag
                                          std::ostream& out, std::ostream& err);
 
 // The tool's stations that have a depth and are not excluded, as the CSV `trajectory` reads
-// (md,inc,azi,...); azimuth_north gets the north their azimuths are from (grid, else true, else
-// magnetic, as the solver gave them). Fails with the store's Status.
+// (md,inc,azi,...; the measured total_field_nt and dip last, for msa); azimuth_north gets the north
+// their azimuths are from (grid, else true, else magnetic, as the solver gave them). Fails with the
+// store's Status.
 core::Result<std::string> stations_csv(const std::string& log_store, const std::string& tool,
                                        bool all, std::string& azimuth_north);
 

@@ -400,6 +400,13 @@ int main(int argc, char** argv) {
       "the input columns, then azi_raw_deg, azi_msa_deg, total_field_msa_nt, dip_msa_deg, "
       "status; the estimate on stderr; exit 3 when refused");
   add_msa_flags(*msa, msa_flags);
+#ifdef MWD_SURVEY_WITH_LOG_STORE
+  std::string msa_log_store, msa_tool = "tool-1";
+  msa->add_option("--log-store", msa_log_store,
+                  "read the stations of --tool from the gateway's log store instead of stdin "
+                  "(those with a depth, not excluded; --azimuth-north from them)");
+  msa->add_option("--tool", msa_tool, "tool id, with --log-store")->capture_default_str();
+#endif
 
   CLI11_PARSE(app, argc, argv);
   std::ios::sync_with_stdio(false);
@@ -407,24 +414,27 @@ int main(int argc, char** argv) {
   if (auto status = survey::run_log_store_command(app, log_store_flags, std::cout, std::cerr)) {
     return *status;
   }
+  // The subcommand reading the log store, if any: its store, tool, azimuth-north flag.
+  struct StoreRead {
+    CLI::App* command;
+    const std::string* path;
+    const std::string* tool;
+    std::string* azimuth_north;
+  };
+  const StoreRead store_reads[] = {
+      {trajectory, &trajectory_log_store, &trajectory_tool, &trajectory_flags.azimuth_north},
+      {uncertainty, &uncertainty_log_store, &uncertainty_tool, &uncertainty_flags.azimuth_north},
+      {msa, &msa_log_store, &msa_tool, &msa_flags.azimuth_north}};
   std::istringstream from_store;
-  const bool store_trajectory = trajectory->parsed() && !trajectory_log_store.empty();
-  const bool store_uncertainty = uncertainty->parsed() && !uncertainty_log_store.empty();
-  if (store_trajectory || store_uncertainty) {
+  for (const StoreRead& read : store_reads) {
+    if (!read.command->parsed() || read.path->empty()) continue;
     std::string north;
-    auto csv =
-        survey::stations_csv(store_trajectory ? trajectory_log_store : uncertainty_log_store,
-                             store_trajectory ? trajectory_tool : uncertainty_tool, false, north);
+    auto csv = survey::stations_csv(*read.path, *read.tool, false, north);
     if (!csv.ok()) {
       std::cerr << "mwd-survey: " << csv.status().message() << "\n";
       return csv.status().code() == core::StatusCode::kInvalidArgument ? 2 : 1;
     }
-    if (store_trajectory && trajectory->count("--azimuth-north") == 0) {
-      trajectory_flags.azimuth_north = north;
-    }
-    if (store_uncertainty && uncertainty->count("--azimuth-north") == 0) {
-      uncertainty_flags.azimuth_north = north;
-    }
+    if (read.command->count("--azimuth-north") == 0) *read.azimuth_north = north;
     from_store.str(csv.value());
   }
   std::istream& stations_in = from_store.str().empty() ? std::cin : from_store;
@@ -438,7 +448,7 @@ int main(int argc, char** argv) {
       std::cerr << "mwd-survey: " << request.status().message() << "\n";
       return 2;
     }
-    return survey::run_msa(*request, std::cin, std::cout, std::cerr);
+    return survey::run_msa(*request, stations_in, std::cout, std::cerr);
   }
   if (uncertainty->parsed()) {
     const auto request = uncertainty_request_from(uncertainty_flags);

@@ -57,10 +57,13 @@ int run_msa(const MsaRequest& request, std::istream& in, std::ostream& out, std:
     return columns.size() == names.size() ? columns : std::vector<std::size_t>{};
   };
   const std::vector<std::size_t> vectors = columns_of(vector_form);
-  const std::vector<std::size_t> attitudes = columns_of(attitude_form);
+  std::vector<std::size_t> attitudes = columns_of(attitude_form);
+  if (attitudes.empty()) {  // the log store's listing names the toolface by its kind
+    attitudes = columns_of({"inc", "azi", "gravity_toolface_deg", "total_field_nt", "dip"});
+  }
   if (vectors.empty() && attitudes.empty()) {
     err << "mwd-survey: msa needs the columns gx,gy,gz,hx,hy,hz or "
-           "inc,azi,toolface,total_field_nt,dip\n";
+           "inc,azi,toolface (or gravity_toolface_deg),total_field_nt,dip\n";
     return 2;
   }
   const bool true_north = request.azimuth_north == core::survey::NorthKind::kTrue;

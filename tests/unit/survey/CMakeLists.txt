@@ -21,7 +21,7 @@ endif()
 # mwd-survey on the rig's log store (built with the services).
 if(TARGET mwd-survey AND TARGET mwd::log_store)
   mwd_add_unit_test(test_survey_log_store SOURCES test_mwd_survey_log_store.cpp
-    LIBS mwd::common mwd::log_store LABEL integration)
+    LIBS mwd::common mwd::log_store mwd::core LABEL integration)
   target_include_directories(test_survey_log_store PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
   target_compile_definitions(test_survey_log_store PRIVATE
     MWD_SURVEY_BIN="$<TARGET_FILE:mwd-survey>")

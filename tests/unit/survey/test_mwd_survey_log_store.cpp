@@ -6,9 +6,12 @@
 
 #include <cmath>
 #include <filesystem>
+#include <random>
 #include <sstream>
 
 #include "mwd/common/csv.hpp"
+#include "mwd/core/attitude_solver.hpp"
+#include "mwd/core/sensor_simulator.hpp"
 #include "mwd/log_store/log_store.hpp"
 #include "subprocess.hpp"
 
@@ -155,6 +158,61 @@ TEST_F(SurveyLogStoreTest, uncertainty_reads_the_stations_of_the_store) {
     EXPECT_EQ(a[r].at("status"), "ok");
   }
   EXPECT_NE(a[2].at("ee"), "0.000000");
+}
+
+TEST_F(SurveyLogStoreTest, msa_reads_the_stations_attitudes_and_measured_field) {
+  // GIVEN a store holding 30 stations of a tool with 800 nT axial interference, as the solver
+  // logs them (attitude, total field and dip; magnetic azimuth)
+  const std::string path = (dir_ / "msa.sqlite").string();
+  log_store::LogStoreConfig config;
+  config.path = path;
+  auto store = log_store::LogStore::open(config);
+  ASSERT_TRUE(store.ok()) << store.status().message();
+  core::SensorErrorModel errors;
+  errors.mag_noise_nT = 20.0;
+  errors.hard_iron_nT = Eigen::Vector3d(0.0, 0.0, 800.0);
+  core::SensorSimulator simulator({50000.0, 60.0, 1.0}, errors);
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> inc(20.0, 80.0), angle(0.0, 360.0);
+  std::vector<double> truth;
+  for (int i = 0; i < 30; ++i) {
+    const core::TrueAttitude attitude{inc(rng), angle(rng), angle(rng)};
+    truth.push_back(attitude.azimuth_magnetic_deg);
+    const auto sample = simulator.sample(attitude);
+    core::SensorReading reading;
+    reading.gravity_g = sample.gravity_g;
+    reading.field_nT = sample.field_nT;
+    const auto solved = core::solve_attitude(reading, core::SolverConfig{});
+    transport::SurveyStationMsg s;
+    s.tool_id = s.attitude.tool_id = "tool-2";
+    s.t_first_ns = 1000 * (i + 1);
+    s.t_last_ns = 1000 * (i + 1) + 500;
+    s.attitude.inclination_deg = *solved.inclination_deg;
+    s.attitude.azimuth_magnetic_deg = *solved.azimuth_magnetic_deg;
+    s.attitude.gravity_toolface_deg = *solved.gravity_toolface_deg;
+    s.attitude.total_field_nT = *solved.total_field_nT;
+    s.attitude.dip_deg = *solved.dip_deg;
+    s.measured_depth_m = 100.0 * (i + 1);
+    ASSERT_TRUE(store.value()->append_survey_station(s).ok());
+  }
+  store.value().reset();
+  // WHEN msa runs on the store
+  const auto result = survey({"msa", "--log-store", path, "--tool", "tool-2", "--btotal-nt",
+                              "50000", "--dip-deg", "60", "--bias-only"});
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  // THEN every station's corrected azimuth is within 0.2 deg of the truth, the raw one beside it
+  const auto rows = rows_of(result.out);
+  ASSERT_EQ(rows.size(), 30u);
+  double raw_max = 0.0;
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    EXPECT_EQ(rows[r].at("azi_north"), "magnetic");
+    EXPECT_NEAR(std::remainder(std::stod(rows[r].at("azi_msa_deg")) - truth[r], 360.0), 0.0, 0.2)
+        << r;
+    raw_max = std::max(
+        raw_max, std::abs(std::remainder(std::stod(rows[r].at("azi_raw_deg")) - truth[r], 360.0)));
+  }
+  EXPECT_GT(raw_max, 1.0);
+  EXPECT_NE(result.err.find("axial_bias_nT"), std::string::npos) << result.err;
 }
 
 TEST_F(SurveyLogStoreTest, refuses_an_unknown_station_a_missing_reason_and_a_missing_store) {
