@@ -205,6 +205,21 @@ int run_plot(const cs::TrajectoryOptions& options, const std::string& base,
   return 0;
 }
 
+#ifdef MWD_SURVEY_WITH_LOG_STORE
+// --log-store and --tool: a subcommand's stations read from the gateway's log store.
+struct StoreSource {
+  std::string path;
+  std::string tool = "tool-1";
+};
+
+void add_store_source(CLI::App& command, StoreSource& source) {
+  command.add_option("--log-store", source.path,
+                     "read the stations of --tool from the gateway's log store instead of stdin "
+                     "(those with a depth, not excluded; --azimuth-north from them)");
+  command.add_option("--tool", source.tool, "tool id, with --log-store")->capture_default_str();
+}
+#endif
+
 struct UncertaintyFlags {
   std::string units;
   std::string azimuth_north = "true";
@@ -353,12 +368,8 @@ int main(int argc, char** argv) {
   add_common_flags(*trajectory, trajectory_flags);
   trajectory->add_flag("--closure", with_closure, "append closure distance and direction");
 #ifdef MWD_SURVEY_WITH_LOG_STORE
-  std::string trajectory_log_store, trajectory_tool = "tool-1";
-  trajectory->add_option("--log-store", trajectory_log_store,
-                         "read the stations of --tool from the gateway's log store instead of "
-                         "stdin (those with a depth, not excluded; --azimuth-north from them)");
-  trajectory->add_option("--tool", trajectory_tool, "tool id, with --log-store")
-      ->capture_default_str();
+  StoreSource trajectory_store;
+  add_store_source(*trajectory, trajectory_store);
   survey::LogStoreFlags log_store_flags;
   survey::add_log_store_commands(app, log_store_flags);
 #endif
@@ -384,12 +395,8 @@ int main(int argc, char** argv) {
       "ellipse at --sigma (semi_major_m,semi_minor_m,major_azi_deg,vertical_m) and status");
   add_uncertainty_flags(*uncertainty, uncertainty_flags);
 #ifdef MWD_SURVEY_WITH_LOG_STORE
-  std::string uncertainty_log_store, uncertainty_tool = "tool-1";
-  uncertainty->add_option("--log-store", uncertainty_log_store,
-                          "read the stations of --tool from the gateway's log store instead of "
-                          "stdin (those with a depth, not excluded; --azimuth-north from them)");
-  uncertainty->add_option("--tool", uncertainty_tool, "tool id, with --log-store")
-      ->capture_default_str();
+  StoreSource uncertainty_store;
+  add_store_source(*uncertainty, uncertainty_store);
 #endif
 
   MsaFlags msa_flags;
@@ -401,11 +408,8 @@ int main(int argc, char** argv) {
       "status; the estimate on stderr; exit 3 when refused");
   add_msa_flags(*msa, msa_flags);
 #ifdef MWD_SURVEY_WITH_LOG_STORE
-  std::string msa_log_store, msa_tool = "tool-1";
-  msa->add_option("--log-store", msa_log_store,
-                  "read the stations of --tool from the gateway's log store instead of stdin "
-                  "(those with a depth, not excluded; --azimuth-north from them)");
-  msa->add_option("--tool", msa_tool, "tool id, with --log-store")->capture_default_str();
+  StoreSource msa_store;
+  add_store_source(*msa, msa_store);
 #endif
 
   CLI11_PARSE(app, argc, argv);
@@ -417,19 +421,18 @@ int main(int argc, char** argv) {
   // The subcommand reading the log store, if any: its store, tool, azimuth-north flag.
   struct StoreRead {
     CLI::App* command;
-    const std::string* path;
-    const std::string* tool;
+    const StoreSource* source;
     std::string* azimuth_north;
   };
   const StoreRead store_reads[] = {
-      {trajectory, &trajectory_log_store, &trajectory_tool, &trajectory_flags.azimuth_north},
-      {uncertainty, &uncertainty_log_store, &uncertainty_tool, &uncertainty_flags.azimuth_north},
-      {msa, &msa_log_store, &msa_tool, &msa_flags.azimuth_north}};
+      {trajectory, &trajectory_store, &trajectory_flags.azimuth_north},
+      {uncertainty, &uncertainty_store, &uncertainty_flags.azimuth_north},
+      {msa, &msa_store, &msa_flags.azimuth_north}};
   std::istringstream from_store;
   for (const StoreRead& read : store_reads) {
-    if (!read.command->parsed() || read.path->empty()) continue;
+    if (!read.command->parsed() || read.source->path.empty()) continue;
     std::string north;
-    auto csv = survey::stations_csv(*read.path, *read.tool, false, north);
+    auto csv = survey::stations_csv(read.source->path, read.source->tool, false, north);
     if (!csv.ok()) {
       std::cerr << "mwd-survey: " << csv.status().message() << "\n";
       return csv.status().code() == core::StatusCode::kInvalidArgument ? 2 : 1;

@@ -307,15 +307,6 @@ Result<ErrorPropagation> parse_error_propagation(std::string_view text) {
                 "unknown propagation '" + std::string(text) + "' (R, S, W or G)");
 }
 
-const std::vector<std::string>& weighting_functions() {
-  static const std::vector<std::string> names = [] {
-    std::vector<std::string> n;
-    for (const auto& entry : weighting_table()) n.push_back(entry.first);
-    return n;
-  }();
-  return names;
-}
-
 bool is_known_weighting(std::string_view name) {
   return weighting_table().count(name) > 0;
 }

@@ -6,7 +6,7 @@
 // Which terms a model has, their 1-sigma magnitudes and how each propagates are data
 // (ErrorModel, read from a file above the core). What each term's weighting function is — how
 // one unit of the error source moves the measured depth, inclination and azimuth at a station —
-// is code here, chosen by the term's weighting-function name (kWeightingFunctions).
+// is code here, chosen by the term's weighting-function name (is_known_weighting).
 //
 // The method, per term:
 //  * e_k = magnitude * w_k, the error in (depth, inclination, azimuth) at station k;
@@ -46,7 +46,7 @@ Result<ErrorPropagation> parse_error_propagation(std::string_view text);
 // One error source of a tool model.
 struct ErrorTerm {
   std::string code;       // as the model names it, e.g. "ABXY-TI1S"
-  std::string weighting;  // the weighting function, e.g. "ABXY-TI1" (kWeightingFunctions)
+  std::string weighting;  // the weighting function, e.g. "ABXY-TI1" (is_known_weighting)
   // 1 sigma in the units the weighting function takes: m, m/s^2, nT, rad, rad.nT, 1/m or
   // dimensionless (magnitude_in_model_units converts the units models are written in).
   double magnitude = 0.0;
@@ -61,8 +61,7 @@ struct ErrorModel {
   bool first_leg_whole = true;
 };
 
-// The weighting functions this implementation knows (the model files' "wt_fn" names).
-const std::vector<std::string>& weighting_functions();
+// Whether this implementation has the weighting function of that name (a model file's "wt_fn").
 bool is_known_weighting(std::string_view name);
 
 // A magnitude in a model's unit ("m", "-", "1/m", "m/s2", "nT", "deg", "deg.nT") in the units the
