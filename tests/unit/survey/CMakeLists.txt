@@ -32,6 +32,7 @@ endif()
 if(TARGET mwd::common)
   mwd_add_unit_test(test_iscwsa_error_model SOURCES test_iscwsa_error_model.cpp
     LIBS mwd::core mwd::common)
+  target_include_directories(test_iscwsa_error_model PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
   target_compile_definitions(test_iscwsa_error_model PRIVATE
     MWD_ERROR_MODELS_FILE="${PROJECT_SOURCE_DIR}/deploy/iscwsa/model_terms.csv")
 endif()

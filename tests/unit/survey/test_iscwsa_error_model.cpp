@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "csv_table.hpp"
 #include "mwd/common/csv.hpp"
 #include "mwd/common/error_model_file.hpp"
 #include "mwd/core/survey/error_model.hpp"
@@ -23,31 +24,10 @@
 namespace mwd::core::survey {
 namespace {
 
-struct Table {
-  std::vector<std::string> header;
-  std::vector<std::vector<std::string>> rows;
-
-  std::size_t column(const std::string& name) const {
-    const auto it = std::find(header.begin(), header.end(), name);
-    if (it == header.end()) ADD_FAILURE() << "no column " << name;
-    return static_cast<std::size_t>(it - header.begin());
-  }
-  const std::string& cell(std::size_t row, const std::string& name) const {
-    return rows.at(row).at(column(name));
-  }
-  double number(std::size_t row, const std::string& name) const {
-    return std::stod(cell(row, name));
-  }
-};
+using Table = test::CsvTable;
 
 Table load(const std::string& file) {
-  std::ifstream in(std::string(MWD_REFS_DIR) + "/iscwsa/" + file, std::ios::binary);
-  EXPECT_TRUE(in) << file;
-  common::CsvReader reader(in);
-  Table table;
-  if (auto header = reader.next()) table.header = header->fields;
-  while (auto record = reader.next()) table.rows.push_back(record->fields);
-  return table;
+  return test::parse_csv_table(test::read_text_file(std::string(MWD_REFS_DIR) + "/iscwsa/" + file));
 }
 
 struct Well {

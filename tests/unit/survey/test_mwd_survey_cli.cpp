@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "csv_table.hpp"
 #include "mwd/common/csv.hpp"
 #include "mwd/core/survey/trajectory.hpp"
 #include "subprocess.hpp"
@@ -19,42 +20,13 @@
 namespace mwd {
 namespace {
 
-struct Table {
-  std::vector<std::string> header;
-  std::vector<std::vector<std::string>> rows;
-
-  std::size_t column(const std::string& name) const {
-    for (std::size_t i = 0; i < header.size(); ++i) {
-      if (header[i] == name) return i;
-    }
-    ADD_FAILURE() << "no column " << name;
-    return 0;
-  }
-  const std::string& cell(std::size_t row, const std::string& name) const {
-    return rows.at(row).at(column(name));
-  }
-  double number(std::size_t row, const std::string& name) const {
-    return std::stod(cell(row, name));
-  }
-};
+using Table = test::CsvTable;
 
 Table parse_table(const std::string& text) {
-  std::istringstream in(text);
-  common::CsvReader reader(in);
-  Table table;
-  if (auto header = reader.next()) table.header = header->fields;
-  while (auto record = reader.next()) {
-    EXPECT_TRUE(record->status.ok()) << record->status.message();
-    table.rows.push_back(record->fields);
-  }
-  return table;
+  return test::parse_csv_table(text);
 }
-
 std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
+  return test::read_text_file(path);
 }
 
 // A reference file with its first three columns renamed md,inc,azi, as the tool expects.

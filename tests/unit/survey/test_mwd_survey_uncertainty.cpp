@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "csv_table.hpp"
 #include "mwd/common/csv.hpp"
 #include "mwd/core/attitude_solver.hpp"
 #include "mwd/core/sensor_simulator.hpp"
@@ -19,38 +20,9 @@
 namespace mwd {
 namespace {
 
-struct Table {
-  std::vector<std::string> header;
-  std::vector<std::vector<std::string>> rows;
-
-  std::size_t column(const std::string& name) const {
-    const auto it = std::find(header.begin(), header.end(), name);
-    if (it == header.end()) ADD_FAILURE() << "no column " << name;
-    return static_cast<std::size_t>(it - header.begin());
-  }
-  const std::string& cell(std::size_t row, const std::string& name) const {
-    return rows.at(row).at(column(name));
-  }
-  double number(std::size_t row, const std::string& name) const {
-    return std::stod(cell(row, name));
-  }
-};
-
-Table parse_table(const std::string& text) {
-  std::istringstream in(text);
-  common::CsvReader reader(in);
-  Table table;
-  if (auto header = reader.next()) table.header = header->fields;
-  while (auto record = reader.next()) table.rows.push_back(record->fields);
-  return table;
-}
-
-std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
+using Table = test::CsvTable;
+using test::parse_csv_table;
+using test::read_text_file;
 
 test::ProcessResult survey(const std::vector<std::string>& args, const std::string& input) {
   std::vector<std::string> argv{MWD_SURVEY_BIN};
@@ -62,7 +34,7 @@ test::ProcessResult survey(const std::vector<std::string>& args, const std::stri
 // divided by `md_divisor` (0.3048 for the same well in feet).
 std::string well_one_input(double md_divisor = 1.0) {
   const Table path =
-      parse_table(read_text(std::string(MWD_REFS_DIR) + "/iscwsa/wellpath_iscwsa1.csv"));
+      parse_csv_table(read_text_file(std::string(MWD_REFS_DIR) + "/iscwsa/wellpath_iscwsa1.csv"));
   std::ostringstream csv;
   csv << "well,md,inc,azi,tvd,toolface_deg\n";
   csv.precision(17);
@@ -93,7 +65,7 @@ TEST(MwdSurveyUncertainty, WellOneMatchesThePublishedTotalsAtEveryStation) {
   // WHEN mwd-survey computes its uncertainty with the installed Rev 5.10 model
   const auto result = survey(with_units("m"), well_one_input());
   ASSERT_EQ(result.exit_code, 0) << result.err;
-  const Table out = parse_table(result.out);
+  const Table out = parse_csv_table(result.out);
   const std::vector<std::string> expected_header{
       "well",         "md",    "inc",          "azi",          "tvd",
       "toolface_deg", "nn",    "ee",           "vv",           "ne",
@@ -102,7 +74,7 @@ TEST(MwdSurveyUncertainty, WellOneMatchesThePublishedTotalsAtEveryStation) {
   EXPECT_EQ(out.header, expected_header);
   // THEN every station's covariance is the published total, within 1 % or 1e-3 m^2
   const Table published =
-      parse_table(read_text(std::string(MWD_REFS_DIR) + "/iscwsa/totals_iscwsa1.csv"));
+      parse_csv_table(read_text_file(std::string(MWD_REFS_DIR) + "/iscwsa/totals_iscwsa1.csv"));
   std::size_t compared = 0;
   for (std::size_t p = 0; p < published.rows.size(); ++p) {
     if (published.cell(p, "model_rev") != "MWD Rev5.10") continue;
@@ -136,7 +108,7 @@ TEST(MwdSurveyUncertainty, TheSameWellInFeetGivesTheSameCovarianceInSquareMetres
   const auto feet = survey(with_units("ft"), well_one_input(0.3048));
   ASSERT_EQ(metres.exit_code, 0) << metres.err;
   ASSERT_EQ(feet.exit_code, 0) << feet.err;
-  const Table m = parse_table(metres.out), f = parse_table(feet.out);
+  const Table m = parse_csv_table(metres.out), f = parse_csv_table(feet.out);
   ASSERT_EQ(m.rows.size(), f.rows.size());
   // THEN the covariance (m^2) and the ellipse (m) are the same at every station
   for (std::size_t r = 0; r < m.rows.size(); ++r) {
@@ -152,7 +124,7 @@ TEST(MwdSurveyUncertainty, FlagsABadRowAndKeepsTheRest) {
   const std::string input = "md,inc,azi,note\n0,0,0,tie\n100,5,40,a\n200,abc,40,b\n300,15,42,c\n";
   const auto result = survey(with_units("m"), input);
   ASSERT_EQ(result.exit_code, 0) << result.err;
-  const Table out = parse_table(result.out);
+  const Table out = parse_csv_table(result.out);
   // THEN the row is kept, flagged with why, its cells empty; the others are computed
   ASSERT_EQ(out.rows.size(), 4u);
   EXPECT_EQ(out.cell(2, "note"), "b");
@@ -236,7 +208,7 @@ TEST(MwdSurveyMsa, CorrectsAxialInterferenceBesideTheRawAzimuths) {
   ASSERT_EQ(vectors.exit_code, 0) << vectors.err;
   ASSERT_EQ(attitudes.exit_code, 0) << attitudes.err;
   EXPECT_NE(vectors.err.find("axial_bias_nT"), std::string::npos) << vectors.err;
-  const Table v = parse_table(vectors.out), a = parse_table(attitudes.out);
+  const Table v = parse_csv_table(vectors.out), a = parse_csv_table(attitudes.out);
   ASSERT_EQ(v.rows.size(), 30u);
   ASSERT_EQ(a.rows.size(), 30u);
   // THEN the corrected azimuths are near the truth, the raw ones kept beside them, far worse;
