@@ -8,13 +8,16 @@
 #include <vector>
 
 #include "mwd/common/csv.hpp"
+#include "mwd/common/error_model_file.hpp"
 #include "mwd/service/cli_app.hpp"
 #ifdef MWD_SURVEY_WITH_LOG_STORE
 #include "log_store_commands.hpp"
 #endif
+#include "msa_command.hpp"
 #include "plot_svg.hpp"
 #include "png_converter.hpp"
 #include "survey_table.hpp"
+#include "uncertainty_command.hpp"
 
 namespace {
 
@@ -30,7 +33,7 @@ with its line number and skipped; the rest continue from the last good station.)
 
 const std::vector<service::ExitCodeNote> kNotes{
     {service::kExitOk, "the input was usable (even with skipped rows)"},
-    {service::kExitFailure, "an output file could not be written"},
+    {service::kExitFailure, "an output file could not be written, or msa refused the stations"},
     {service::kExitUsage, "or input that is unusable (no header, missing columns)"}};
 
 struct CommonFlags {
@@ -204,6 +207,152 @@ int run_plot(const cs::TrajectoryOptions& options, const std::string& base,
   return 0;
 }
 
+#ifdef MWD_SURVEY_WITH_LOG_STORE
+// --log-store and --tool: a subcommand's stations read from the gateway's log store.
+struct StoreSource {
+  std::string path;
+  std::string tool = "tool-1";
+};
+
+void add_store_source(CLI::App& command, StoreSource& source) {
+  command.add_option("--log-store", source.path,
+                     "read the stations of --tool from the gateway's log store instead of stdin "
+                     "(those with a depth, not excluded; --azimuth-north from them)");
+  command.add_option("--tool", source.tool, "tool id, with --log-store")->capture_default_str();
+}
+#endif
+
+struct UncertaintyFlags {
+  std::string units;
+  std::string azimuth_north = "true";
+  double convergence_deg = 0.0;
+  std::optional<double> latitude_deg;
+  double gravity_ms2 = 9.80665;
+  double btotal_nT = 0.0;
+  double dip_deg = 0.0;
+  double declination_deg = 0.0;
+  std::string model;
+  std::string model_file;
+  double sigma = 1.0;
+};
+
+void add_uncertainty_flags(CLI::App& command, UncertaintyFlags& flags) {
+  command.add_option("--units", flags.units, "m | ft (the unit of md)")->required();
+  command
+      .add_option("--azimuth-north", flags.azimuth_north,
+                  "what the azi column is measured from: magnetic | true | grid")
+      ->capture_default_str();
+  command.add_option("--convergence", flags.convergence_deg, "deg: grid = true - convergence")
+      ->capture_default_str();
+  command.add_option("--latitude-deg", flags.latitude_deg,
+                     "site latitude, deg (checked; no MWD term depends on it)");
+  command.add_option("--gravity-ms2", flags.gravity_ms2, "reference gravity, m/s^2")
+      ->capture_default_str();
+  command.add_option("--btotal-nt", flags.btotal_nT, "reference total field, nT")->required();
+  command.add_option("--dip-deg", flags.dip_deg, "reference dip, deg")->required();
+  command
+      .add_option("--declination-deg", flags.declination_deg,
+                  "deg, east positive: true = magnetic + declination")
+      ->required();
+  command
+      .add_option("--model", flags.model,
+                  "error model: \"MWD Rev4\" | \"MWD Rev5.04\" | \"MWD Rev5.10\" (or one "
+                  "of --model-file)")
+      ->required();
+  command.add_option("--model-file", flags.model_file,
+                     "a terms table like deploy/iscwsa/model_terms.csv (default: the installed "
+                     "one)");
+  command.add_option("--sigma", flags.sigma, "ellipse scale, standard deviations (> 0)")
+      ->capture_default_str();
+}
+
+// The request the flags describe, or a message.
+core::Result<survey::UncertaintyRequest> uncertainty_request_from(const UncertaintyFlags& flags) {
+  auto invalid = [](const std::string& message) {
+    return core::Status(core::StatusCode::kInvalidArgument, message);
+  };
+  survey::UncertaintyRequest request;
+  auto units = cs::parse_length_unit(flags.units);
+  if (!units.ok()) return units.status();
+  request.options.units = *units;
+  auto north = cs::parse_north_kind(flags.azimuth_north);
+  if (!north.ok()) return north.status();
+  request.options.north.station_north = *north;
+  request.options.north.declination_deg = flags.declination_deg;
+  request.options.north.convergence_deg = flags.convergence_deg;
+  if (core::Status status = cs::validate_options(request.options); !status.ok()) return status;
+  if (flags.latitude_deg && !(std::abs(*flags.latitude_deg) <= 90.0)) {
+    return invalid("--latitude-deg must be within [-90, 90]");
+  }
+  if (!(flags.sigma > 0.0) || !std::isfinite(flags.sigma)) return invalid("--sigma must be > 0");
+  request.sigma = flags.sigma;
+  request.field = {flags.gravity_ms2, flags.btotal_nT, flags.dip_deg, flags.declination_deg};
+  core::Result<std::vector<cs::ErrorModel>> models =
+      flags.model_file.empty() ? [] {
+        std::istringstream text(survey::installed_error_models_csv());
+        return common::read_error_models(text);
+      }()
+                               : common::load_error_models(flags.model_file);
+  if (!models.ok()) return models.status();
+  auto model = common::find_error_model(*models, flags.model);
+  if (!model.ok()) return model.status();
+  request.model = *model;
+  return request;
+}
+
+struct MsaFlags {
+  double btotal_nT = 0.0;
+  double dip_deg = 0.0;
+  double declination_deg = 0.0;
+  std::string azimuth_north = "magnetic";
+  bool bias_only = false;
+  bool transverse = false;
+  double max_correlation = core::MsaOptions{}.max_correlation;
+};
+
+void add_msa_flags(CLI::App& command, MsaFlags& flags) {
+  command.add_option("--btotal-nt", flags.btotal_nT, "reference total field, nT")->required();
+  command.add_option("--dip-deg", flags.dip_deg, "reference dip, deg")->required();
+  command
+      .add_option("--declination-deg", flags.declination_deg,
+                  "deg, east positive: true = magnetic + declination")
+      ->capture_default_str();
+  command
+      .add_option("--azimuth-north", flags.azimuth_north,
+                  "north of the azi column and of the azimuths written: magnetic | true")
+      ->capture_default_str();
+  command.add_flag("--bias-only", flags.bias_only, "estimate the axial bias only, not its scale");
+  command.add_flag("--transverse", flags.transverse, "estimate the transverse biases too");
+  command
+      .add_option("--max-correlation", flags.max_correlation,
+                  "refuse when two estimated terms correlate beyond this (0..1)")
+      ->capture_default_str();
+}
+
+core::Result<survey::MsaRequest> msa_request_from(const MsaFlags& flags) {
+  survey::MsaRequest request;
+  auto north = cs::parse_north_kind(flags.azimuth_north);
+  if (!north.ok()) return north.status();
+  if (*north == cs::NorthKind::kGrid) {
+    return core::Status(core::StatusCode::kInvalidArgument,
+                        "msa --azimuth-north is magnetic or true");
+  }
+  if (!(flags.max_correlation > 0.0 && flags.max_correlation <= 1.0)) {
+    return core::Status(core::StatusCode::kInvalidArgument, "--max-correlation must be in (0, 1]");
+  }
+  if (!(std::abs(flags.declination_deg) <= 180.0)) {
+    return core::Status(core::StatusCode::kInvalidArgument,
+                        "--declination-deg must be within [-180, 180]");
+  }
+  request.azimuth_north = *north;
+  request.declination_deg = flags.declination_deg;
+  request.reference = {flags.btotal_nT, flags.dip_deg};
+  request.options.estimate_axial_scale = !flags.bias_only;
+  request.options.estimate_transverse_bias = flags.transverse;
+  request.options.max_correlation = flags.max_correlation;
+  return request;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -221,12 +370,8 @@ int main(int argc, char** argv) {
   add_common_flags(*trajectory, trajectory_flags);
   trajectory->add_flag("--closure", with_closure, "append closure distance and direction");
 #ifdef MWD_SURVEY_WITH_LOG_STORE
-  std::string trajectory_log_store, trajectory_tool = "tool-1";
-  trajectory->add_option("--log-store", trajectory_log_store,
-                         "read the stations of --tool from the gateway's log store instead of "
-                         "stdin (those with a depth, not excluded; --azimuth-north from them)");
-  trajectory->add_option("--tool", trajectory_tool, "tool id, with --log-store")
-      ->capture_default_str();
+  StoreSource trajectory_store;
+  add_store_source(*trajectory, trajectory_store);
   survey::LogStoreFlags log_store_flags;
   survey::add_log_store_commands(app, log_store_flags);
 #endif
@@ -244,29 +389,82 @@ int main(int argc, char** argv) {
   plot->add_option("--title", title, "printed above the plots");
   plot->add_flag("--no-png", no_png, "SVG only, even when a converter is installed");
 
+  UncertaintyFlags uncertainty_flags;
+  auto* uncertainty = app.add_subcommand(
+      "uncertainty",
+      "CSV out: the input columns, then each station's NEV position covariance by an ISCWSA "
+      "error model (nn,ee,vv,ne,nv,ev in m^2; the first station is the tie-on), its error "
+      "ellipse at --sigma (semi_major_m,semi_minor_m,major_azi_deg,vertical_m) and status");
+  add_uncertainty_flags(*uncertainty, uncertainty_flags);
+#ifdef MWD_SURVEY_WITH_LOG_STORE
+  StoreSource uncertainty_store;
+  add_store_source(*uncertainty, uncertainty_store);
+#endif
+
+  MsaFlags msa_flags;
+  auto* msa = app.add_subcommand(
+      "msa",
+      "multi-station analysis: the axial magnetometer bias and scale (--transverse: the "
+      "transverse biases too) that make the stations' field agree with the reference; CSV out: "
+      "the input columns, then azi_raw_deg, azi_msa_deg, total_field_msa_nt, dip_msa_deg, "
+      "status; the estimate on stderr; exit 1 when refused");
+  add_msa_flags(*msa, msa_flags);
+#ifdef MWD_SURVEY_WITH_LOG_STORE
+  StoreSource msa_store;
+  add_store_source(*msa, msa_store);
+#endif
+
   if (auto code = cli_app.parse(argc, argv)) return *code;
   std::ios::sync_with_stdio(false);
 #ifdef MWD_SURVEY_WITH_LOG_STORE
   if (auto status = survey::run_log_store_command(app, log_store_flags, std::cout, std::cerr)) {
     return *status;
   }
+  // The subcommand reading the log store, if any: its store, tool, azimuth-north flag.
+  struct StoreRead {
+    CLI::App* command;
+    const StoreSource* source;
+    std::string* azimuth_north;
+  };
+  const StoreRead store_reads[] = {
+      {trajectory, &trajectory_store, &trajectory_flags.azimuth_north},
+      {uncertainty, &uncertainty_store, &uncertainty_flags.azimuth_north},
+      {msa, &msa_store, &msa_flags.azimuth_north}};
   std::istringstream from_store;
-  if (trajectory->parsed() && !trajectory_log_store.empty()) {
+  for (const StoreRead& read : store_reads) {
+    if (!read.command->parsed() || read.source->path.empty()) continue;
     std::string north;
-    auto csv = survey::stations_csv(trajectory_log_store, trajectory_tool, false, north);
+    auto csv = survey::stations_csv(read.source->path, read.source->tool, false, north);
     if (!csv.ok()) {
       return cli_app.fail(csv.status().code() == core::StatusCode::kInvalidArgument
                               ? service::kExitUsage
                               : service::kExitFailure,
                           csv.status().message());
     }
-    if (trajectory->count("--azimuth-north") == 0) trajectory_flags.azimuth_north = north;
+    if (read.command->count("--azimuth-north") == 0) *read.azimuth_north = north;
     from_store.str(csv.value());
   }
   std::istream& stations_in = from_store.str().empty() ? std::cin : from_store;
 #else
   std::istream& stations_in = std::cin;
 #endif
+
+  if (msa->parsed()) {
+    const auto request = msa_request_from(msa_flags);
+    if (!request.ok()) {
+      std::cerr << "mwd-survey: " << request.status().message() << "\n";
+      return 2;
+    }
+    return survey::run_msa(*request, stations_in, std::cout, std::cerr);
+  }
+  if (uncertainty->parsed()) {
+    const auto request = uncertainty_request_from(uncertainty_flags);
+    if (!request.ok()) {
+      std::cerr << "mwd-survey: " << request.status().message() << "\n";
+      return 2;
+    }
+    return survey::run_uncertainty(*request, stations_in, std::cout, std::cerr);
+  }
 
   const bool is_plot = plot->parsed();
   const auto options = options_from(is_plot ? plot_flags : trajectory_flags);

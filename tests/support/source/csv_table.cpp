@@ -88,7 +88,7 @@ CsvTable parse_csv(const std::string& text) {
   return table;
 }
 
-CsvTable load_csv(const std::string& path) {
+std::string read_text_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     ADD_FAILURE() << "cannot read " << path;
@@ -96,7 +96,11 @@ CsvTable load_csv(const std::string& path) {
   }
   std::ostringstream text;
   text << in.rdbuf();
-  return parse_csv(text.str());
+  return text.str();
+}
+
+CsvTable load_csv(const std::string& path) {
+  return parse_csv(read_text_file(path));
 }
 
 }  // namespace mwd::test

@@ -24,10 +24,7 @@ using Table = mwd::test::CsvTable;
 using mwd::test::parse_csv;
 
 std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
+  return test::read_text_file(path);
 }
 
 // A reference file with its first three columns renamed md,inc,azi, as the tool expects.

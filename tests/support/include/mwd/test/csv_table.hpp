@@ -23,5 +23,7 @@ struct CsvTable {
 CsvTable parse_csv(const std::string& text);
 // The file's text parsed; a file that cannot be read is a test failure (and an empty table).
 CsvTable load_csv(const std::string& path);
+// A file's whole text; a file that cannot be read is a test failure (and an empty text).
+std::string read_text_file(const std::string& path);
 
 }  // namespace mwd::test
