@@ -61,6 +61,12 @@ if(MWD_BUILD_TOOLS)
   add_subdirectory(surface)
 endif()
 
+# The rig: one list of its executables (the demo and deploy/rig.sh use it), install rules and the
+# Debian package.
+if(MWD_BUILD_SERVICES AND MWD_WITH_FASTDDS)
+  include(MwdRig)
+endif()
+
 if(MWD_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)

@@ -17,6 +17,8 @@ SUITE=bookworm
 CHROOT_REPO=/root/mwd
 CHROOT_SHARED=/root/shared
 ORIG_ARGS=("$@")
+# shellcheck source=.ci/chroot-lib.sh
+source "$ROOT/.ci/chroot-lib.sh"
 
 log() { printf '\n=== fresh-machine-check: %s\n' "$*"; }
 warn() { printf 'fresh-machine-check: warning: %s\n' "$*" >&2; }
@@ -118,7 +120,7 @@ esac
 OK_MARK="$chroot_dir/.mwd-debootstrap-ok"
 
 # Refuse to run over mounts left by another (or a killed) run.
-stale="$(findmnt -rn -o TARGET | awk -v d="$chroot_dir" 'index($0, d "/") == 1' || true)"
+stale="$(chroot_stale_mounts)"
 if [[ -n "$stale" ]]; then
   die "something is still mounted under $chroot_dir (another run, or a killed one?):
 $stale
@@ -137,27 +139,14 @@ fi
 
 # ---------------------------------------------------------------------------------------------
 # Mounts, and their undoing on exit.
-MOUNTS=()
 cleanup() {
-  local status=$? i
-  for ((i = ${#MOUNTS[@]} - 1; i >= 0; i--)); do
-    umount "${MOUNTS[i]}" 2>/dev/null || umount -l "${MOUNTS[i]}" ||
-      warn "could not unmount ${MOUNTS[i]}"
-  done
-  MOUNTS=()
+  local status=$?
+  chroot_unmount_all
   exit "$status"
 }
 trap cleanup EXIT
 trap 'exit 130' INT
 trap 'exit 143' TERM
-
-mount_into() { # mount_into TARGET-INSIDE-CHROOT mount-arguments...
-  local target="$chroot_dir$1"
-  shift
-  mkdir -p "$target"
-  mount "$@" "$target"
-  MOUNTS+=("$target")
-}
 
 # ---------------------------------------------------------------------------------------------
 # Steps, each timed.
@@ -179,38 +168,6 @@ report() {
   [[ $run_demo -eq 0 || $run_tests -eq 1 ]] || printf " --demo"
   printf '\n'
   return "$failed"
-}
-
-# host_mirror: the first Debian bookworm archive of the host's apt sources, if any.
-host_mirror() {
-  local f
-  for f in /etc/apt/sources.list.d/*.sources; do
-    [[ -f "$f" ]] || continue
-    awk 'BEGIN { RS = ""; FS = "\n" }
-         /(^|\n)Suites:[^\n]*[ \t]bookworm([ \t]|$|\n)/ && !/security/ {
-           for (i = 1; i <= NF; i++) if ($i ~ /^URIs:/) { split($i, a, /[ \t]+/); print a[2]; exit }
-         }' "$f"
-  done | head -n1
-  if [[ -f /etc/apt/sources.list ]]; then
-    awk '$1 == "deb" && $3 == "bookworm" { print $2; exit }' /etc/apt/sources.list
-  fi
-}
-
-# host_apt_sources DEST: copy the host's enabled Debian apt sources, so that the chroot sees the
-# same archive (with its updates and security suites) as a fresh machine here would.
-host_apt_sources() {
-  local dest="$1" f copied=0
-  for f in /etc/apt/sources.list.d/*.sources /etc/apt/sources.list.d/*.list; do
-    [[ -f "$f" ]] || continue
-    grep -qE 'debian(-security)?/?([[:space:]]|$)' "$f" || continue
-    cp "$f" "$dest/etc/apt/sources.list.d/"
-    copied=1
-  done
-  if [[ -f /etc/apt/sources.list ]] && grep -qE '^[[:space:]]*deb[[:space:]]' /etc/apt/sources.list; then
-    cp /etc/apt/sources.list "$dest/etc/apt/sources.list"
-  elif [[ $copied -eq 1 ]]; then
-    : >"$dest/etc/apt/sources.list" # debootstrap's one-line list would duplicate the .sources
-  fi
 }
 
 start_all=$SECONDS
@@ -243,10 +200,7 @@ fi
 
 # 2. Mounts, name resolution, the repository and shared/.
 t0=$SECONDS
-mount_into /proc -t proc proc
-mount_into /dev --bind /dev
-mount_into /dev/pts --bind /dev/pts
-mount_into /dev/shm --bind /dev/shm
+chroot_mount_api
 cp -L /etc/resolv.conf "$chroot_dir/etc/resolv.conf"
 # The host's local certificate authorities (/usr/local/share/ca-certificates, e.g. those of a
 # TLS-intercepting proxy), so that HTTPS from the chroot (the npm registry) is trusted as on the

@@ -21,8 +21,9 @@ usage() {
   cat <<'USAGE'
 Usage: deploy/demo.sh [--help] [--seconds N] [arguments of the main job...]
 
-Installs the Debian packages (deploy/install-deps.sh), configures and builds build/
-(Ninja, RelWithDebInfo) and runs the main job: the whole rig on the simulated tool
+Installs the Debian packages (deploy/install-deps.sh), configures build/ (Ninja,
+RelWithDebInfo, warnings as errors: as tests/run.sh does), builds the target mwd-rig
+(every executable of the rig) and runs the main job: the whole rig on the simulated tool
 (deploy/rig.sh), showing live inclination, azimuth and toolface as the legacy surface
 equipment decodes them from the serial line. Ctrl-C stops it cleanly.
 
@@ -54,10 +55,11 @@ for ((i = 0; i < ${#args[@]}; i++)); do
 done
 
 # ---------------------------------------------------------------------------------------------
-# The main job. MAIN_JOB_TARGETS are the build targets it needs; run_main_job runs it with the
+# The main job. The build target mwd-rig builds every executable deploy/rig.sh runs (one list,
+# MWD_RIG_EXECUTABLES in cmake/MwdRig.cmake, which rig.sh checks); run_main_job runs it with the
 # script's arguments (deploy/rig.sh starts the services and stops them on exit).
 # ---------------------------------------------------------------------------------------------
-MAIN_JOB_TARGETS=(mwd-acquisition mwd-solver mwd-gateway mwd-monitor mwd-log)
+MAIN_JOB_TARGETS=(mwd-rig)
 
 run_main_job() {
   log "main job: deploy/rig.sh $*"
@@ -78,8 +80,9 @@ if [[ -f "$BUILD_DIR/CMakeCache.txt" ]]; then
   log "configure build/ (already configured: keeping its cache)"
   cmake -S . -B "$BUILD_DIR"
 else
+  # The options of tests/run.sh, so that the test command goes on with this build directory.
   log "configure build/"
-  cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo
+  cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMWD_WERROR=ON
 fi
 
 log "build build/: ${MAIN_JOB_TARGETS[*]} (-j$(nproc))"

@@ -61,6 +61,9 @@ PACKAGES=(
   cpio                   # the guest's initramfs
   # survey plots: SVG to PNG (mwd-survey plot)
   librsvg2-bin
+  # the Debian package and its test (deploy/package/, ctest -L package)
+  dpkg-dev               # dpkg-shlibdeps: the package's Depends from the libraries it links
+  systemd                # systemd-analyze verify of the units in deploy/systemd/
   # Deliberately absent: python3 (no test or script of the project may need it).
 )
 

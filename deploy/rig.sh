@@ -27,10 +27,15 @@ stations with their depth) in an SQLite file.
   --domain-id N      DDS domain id (default: 0, or the configs')
   --qos-file FILE    Fast DDS XML profiles (default: the built-in single-host profiles)
   --bin-dir DIR      where the executables are (default: build/bin)
+  --executables FILE the build's list of the rig's executables (default: rig-executables.txt
+                     beside the bin directory; the build writes it from cmake/MwdRig.cmake)
+  --check            check the executables and the list, start nothing
   --csv              the monitor prints CSV instead of live lines
   --help             this text
 
 Each service's log goes to WORK_DIR/<service>.log; the monitor's output to the terminal.
+Every executable the launcher starts must be in the build's list (cmake/MwdRig.cmake,
+MWD_RIG_EXECUTABLES) and built: `cmake --build build --target mwd-rig` builds exactly the list.
 USAGE
 }
 
@@ -44,6 +49,8 @@ work_dir="$ROOT/build/rig"
 domain_id=""
 qos_file=""
 bin_dir="$ROOT/build/bin"
+executables_file=""
+check_only=0
 monitor_csv=0
 while [[ $# -gt 0 ]]; do
   case "$1" in
@@ -56,6 +63,8 @@ while [[ $# -gt 0 ]]; do
     --domain-id) [[ $# -ge 2 ]] || die "--domain-id needs a value"; domain_id="$2"; shift 2 ;;
     --qos-file) [[ $# -ge 2 ]] || die "--qos-file needs a value"; qos_file="$2"; shift 2 ;;
     --bin-dir) [[ $# -ge 2 ]] || die "--bin-dir needs a value"; bin_dir="$2"; shift 2 ;;
+    --executables) [[ $# -ge 2 ]] || die "--executables needs a value"; executables_file="$2"; shift 2 ;;
+    --check) check_only=1; shift ;;
     --csv) monitor_csv=1; shift ;;
     *) die "unknown argument '$1' (see --help)" ;;
   esac
@@ -65,9 +74,21 @@ done
 [[ -z "$config_dir" || -d "$config_dir" ]] || die "--config-dir '$config_dir' is not a directory"
 [[ -z "$scenario" || -f "$scenario" ]] || die "--scenario '$scenario' does not exist"
 [[ -z "$qos_file" || -f "$qos_file" ]] || die "--qos-file '$qos_file' does not exist"
-for exe in mwd-monitor mwd-gateway mwd-solver mwd-rig-depth mwd-acquisition; do
-  [[ -x "$bin_dir/$exe" ]] || die "$bin_dir/$exe is missing: build first (cmake --build build)"
+# The executables this script runs. Each must be in the build's list, so that the target mwd-rig
+# (which the demo builds) builds it: a service added here but not there fails on every machine.
+RUN_EXECUTABLES=(mwd-monitor mwd-gateway mwd-solver mwd-rig-depth mwd-acquisition mwd-log mwd-survey)
+[[ -n "$executables_file" ]] || executables_file="$(dirname "$bin_dir")/rig-executables.txt"
+[[ -f "$executables_file" ]] ||
+  die "$executables_file is missing: configure the build first (cmake -S . -B build), or give --executables"
+for exe in "${RUN_EXECUTABLES[@]}"; do
+  grep -qxF "$exe" "$executables_file" ||
+    die "$exe is not in the rig's executables ($executables_file): add it to MWD_RIG_EXECUTABLES in cmake/MwdRig.cmake"
+  [[ -x "$bin_dir/$exe" ]] || die "$bin_dir/$exe is missing: build first (cmake --build build --target mwd-rig)"
 done
+if [[ $check_only -eq 1 ]]; then
+  say "ok: ${RUN_EXECUTABLES[*]} are in $executables_file and built in $bin_dir"
+  exit 0
+fi
 
 mkdir -p "$work_dir"
 work_dir="$(cd "$work_dir" && pwd)"
@@ -173,10 +194,10 @@ if [[ -n "$left" ]]; then
 else
   say "stopped cleanly: no process and no shared-memory file left behind"
 fi
-if [[ -x "$bin_dir/mwd-log" && -f "$log_store" ]]; then
+if [[ -f "$log_store" ]]; then
   say "log store: $("$bin_dir/mwd-log" --store "$log_store" --tools 2>&1 | tr '\n' ' ')"
 fi
-if [[ -x "$bin_dir/mwd-survey" && -f "$log_store" ]]; then
+if [[ -f "$log_store" ]]; then
   stations="$("$bin_dir/mwd-survey" stations --log-store "$log_store" --all 2>/dev/null | tail -n +2 | wc -l)"
   say "survey stations logged: $stations (mwd-survey stations --log-store $log_store)"
 fi

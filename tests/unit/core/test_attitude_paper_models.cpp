@@ -59,7 +59,8 @@ TEST_F(PaperModelsTest, eq4_inclination_always_reads_low) {
 }
 
 TEST_F(PaperModelsTest, eq14_is_second_order_accurate) {
-  // Figures of the paper's analysis (DESIGN.md), dip 45 deg, worst over azimuth and toolface.
+  // Figures of the paper models' analysis (docs/CONVENTIONS.md), dip 45 deg, worst over azimuth
+  // and toolface.
   EXPECT_NEAR(max_azimuth_error_deg(AttitudeModel::kPaper, 5.0, 45.0), 0.117, 0.005);
   EXPECT_NEAR(max_azimuth_error_deg(AttitudeModel::kPaper, 30.0, 45.0), 5.01, 0.05);
   // Second order: a tenth of the inclination gives about a hundredth of the error.

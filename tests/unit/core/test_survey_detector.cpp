@@ -25,8 +25,8 @@ struct Vectors {
   Eigen::Vector3d field_nT;
 };
 
-// Gravity and field in the tool frame (DESIGN.md) for an attitude, built from the tool's axes
-// in north-east-down, independently of the solver.
+// Gravity and field in the tool frame (docs/CONVENTIONS.md) for an attitude, built from the tool's
+// axes in north-east-down, independently of the solver.
 Vectors tool_vectors(double inclination_deg, double azimuth_deg, double toolface_deg,
                      double field_nT = 50000.0, double dip_deg = 60.0) {
   const double inc = deg_to_rad(inclination_deg);

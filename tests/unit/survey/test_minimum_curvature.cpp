@@ -335,7 +335,8 @@ TEST_F(MinimumCurvatureTest, turns_magnetic_azimuths_into_true_and_grid_coordina
     EXPECT_NEAR(points[0].north, h * std::cos(a), 1e-10);
     EXPECT_NEAR(points[0].east, h * std::sin(a), 1e-10);
   }
-  // AND the conversions follow DESIGN.md: true = magnetic + declination, grid = true - conv.
+  // AND the conversions follow docs/CONVENTIONS.md: true = magnetic + declination,
+  // grid = true - convergence.
   NorthReference ref;
   ref.declination_deg = -4.0;
   EXPECT_NEAR(azimuth_to_true_deg(2.0, NorthKind::kMagnetic, ref), 358.0, 1e-12);

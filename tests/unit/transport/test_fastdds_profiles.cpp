@@ -1,6 +1,7 @@
-// The QoS of DESIGN.md, as the profiles under test give it to Fast DDS. Compiled twice: with
-// MWD_PROFILES_BUILTIN (the profiles built into the library) and without (the test loopback
-// file); each in its own process, because Fast DDS keeps one set of profile names per process.
+// The QoS of docs/RIG.md ("Topics and QoS"), as the profiles under test give it to Fast DDS.
+// Compiled twice: with MWD_PROFILES_BUILTIN (the profiles built into the library) and without (the
+// test loopback file); each in its own process, because Fast DDS keeps one set of profile names per
+// process.
 #include <iterator>
 #include <string>
 

@@ -3,7 +3,7 @@
 // azimuth, gravity and magnetic toolface, total field and dip, with QC.
 //
 // Models (by name):
-//  - "exact": the vector model (DESIGN.md); exact for any attitude.
+//  - "exact": the vector model (docs/CONVENTIONS.md); exact for any attitude.
 //  - "paper": the 2010 paper: eq. 4 inclination, the best reading of eq. 14 azimuth,
 //    eq. 15/16 toolface.
 //  - "paper-corrected": eq. 14's structure with the terms its derivation really gives

@@ -140,7 +140,7 @@ class TrajectoryBuilder {
 Result<std::vector<TrajectoryPoint>> compute_trajectory(const std::vector<Station>& stations,
                                                         const TrajectoryOptions& options);
 
-// Azimuth conversions between north references (DESIGN.md), results in [0, 360).
+// Azimuth conversions between north references (docs/CONVENTIONS.md), results in [0, 360).
 double azimuth_to_true_deg(double azi_deg, NorthKind from, const NorthReference& reference);
 double azimuth_from_true_deg(double azi_true_deg, NorthKind to, const NorthReference& reference);
 
