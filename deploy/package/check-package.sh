@@ -57,7 +57,8 @@ for exe in "$root"/usr/bin/*; do
 done
 
 # 2. Control fields. Depends is dpkg-shlibdeps' answer; check it against the packages that own
-# the libraries the executables really load, found here independently with ldd and dpkg -S.
+# the libraries the executables link directly (their NEEDED entries, resolved by ldd), found here
+# independently with objdump and dpkg -S. A package may be named by a name it Provides.
 dpkg-deb -I "$deb" >"$OUT_DIR/info.txt"
 field() { dpkg-deb -f "$deb" "$1"; }
 [[ "$(field Package)" == mwd ]] || fail "Package is '$(field Package)', not mwd"
@@ -67,19 +68,24 @@ depends="$(field Depends)"
 say "Depends: $depends"
 depends_names=" $(tr ',' '\n' <<<"$depends" | sed 's/^ *//; s/[ (].*//' | tr '\n' ' ')"
 for exe in "$root"/usr/bin/*; do
-  ldd "$exe" | awk '$2 == "=>" && $3 ~ /^\// { print $3 }'
+  LC_ALL=C objdump -p "$exe" | awk '$1 == "NEEDED" { print $2 }' >"$OUT_DIR/needed.txt"
+  ldd "$exe" | awk 'NR == FNR { needed[$1] = 1; next } $2 == "=>" && ($1 in needed) { print $3 }' \
+    "$OUT_DIR/needed.txt" -
 done | sort -u >"$OUT_DIR/libraries.txt"
+[[ -s "$OUT_DIR/libraries.txt" ]] || fail "no linked library found (objdump, ldd)"
 while read -r lib; do
-  real="$(readlink -f "$lib")"
-  owner="$(dpkg-query -S "$real" 2>/dev/null || dpkg-query -S "$lib" 2>/dev/null || true)"
+  owner="$(dpkg-query -S "$lib" 2>/dev/null || dpkg-query -S "$(readlink -f "$lib")" 2>/dev/null || true)"
   owner="${owner%%:*}"
   if [[ -z "$owner" ]]; then
     fail "$lib (linked by an executable) belongs to no Debian package"
-  elif [[ "$depends_names" != *" $owner "* ]]; then
-    fail "Depends lacks $owner (the package of $lib)"
+    continue
   fi
+  names=" $owner $(dpkg-query -W -f='${Provides}' "$owner" | tr ',' '\n' | sed 's/^ *//; s/[ (].*//' | tr '\n' ' ')"
+  found=0
+  for name in $names; do [[ "$depends_names" == *" $name "* ]] && found=1; done
+  [[ $found -eq 1 ]] || fail "Depends lacks $owner (the package of $lib)"
 done <"$OUT_DIR/libraries.txt"
-for pkg in adduser libfastrtps2.9 libspdlog1.10 libyaml-cpp0.7 libsqlite3-0; do
+for pkg in adduser libfastrtps2.9 libspdlog1.10-fmt9 libyaml-cpp0.7 libsqlite3-0; do
   [[ "$depends_names" == *" $pkg "* ]] || fail "Depends lacks $pkg"
 done
 
