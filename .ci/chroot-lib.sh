@@ -58,13 +58,6 @@ host_apt_sources() {
   fi
 }
 
-start_all=$SECONDS
-
-# 1. debootstrap (on the host, installed if missing).
-if [[ $reuse -eq 0 ]]; then
-  if ! command -v debootstrap >/dev/null 2>&1; then
-    log "installing debootstrap on the host"
-
 # chroot_stale_mounts: what is still mounted under chroot_dir (another run, or a killed one).
 chroot_stale_mounts() {
   findmnt -rn -o TARGET | awk -v d="$chroot_dir" 'index($0, d "/") == 1' || true
