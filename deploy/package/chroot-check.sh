@@ -80,6 +80,7 @@ mkdir -p "$chroot_dir"
 chroot_dir="$(cd "$chroot_dir" && pwd -P)"
 [[ "$chroot_dir" != "/" && -z "$(ls -A "$chroot_dir")" ]] || die "$chroot_dir must be a new or empty directory"
 [[ -z "$(chroot_stale_mounts)" ]] || die "something is mounted under $chroot_dir"
+chmod 755 "$chroot_dir" # the chroot's /: mktemp makes it 0700, which would lock the mwd user out
 
 cleanup() {
   local status=$?
@@ -211,8 +212,9 @@ echo "installed rig: last frames: $(tail -n 3 "$out/monitor.csv" | tr '\n' ' ')"
 RIG
 chmod 755 "$chroot_dir/root/run-installed-rig.sh"
 log "in the chroot: the rig of mwd-rig.target from /usr/bin and /etc/mwd for $seconds s"
-result="$(in_chroot /root/run-installed-rig.sh "$seconds" | tee /dev/stderr | tail -n 2)"
-summary="$(grep -o 'frames=.*' <<<"$result" | head -n1)"
+in_chroot /root/run-installed-rig.sh "$seconds" | tee "$chroot_dir/root/rig.out" ||
+  die "the installed rig failed (see above)"
+summary="$(grep -o 'frames=.*' "$chroot_dir/root/rig.out" | head -n1)"
 [[ -n "$summary" ]] || die "the installed rig reported nothing"
 
 log "PASSED: $(basename "$deb") in a fresh $SUITE minbase chroot"
