@@ -16,7 +16,6 @@ using detail::bind_query;
 using detail::kAttitudeValueColumns;
 using detail::read_attitude_values;
 using detail::rollback_if_open;
-using detail::Statement;
 using detail::wall_clock_ns;
 
 core::Status LogStore::append(const std::vector<transport::AttitudeMsg>& batch) {

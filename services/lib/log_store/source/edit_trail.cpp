@@ -12,13 +12,7 @@
 
 namespace mwd::log_store {
 
-using detail::attitude_where;
-using detail::bind_attitude_values;
-using detail::bind_query;
-using detail::kAttitudeValueColumns;
-using detail::read_attitude_values;
 using detail::rollback_if_open;
-using detail::Statement;
 using detail::wall_clock_ns;
 
 namespace {

@@ -15,8 +15,6 @@ using detail::bind_attitude_values;
 using detail::bind_query;
 using detail::kAttitudeValueColumns;
 using detail::read_attitude_values;
-using detail::rollback_if_open;
-using detail::Statement;
 using detail::wall_clock_ns;
 
 core::Status LogStore::append_survey_station(const transport::SurveyStationMsg& station) {
