@@ -57,7 +57,7 @@ done
 # The main job. MAIN_JOB_TARGETS are the build targets it needs; run_main_job runs it with the
 # script's arguments (deploy/rig.sh starts the services and stops them on exit).
 # ---------------------------------------------------------------------------------------------
-MAIN_JOB_TARGETS=(mwd-acquisition mwd-solver mwd-gateway mwd-monitor mwd-log)
+MAIN_JOB_TARGETS=(mwd-acquisition mwd-solver mwd-gateway mwd-monitor mwd-log mwd-dashboard)
 
 run_main_job() {
   log "main job: deploy/rig.sh $*"

@@ -61,6 +61,11 @@ PACKAGES=(
   cpio                   # the guest's initramfs
   # survey plots: SVG to PNG (mwd-survey plot)
   librsvg2-bin
+  # the dashboard (surface/dashboard/): WebSocket server on standalone asio; its page tested in a
+  # real browser (headless Chromium driven by puppeteer-core, tests/dashboard/)
+  libwebsocketpp-dev
+  libasio-dev
+  chromium
   # Deliberately absent: python3 (no test or script of the project may need it).
 )
 

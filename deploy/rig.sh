@@ -139,6 +139,18 @@ start solver "$bin_dir/mwd-solver" "${solver_config[@]}" "${common[@]}"
 depth_args=()
 [[ -n "$scenario" ]] && depth_args+=(--scenario "$scenario")
 start depth "$bin_dir/mwd-rig-depth" "${depth_config[@]}" "${common[@]}" "${depth_args[@]}"
+# The driller's display (docs/DASHBOARD.md), when it was built; MWD_DASHBOARD_LISTEN=ADDR:PORT
+# opens it to the rig network (default 127.0.0.1:8080, or DIR/dashboard.yaml's listen).
+if [[ -x "$bin_dir/mwd-dashboard" ]]; then
+  mapfile -t dashboard_config < <(config_of dashboard)
+  dashboard_args=()
+  [[ -n "${MWD_DASHBOARD_LISTEN:-}" ]] && dashboard_args+=(--listen "$MWD_DASHBOARD_LISTEN")
+  start dashboard "$bin_dir/mwd-dashboard" "${dashboard_config[@]}" "${common[@]}" \
+    "${dashboard_args[@]}" >>"$work_dir/dashboard.log"
+  for _ in $(seq 100); do grep -q "^mwd-dashboard: http" "$work_dir/dashboard.log" 2>/dev/null && break; sleep 0.05; done
+  url="$(grep -o "^mwd-dashboard: http://[^ ]*" "$work_dir/dashboard.log" | tail -n 1 | cut -d" " -f2)"
+  say "dashboard: ${url:-not serving (see $work_dir/dashboard.log)}; Foxglove: ${url:+${url/http/ws}foxglove}"
+fi
 acquisition_args=(--wait-for-readers-s 10)
 [[ -n "$scenario" ]] && acquisition_args+=(--scenario "$scenario")
 start acquisition "$bin_dir/mwd-acquisition" "${acquisition_config[@]}" "${common[@]}" \

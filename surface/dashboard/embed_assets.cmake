@@ -1,0 +1,47 @@
+# cmake -DASSET_DIR=<dir> "-DASSETS=<a.html;b.css;...>" -DOUTPUT=<file.cpp> -P embed_assets.cmake
+#
+# Writes a C++ source that defines mwd::dashboard::embedded_assets(): each file of ASSET_DIR as
+# its URL path, content type and bytes (as a hex array, so any byte and any length is safe).
+
+cmake_minimum_required(VERSION 3.22)
+
+function(_content_type name out)
+  if(name MATCHES "\\.html$")
+    set(type "text/html; charset=utf-8")
+  elseif(name MATCHES "\\.css$")
+    set(type "text/css; charset=utf-8")
+  elseif(name MATCHES "\\.js$")
+    set(type "text/javascript; charset=utf-8")
+  elseif(name MATCHES "\\.svg$")
+    set(type "image/svg+xml")
+  else()
+    message(FATAL_ERROR "embed_assets: no content type for ${name}")
+  endif()
+  set(${out} "${type}" PARENT_SCOPE)
+endfunction()
+
+set(source "// Generated from surface/dashboard/web/ at build time; do not edit.\n")
+string(APPEND source "#include \"assets.hpp\"\n\nnamespace mwd::dashboard {\nnamespace {\n\n")
+set(table "")
+set(index 0)
+foreach(name IN LISTS ASSETS)
+  file(READ "${ASSET_DIR}/${name}" hex HEX)
+  string(LENGTH "${hex}" hex_length)
+  math(EXPR size "${hex_length} / 2")
+  string(REGEX REPLACE "([0-9a-f][0-9a-f])" "0x\\1," bytes "${hex}")
+  string(APPEND source "const unsigned char kAsset${index}[] = {${bytes}0x00};\n")
+  _content_type("${name}" type)
+  string(APPEND table "      {\"/${name}\", \"${type}\", {reinterpret_cast<const char*>(kAsset${index}), ${size}}},\n")
+  math(EXPR index "${index} + 1")
+endforeach()
+string(APPEND source "\n}  // namespace\n\nconst std::vector<Asset>& embedded_assets() {\n")
+string(APPEND source "  static const std::vector<Asset> assets{\n${table}  };\n  return assets;\n}\n\n")
+string(APPEND source "}  // namespace mwd::dashboard\n")
+
+if(EXISTS "${OUTPUT}")
+  file(READ "${OUTPUT}" old)
+  if(old STREQUAL source)
+    return()
+  endif()
+endif()
+file(WRITE "${OUTPUT}" "${source}")
