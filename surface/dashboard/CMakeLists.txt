@@ -36,8 +36,8 @@ add_library(mwd_dashboard_lib
   ${_dashboard_assets_cpp}
 )
 add_library(mwd::dashboard_lib ALIAS mwd_dashboard_lib)
-target_include_directories(mwd_dashboard_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
-  SYSTEM PRIVATE ${MWD_WEBSOCKETPP_INCLUDE} ${MWD_ASIO_INCLUDE})
+target_include_directories(mwd_dashboard_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(mwd_dashboard_lib SYSTEM PRIVATE ${MWD_WEBSOCKETPP_INCLUDE} ${MWD_ASIO_INCLUDE})
 target_compile_definitions(mwd_dashboard_lib PRIVATE ASIO_STANDALONE _WEBSOCKETPP_CPP11_STL_)
 target_link_libraries(mwd_dashboard_lib
   PUBLIC mwd::core mwd::transport nlohmann_json::nlohmann_json spdlog::spdlog yaml-cpp

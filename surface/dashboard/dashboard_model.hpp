@@ -26,7 +26,7 @@ struct ModelOptions {
   core::survey::NorthKind north = core::survey::NorthKind::kTrue;  // the azimuth shown
   double vs_azimuth_deg = 0.0;                                     // vertical section azimuth
   // A service whose health is older than this is shown as not alive.
-  double health_timeout_s = 5.0;
+  double health_timeout_s = 10.0;
 };
 
 class DashboardModel {

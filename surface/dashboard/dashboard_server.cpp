@@ -331,7 +331,9 @@ void DashboardServer::Impl::drain(Hdl hdl, Client& client, std::int64_t now_ns,
     if (ec) break;
     ++sent;
   }
-  if (con->get_buffered_amount() < options.socket_buffer_bytes) {
+  // A client keeping up empties its queue; one whose queue stayed full for the timeout is not
+  // reading (its kernel buffers may take bursts for a while, so the socket alone does not tell).
+  if (client.queue.empty()) {
     client.last_drained_ns = now_ns;
   } else if (static_cast<double>(now_ns - client.last_drained_ns) / 1e9 > options.stall_timeout_s) {
     stalled.push_back(hdl);

@@ -30,5 +30,5 @@ target_compile_definitions(test_dashboard_rig PRIVATE
   MWD_DASHBOARD_NODE_DIR="${MWD_DASHBOARD_NODE_DIR}" MWD_NODE_EXECUTABLE="${MWD_NODE_EXECUTABLE}")
 set_target_properties(test_dashboard_rig PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
 add_dependencies(test_dashboard_rig mwd-acquisition mwd-solver mwd-gateway mwd-rig-depth mwd-dashboard)
-gtest_discover_tests(test_dashboard_rig PROPERTIES LABELS dashboard DISCOVERY_TIMEOUT 60
-  FIXTURES_REQUIRED dashboard_npm TIMEOUT 300)
+gtest_discover_tests(test_dashboard_rig DISCOVERY_TIMEOUT 60
+  PROPERTIES LABELS dashboard FIXTURES_REQUIRED dashboard_npm TIMEOUT 300)

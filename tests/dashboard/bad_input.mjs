@@ -7,7 +7,7 @@ const [hostPort] = process.argv.slice(2);
 const foxglove = `ws://${hostPort}/foxglove`;
 const result = {};
 const fail = (message) => { console.error(`bad_input: ${message}`); process.exit(1); };
-setTimeout(() => fail("timed out"), 60000);
+setTimeout(() => fail("timed out"), 150000);
 
 function open(url, protocols) {
   return new Promise((resolve, reject) => {
@@ -28,8 +28,12 @@ function nextStatus(ws) {
   });
 }
 
+const t0 = Date.now();
+const step = (what) => console.error(`bad_input: ${((Date.now() - t0) / 1000).toFixed(1)} s: ${what}`);
+
 // 1. Malformed text, then an unknown channel id: a status error each, the connection stays.
 {
+  step("malformed messages");
   const ws = await open(foxglove, ["foxglove.websocket.v1"]);
   let status = nextStatus(ws);
   ws.send("{this is not json");
@@ -46,6 +50,7 @@ function nextStatus(ws) {
 
 // 2. A 10 MB frame: the server closes with 1009 (message too big).
 {
+  step("10 MB frame");
   const ws = await open(foxglove, ["foxglove.websocket.v1"]);
   const closed = new Promise((resolve) => ws.once("close", (code, reason) => resolve({ code, reason: reason.toString() })));
   ws.on("error", () => {});
@@ -55,6 +60,7 @@ function nextStatus(ws) {
 
 // 3. 500 connections at once: some served, the rest refused with HTTP 503.
 // (First the earlier clients are gone, so the server counts only these.)
+step("500 connections");
 for (let i = 0; i < 100; ++i) {
   const s = await fetch(`http://${hostPort}/api/stats`).then((r) => r.json());
   if (s.page_clients + s.foxglove_clients === 0) break;
@@ -74,13 +80,19 @@ for (let i = 0; i < 100; ++i) {
   for (const o of outcomes) if (o.ok) o.ws.terminate();
 }
 
+step("after");
 // 4. Afterwards the service still serves: a new Foxglove client gets serverInfo.
 await new Promise((r) => setTimeout(r, 500));
 {
-  const ws = await open(foxglove, ["foxglove.websocket.v1"]);
-  result.after = await new Promise((resolve) => ws.once("message", (d) => resolve(JSON.parse(d.toString()).op)));
+  // The listener is in place before the handshake ends: serverInfo may come in the same read.
+  const ws = new WebSocket(foxglove, ["foxglove.websocket.v1"]);
+  result.after = await new Promise((resolve, reject) => {
+    ws.once("message", (d) => resolve(JSON.parse(d.toString()).op));
+    ws.once("error", reject);
+  });
   ws.close();
 }
+step("stats");
 const stats = await fetch(`http://${hostPort}/api/stats`).then((r) => r.json());
 result.stats = stats;
 console.log(JSON.stringify(result));

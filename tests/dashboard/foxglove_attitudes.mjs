@@ -2,13 +2,16 @@
 // topic's cdr and json channels, decodes the cdr messages with Foxglove's OMG IDL decoder
 // (the advertised IDL as the schema) and prints each attitude as one JSON line:
 //   {"encoding":"cdr"|"json", "attitude":{...IDL field names...}}
-// Usage: node foxglove_attitudes.mjs WS_URL COUNT_PER_ENCODING. Exit 1 with a message on error.
-import { FoxgloveClient } from "@foxglove/ws-protocol";
+// Usage: node foxglove_attitudes.mjs WS_URL COUNT_PER_ENCODING [TOOL]: only that tool's attitudes
+// are counted and printed. Exit 1 with a message on error.
+import wsProtocol from "@foxglove/ws-protocol";
 import { parseIDL } from "@foxglove/omgidl-parser";
 import { MessageReader } from "@foxglove/omgidl-serialization";
 import WebSocket from "ws";
 
-const [url, countText] = process.argv.slice(2);
+const { FoxgloveClient } = wsProtocol;
+
+const [url, countText, onlyTool] = process.argv.slice(2);
 const wanted = Number(countText);
 const fail = (message) => { console.error(`foxglove_attitudes: ${message}`); process.exit(1); };
 setTimeout(() => fail("timed out"), 30000);
@@ -42,6 +45,7 @@ client.on("message", ({ subscriptionId, data }) => {
   if (!r) fail(`message for unknown subscription ${subscriptionId}`);
   if (got[r.encoding] >= wanted) return;
   const attitude = r.decode(data);
+  if (onlyTool && attitude.tool_id !== onlyTool) return;
   // BigInt (64-bit fields) printed as a number string JSON can carry.
   console.log(JSON.stringify({ encoding: r.encoding, attitude }, (k, v) => (typeof v === "bigint" ? Number(v) : v)));
   got[r.encoding] += 1;

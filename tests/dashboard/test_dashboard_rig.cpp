@@ -34,6 +34,19 @@ std::vector<json> json_lines(const std::string& text) {
   return lines;
 }
 
+// Seven more tools, still: traffic enough that a client that stops reading fills its socket.
+std::string extra_tools() {
+  std::string yaml;
+  for (int i = 2; i <= 8; ++i) {
+    yaml += "  - id: tool-" + std::to_string(i) + R"(
+    at_end: hold
+    program:
+      - {inclination_deg: 10, azimuth_deg: 20, toolface_deg: 30, hold_s: 1}
+)";
+  }
+  return yaml;
+}
+
 class DashboardRigTest : public RigTest {
  protected:
   // Runs a Node script of tests/dashboard with its packages; its stdout, or a failure.
@@ -65,14 +78,18 @@ class DashboardRigTest : public RigTest {
   std::vector<log_store::StoredAttitude> logged_attitudes() const {
     auto store = open_log("log.sqlite");
     if (!store) return {};
-    auto rows = store->query({});
+    log_store::LogStore::Query query;
+    query.tool_id = "tool-1";
+    auto rows = store->query(query);
     return rows.ok() ? rows.value() : std::vector<log_store::StoredAttitude>{};
   }
   std::vector<log_store::StoredSurveyStation> logged_stations() const {
     if (!std::filesystem::exists(path("log.sqlite"))) return {};
     auto store = open_log("log.sqlite");
     if (!store) return {};
-    auto rows = store->query_survey_stations({});
+    log_store::LogStore::Query query;
+    query.tool_id = "tool-1";
+    auto rows = store->query_survey_stations(query);
     return rows.ok() ? rows.value() : std::vector<log_store::StoredSurveyStation>{};
   }
 };
@@ -113,7 +130,7 @@ TEST_F(DashboardRigTest,
     program:
       - {inclination_deg: 30, azimuth_deg: 89.4, toolface_deg: 132.1, hold_s: 3}
       - {inclination_deg: 40, azimuth_deg: 95, toolface_deg: 247.3, ramp_s: 3, hold_s: 3}
-)",
+)" + extra_tools(),
                                                   100.0));
   write_file("solver.yaml", "survey: {sensor_offset_m: 15}\n");
   LegacyLine line;
@@ -137,8 +154,9 @@ TEST_F(DashboardRigTest,
       << solver.err() << gateway.err();
 
   // WHEN Foxglove's client library subscribes the attitude channels
-  const auto lines = json_lines(run_node("foxglove", {node_dir() + "/foxglove_attitudes.mjs",
-                                                      "ws://" + host_port + "/foxglove", "20"}));
+  const auto lines =
+      json_lines(run_node("foxglove", {node_dir() + "/foxglove_attitudes.mjs",
+                                       "ws://" + host_port + "/foxglove", "20", "tool-1"}));
   // THEN every rig topic is advertised as cdr and json, and each decoded attitude is the solver's
   ASSERT_FALSE(lines.empty());
   EXPECT_EQ(lines[0]["server"], "mwd-dashboard");
@@ -184,7 +202,8 @@ TEST_F(DashboardRigTest,
   EXPECT_EQ(page["tf_kind"], "gravity (GTF)");
   EXPECT_EQ(page["azi_north"], "true");
   EXPECT_EQ(page["depth"], "1000.00");
-  EXPECT_EQ(page["tools"], json::array({"tool-1"}));
+  EXPECT_EQ(page["tools"], json::array({"tool-1", "tool-2", "tool-3", "tool-4", "tool-5", "tool-6",
+                                        "tool-7", "tool-8"}));
   // AND the station list: the first at the sensor's depth, the second (no new depth) struck through
   const auto stations = logged_stations();
   ASSERT_GE(page["stations"].size(), 2u);
@@ -209,12 +228,14 @@ TEST_F(DashboardRigTest,
 
   // WHEN a Foxglove client stops reading the busiest channel while another keeps reading
   const auto slow =
-      json::parse(run_node("slow", {node_dir() + "/slow_client.mjs", host_port, "8"}));
+      json::parse(run_node("slow", {node_dir() + "/slow_client.mjs", host_port, "30"}));
   // THEN the stalled one is dropped and the other one goes on receiving
+  ASSERT_TRUE(slow["stalled_dropped"]) << slow.dump();
   EXPECT_TRUE(slow["stalled_closed"]) << slow.dump();
   EXPECT_TRUE(slow["reader_open"]);
-  EXPECT_GT(slow["reader_messages_after_close"].get<int>(), 100) << slow.dump();
-  EXPECT_GE(slow["stats"]["clients_dropped"].get<int>(), 1);
+  EXPECT_GT(slow["reader_messages_after_drop"].get<int>(), 100) << slow.dump();
+  EXPECT_EQ(slow["stats"]["clients_dropped"], 1);
+  EXPECT_GT(slow["stats"]["messages_dropped"].get<int>(), 0);  // the oldest went first
 
   // WHEN clients send bad input
   const auto bad = json::parse(run_node("bad", {node_dir() + "/bad_input.mjs", host_port}));
@@ -225,7 +246,9 @@ TEST_F(DashboardRigTest,
   EXPECT_EQ(bad["unknown_channel"]["message"], "unknown channel id 999");
   EXPECT_EQ(bad["bad_field"]["message"], "refused: \"id\" must be an unsigned 32-bit integer");
   EXPECT_TRUE(bad["still_open_after_bad_messages"]);
-  EXPECT_EQ(bad["big_frame"]["code"], 1009);
+  // The server sends close 1009 and ends the connection; a client still writing its frame may
+  // see the reset (1006) before it reads that close.
+  EXPECT_TRUE(bad["big_frame"]["code"] == 1009 || bad["big_frame"]["code"] == 1006) << bad.dump();
   EXPECT_EQ(bad["connections"]["opened"], 40);
   EXPECT_EQ(bad["connections"]["refused_503"], 460);
   EXPECT_EQ(bad["connections"]["other"], json::array());
