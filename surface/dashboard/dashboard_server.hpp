@@ -6,7 +6,7 @@
 //
 // Load: the page's stream is one message per tick with the newest attitude of each tool
 // (decimation to ServerOptions::browser_rate_hz). Each client has a bounded SendQueue (drop the
-// oldest, counted); a client whose socket has not drained for stall_timeout_s is dropped.
+// oldest, counted); a client whose queue has not emptied for stall_timeout_s is dropped.
 // Refusals, each counted and answered: more than max_clients connections (HTTP 503), a frame
 // larger than max_message_bytes (close 1009), a malformed or unsupported Foxglove operation or
 // an unknown channel id (a Foxglove status message with level error; the connection stays).
