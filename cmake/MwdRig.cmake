@@ -21,7 +21,8 @@ set(MWD_RIG_EXECUTABLES
     mwd-rig-depth
     mwd-acquisition
     mwd-log
-    mwd-survey)
+    mwd-survey
+    mwd-dashboard)
 
 set(MWD_INSTALLED_EXECUTABLES
     ${MWD_RIG_EXECUTABLES}

@@ -65,6 +65,11 @@ PACKAGES=(
   # the Debian package and its test (deploy/package/, ctest -L package)
   dpkg-dev               # dpkg-shlibdeps: the package's Depends from the libraries it links
   systemd                # systemd-analyze verify of the units in deploy/systemd/
+  # the dashboard (surface/dashboard/): WebSocket server on standalone asio; its page tested in a
+  # real browser (headless Chromium driven by puppeteer-core, tests/dashboard/)
+  libwebsocketpp-dev
+  libasio-dev
+  chromium
   # Deliberately absent: python3 (no test or script of the project may need it).
 )
 
