@@ -50,5 +50,5 @@ target_link_libraries(mwd_dashboard_bus
   PRIVATE mwd::recorder_dds mwd_warnings)
 
 add_executable(mwd-dashboard main.cpp)
-target_link_libraries(mwd-dashboard PRIVATE mwd_dashboard_bus mwd::dashboard_lib mwd::runtime
+target_link_libraries(mwd-dashboard PRIVATE mwd_dashboard_bus mwd::dashboard_lib mwd::service_bus mwd::runtime
   CLI11::CLI11 mwd_version mwd_warnings)

@@ -85,36 +85,36 @@ core::Result<std::unique_ptr<BusFeed>> BusFeed::start(transport::MessageBus& bus
   const std::uint32_t calibration_json = json_channel(topic_index(transport::kCalibrationTopic));
 
   std::vector<core::Result<std::unique_ptr<transport::Subscription>>> results;
-  results.push_back(bus.subscribe_attitude(
+  results.push_back(bus.subscribe<transport::AttitudeMsg>(
       [&server, to_json_channel, attitude_json](const transport::AttitudeMsg& msg,
                                                 const transport::ReceiveInfo& info) {
         server.post_model([msg](DashboardModel& m, std::int64_t now) { m.on_attitude(msg, now); });
         to_json_channel(attitude_json, msg, info);
       }));
-  results.push_back(bus.subscribe_survey_stations(
+  results.push_back(bus.subscribe<transport::SurveyStationMsg>(
       [&server, to_json_channel, station_json](const transport::SurveyStationMsg& msg,
                                                const transport::ReceiveInfo& info) {
         server.post_model([msg](DashboardModel& m, std::int64_t now) { m.on_station(msg, now); });
         to_json_channel(station_json, msg, info);
       }));
-  results.push_back(bus.subscribe_health(
+  results.push_back(bus.subscribe<transport::ServiceHealthMsg>(
       [&server, to_json_channel, health_json](const transport::ServiceHealthMsg& msg,
                                               const transport::ReceiveInfo& info) {
         server.post_model([msg](DashboardModel& m, std::int64_t now) { m.on_health(msg, now); });
         to_json_channel(health_json, msg, info);
       }));
-  results.push_back(bus.subscribe_rig_depth(
+  results.push_back(bus.subscribe<transport::RigDepthMsg>(
       [&server, to_json_channel, depth_json](const transport::RigDepthMsg& msg,
                                              const transport::ReceiveInfo& info) {
         server.post_model([msg](DashboardModel& m, std::int64_t now) { m.on_depth(msg, now); });
         to_json_channel(depth_json, msg, info);
       }));
-  results.push_back(
-      bus.subscribe_raw_samples([to_json_channel, raw_json](const transport::RawSampleMsg& msg,
-                                                            const transport::ReceiveInfo& info) {
+  results.push_back(bus.subscribe<transport::RawSampleMsg>(
+      [to_json_channel, raw_json](const transport::RawSampleMsg& msg,
+                                  const transport::ReceiveInfo& info) {
         to_json_channel(raw_json, msg, info);
       }));
-  results.push_back(bus.subscribe_calibrations(
+  results.push_back(bus.subscribe<transport::MagCalibrationMsg>(
       [to_json_channel, calibration_json](const transport::MagCalibrationMsg& msg,
                                           const transport::ReceiveInfo& info) {
         to_json_channel(calibration_json, msg, info);
