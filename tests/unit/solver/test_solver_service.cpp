@@ -57,12 +57,12 @@ class SolverServiceTest : public ::testing::Test {
     config_.solver.reference.dip_deg = 60.0;
     config_.health_interval = std::chrono::milliseconds(50);
     attitude_subscription_ =
-        std::move(bus_.subscribe<transport::AttitudeMsg>(attitudes_.handler())).value();
+        std::move(bus_.subscribe<mwd::transport::AttitudeMsg>(attitudes_.handler())).value();
     survey_subscription_ =
-        std::move(bus_.subscribe<transport::SurveyStationMsg>(surveys_.handler())).value();
+        std::move(bus_.subscribe<mwd::transport::SurveyStationMsg>(surveys_.handler())).value();
     health_subscription_ =
-        std::move(bus_.subscribe<transport::ServiceHealthMsg>(health_.handler())).value();
-    auto writer = bus_.writer<transport::RawSampleMsg>();
+        std::move(bus_.subscribe<mwd::transport::ServiceHealthMsg>(health_.handler())).value();
+    auto writer = bus_.writer<mwd::transport::RawSampleMsg>();
     ASSERT_TRUE(writer.ok());
     samples_ = std::move(writer).value();
   }
@@ -202,7 +202,7 @@ TEST_F(SolverServiceTest, applies_a_durable_calibration_published_before_it_star
   mwd::core::MagCalibration calibration = mwd::core::MagCalibration::from_gain(1300.0);
   calibration.offset_counts = errors.hard_iron_nT * 1300.0 / 100000.0;
   calibration.method = "test";
-  auto writer = std::move(bus_.writer<transport::MagCalibrationMsg>()).value();
+  auto writer = std::move(bus_.writer<mwd::transport::MagCalibrationMsg>()).value();
   ASSERT_TRUE(writer->write(mwd::solver::to_mag_calibration_msg(calibration, "tool-1", 1)).ok());
   auto service = start_service();
   // WHEN a sample arrives

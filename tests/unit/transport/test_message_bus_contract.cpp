@@ -41,19 +41,31 @@ class InProcessBackend {
   InProcessBus bus_;
 };
 
-// Separate participants for writing and reading, as separate services would be.
+// Separate participants for writing and reading, as separate services would be. The two are
+// made once per process and shared by its cases (each case keys its messages apart): the
+// loopback profile's unicast discovery reaches 32 participant ids per process, fewer than one
+// pair per case would use when a whole run shares one process.
 class FastDdsBackend {
  public:
   static constexpr const char* kName = "fastdds";
-  FastDdsBackend() : writer_(make("contract-writer")), reader_(make("contract-reader")) {}
-  MessageBus& writer_side() { return *writer_; }
-  MessageBus& reader_side() { return *reader_; }
+  MessageBus& writer_side() { return *shared().writer; }
+  MessageBus& reader_side() { return *shared().reader; }
+  // A participant that joins after the writes: its own, made when first asked for.
   MessageBus& late_reader_side() {
     if (!late_reader_) late_reader_ = make("contract-late-reader");
     return *late_reader_;
   }
 
  private:
+  struct Pair {
+    std::unique_ptr<MessageBus> writer = make("contract-writer");
+    std::unique_ptr<MessageBus> reader = make("contract-reader");
+  };
+  static Pair& shared() {
+    static Pair pair;
+    return pair;
+  }
+
   static std::unique_ptr<MessageBus> make(const std::string& name) {
     FastDdsBusConfig config;
     config.domain_id = 1 + static_cast<int>(::getpid() % 50);  // tests of other runs stay apart
@@ -64,8 +76,6 @@ class FastDdsBackend {
     return bus.ok() ? std::move(bus).value() : nullptr;
   }
 
-  std::unique_ptr<MessageBus> writer_;
-  std::unique_ptr<MessageBus> reader_;
   std::unique_ptr<MessageBus> late_reader_;
 };
 
