@@ -47,6 +47,7 @@ PACKAGES=(
   libgtest-dev
   libgmock-dev
   libbenchmark-dev
+  libgeographiclib-dev   # tests: GeographicLib's MagneticModel, an independent WMM evaluation
   # the rig: Fast DDS 2.9 and its IDL generator (fastddsgen, a Java program)
   libfastrtps-dev
   libfastcdr-dev

@@ -7,6 +7,7 @@ add_library(mwd_core
   source/attitude_solver.cpp
   source/qc_flags.cpp
   source/mag_calibration.cpp
+  source/geomagnetism.cpp
   source/legacy_frame.cpp
   source/survey_detector.cpp
   source/sensor_simulator.cpp

@@ -11,4 +11,5 @@ mwd_add_unit_test(test_core
     test_legacy_frame.cpp
     test_survey_detector.cpp
     test_multi_station.cpp
+    test_geomagnetism.cpp
   LIBS mwd::core)

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "mwd/common/calibration_json.hpp"
+#include "mwd/common/text_file.hpp"
 
 namespace mwd::common {
 namespace {
@@ -46,24 +47,10 @@ bool write_all(int fd, const std::string& data) {
 }  // namespace
 
 core::Result<core::MagCalibration> load_calibration_file(const std::string& path) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) return io_error("cannot open calibration file", path, errno);
-  std::string text;
-  char buffer[4096];
-  for (;;) {
-    const ssize_t n = ::read(fd, buffer, sizeof(buffer));
-    if (n == 0) break;
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      const int error = errno;  // EISDIR for a directory lands here
-      ::close(fd);
-      return io_error("cannot read calibration file", path, error);
-    }
-    text.append(buffer, static_cast<std::size_t>(n));
-  }
-  ::close(fd);
+  auto text = read_text_file(path, "calibration file");
+  if (!text.ok()) return text.status();
 
-  auto calibration = mag_calibration_from_json(text);
+  auto calibration = mag_calibration_from_json(*text);
   if (!calibration.ok()) {
     return Status{calibration.status().code(), "'" + path + "': " + calibration.status().message()};
   }
