@@ -1,4 +1,5 @@
 add_subdirectory(solve)
+add_subdirectory(field)
 add_subdirectory(turntable)
 add_subdirectory(survey)
 add_subdirectory(mcap)

@@ -1,6 +1,7 @@
 #include "mwd/common/geomagnetic_model.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <sstream>
 
@@ -154,6 +155,27 @@ core::Result<core::GeomagneticCoefficients> builtin_geomagnetic_model(std::strin
   if (name == "wmm2020") return parse_cof(kEmbeddedWmm2020, "WMM2020.COF");
   return Status{StatusCode::kInvalidArgument,
                 "unknown geomagnetic model '" + std::string(name) + "' (known: wmm2025, wmm2020)"};
+}
+
+core::Result<double> parse_decimal_year(std::string_view text) {
+  const std::string date(text);
+  int year = 0, month = 0, day = 0;
+  const auto digits_at = [&](std::size_t from, std::size_t count) {
+    for (std::size_t i = from; i < from + count; ++i) {
+      if (date[i] < '0' || date[i] > '9') return false;
+    }
+    return true;
+  };
+  if (date.size() == 10 && date[4] == '-' && date[7] == '-' && digits_at(0, 4) && digits_at(5, 2) &&
+      digits_at(8, 2) && std::sscanf(date.c_str(), "%4d-%2d-%2d", &year, &month, &day) == 3) {
+    auto decimal = core::decimal_year_from_date(year, month, day);
+    if (!decimal.ok()) return Status{StatusCode::kInvalidArgument, "no such date '" + date + "'"};
+    return decimal;
+  }
+  double decimal = 0.0;
+  if (parse_number(date, decimal)) return decimal;
+  return Status{StatusCode::kParseError,
+                "date '" + date + "' is neither YYYY-MM-DD nor a decimal year"};
 }
 
 }  // namespace mwd::common

@@ -28,4 +28,8 @@ const std::vector<std::string>& builtin_geomagnetic_models();
 // A built-in model by name (kInvalidArgument naming the known ones otherwise).
 core::Result<core::GeomagneticCoefficients> builtin_geomagnetic_model(std::string_view name);
 
+// A date as the tools take it: `YYYY-MM-DD` or a decimal year (`2027.5`). kParseError when it is
+// neither, kInvalidArgument for a day that does not exist.
+core::Result<double> parse_decimal_year(std::string_view text);
+
 }  // namespace mwd::common
