@@ -8,6 +8,7 @@
 #include <string>
 
 #include "mwd/common/csv.hpp"
+#include "mwd/common/csv_rows.hpp"
 
 namespace mwd::field {
 namespace {
@@ -59,63 +60,28 @@ std::vector<std::string> field_cells(const core::GeomagneticField& f) {
 
 int field_csv(std::istream& in, std::ostream& out, std::ostream& err,
               const core::GeomagneticCoefficients& model) {
-  common::CsvReader reader(in);
-  const std::optional<common::CsvRecord> header_record = reader.next();
-  if (!header_record) {
-    err << "mwd-field: no input (a CSV header is expected on stdin)\n";
-    return 2;
-  }
-  if (!header_record->status.ok()) {
-    err << "mwd-field: line " << header_record->line_number
-        << ": bad header: " << header_record->status.message() << "\n";
-    return 2;
-  }
-  const std::vector<std::string>& header = header_record->fields;
   std::array<std::size_t, 4> columns{};
-  for (std::size_t i = 0; i < kInputColumns.size(); ++i) {
-    std::size_t at = 0;
-    while (at < header.size() && header[at] != kInputColumns[i]) ++at;
-    if (at == header.size()) {
-      err << "mwd-field: the header has no column " << kInputColumns[i]
-          << " (needs decimal_year,height_km,lat_deg,lon_deg)\n";
-      return 2;
+  const auto check_header = [&](const std::vector<std::string>& header) {
+    for (std::size_t i = 0; i < kInputColumns.size(); ++i) {
+      const auto column = common::find_csv_column(header, kInputColumns[i]);
+      if (!column) {
+        err << "mwd-field: the header has no column " << kInputColumns[i]
+            << " (needs decimal_year,height_km,lat_deg,lon_deg)\n";
+        return false;
+      }
+      columns[i] = *column;
     }
-    columns[i] = at;
-  }
-
-  std::vector<std::string> out_header = header;
-  const auto& output_columns = field_output_columns();
-  out_header.insert(out_header.end(), output_columns.begin(), output_columns.end());
-  out << common::format_csv_row(out_header) << '\n';
-
-  std::size_t bad_rows = 0;
-  while (std::optional<common::CsvRecord> record = reader.next()) {
-    // Input cells pass through unchanged, padded or cut to the header's width.
-    std::vector<std::string> cells = record->fields;
-    cells.resize(header.size());
-    std::string problem;
-    std::vector<std::string> evaluated;
-    if (!record->status.ok()) {
-      problem = record->status.message();
-    } else if (record->fields.size() != header.size()) {
-      problem = "has " + std::to_string(record->fields.size()) + " fields, the header has " +
-                std::to_string(header.size());
-    } else if (const auto field = evaluate_row(record->fields, columns, model); field.ok()) {
-      evaluated = field_cells(*field);
-    } else {
-      problem = field.status().message();
-    }
-    if (!problem.empty()) {
-      ++bad_rows;
-      err << "mwd-field: line " << record->line_number << ": " << problem << "\n";
-      evaluated.assign(output_columns.size(), std::string());
-      evaluated.back() = "bad_row: " + problem;
-    }
-    cells.insert(cells.end(), evaluated.begin(), evaluated.end());
-    out << common::format_csv_row(cells) << '\n';
-  }
-  if (bad_rows > 0) err << "mwd-field: " << bad_rows << " bad row(s)\n";
-  return 0;
+    return true;
+  };
+  const auto evaluate =
+      [&](const std::vector<std::string>& fields) -> core::Result<std::vector<std::string>> {
+    const auto field = evaluate_row(fields, columns, model);
+    if (!field.ok()) return field.status();
+    return field_cells(*field);
+  };
+  return common::filter_csv_rows(in, out, err,
+                                 {"mwd-field", field_output_columns(), "bad_row: ", "bad row(s)"},
+                                 check_header, evaluate);
 }
 
 }  // namespace mwd::field

@@ -21,6 +21,7 @@ endforeach()
 
 add_library(mwd_common
   source/csv.cpp
+  source/csv_rows.cpp
   source/calibration_file.cpp
   source/calibration_json.cpp
   source/error_model_file.cpp
