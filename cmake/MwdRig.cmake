@@ -32,7 +32,8 @@ set(MWD_INSTALLED_EXECUTABLES
     mwd-calibrate
     mwd-mcap
     mwd-solve
-    mwd-turntable)
+    mwd-turntable
+    mwd-field)
 
 # The services that run under systemd, one unit each in deploy/systemd/, and the target that
 # starts the rig.

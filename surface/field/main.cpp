@@ -1,6 +1,5 @@
 // mwd-field: the geomagnetic reference field (World Magnetic Model) at positions and dates,
 // from CSV (stdin to stdout) or for one point given by flags.
-#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <iostream>
 #include <optional>
@@ -10,6 +9,7 @@
 #include "field_csv.hpp"
 #include "mwd/common/csv.hpp"
 #include "mwd/common/geomagnetic_model.hpp"
+#include "mwd/service/cli_app.hpp"
 
 namespace {
 
@@ -20,15 +20,17 @@ WGS-84 latitude, longitude east, height above the ellipsoid); every other column
 Appended: X_nT,Y_nT,Z_nT (north, east, down),H_nT,F_nT,I_deg (dip),D_deg (declination, east
 positive),GV_deg (grid variation, only at |latitude| >= 55, else empty),status ("ok" or why the
 row could not be evaluated: bad numbers, a position out of range, a date outside the model's
-validity window). With --lat-deg and --date, one point instead of stdin.
-Exit status 2 when the input or a flag is unusable.)";
+validity window). With --lat-deg and --date, one point instead of stdin.)";
 
 }  // namespace
 
 int main(int argc, char** argv) {
   using namespace mwd;
-  CLI::App app{kDescription, "mwd-field"};
-  app.set_version_flag("--version", std::string("mwd-field ") + MWD_VERSION);
+  service::CliApp cli_app{
+      "mwd-field",
+      kDescription,
+      {{service::kExitUsage, "or the input, the model or the date is unusable"}}};
+  CLI::App& app = cli_app.cli();
 
   std::string model_name = common::builtin_geomagnetic_models().front();
   std::string cof_path;
@@ -49,13 +51,13 @@ int main(int argc, char** argv) {
   lon_option->needs(lat_option);
   date_option->needs(lat_option);
   height_option->needs(lat_option);
-  CLI11_PARSE(app, argc, argv);
+  if (auto code = cli_app.parse(argc, argv)) return *code;
 
   auto model = cof_path.empty() ? common::builtin_geomagnetic_model(model_name)
                                 : common::load_cof_file(cof_path);
   if (!model.ok()) {
     std::cerr << "mwd-field: " << model.status().message() << "\n";
-    return 2;
+    return service::kExitUsage;
   }
   if (!latitude_deg) {
     std::ios::sync_with_stdio(false);
@@ -64,13 +66,13 @@ int main(int argc, char** argv) {
   const auto decimal_year = common::parse_decimal_year(date);
   if (!decimal_year.ok()) {
     std::cerr << "mwd-field: --date: " << decimal_year.status().message() << "\n";
-    return 2;
+    return service::kExitUsage;
   }
   const auto field = core::evaluate_geomagnetic_field(
       *model, {*latitude_deg, *longitude_deg, height_m / 1000.0}, *decimal_year);
   if (!field.ok()) {
     std::cerr << "mwd-field: " << field.status().message() << "\n";
-    return 2;
+    return service::kExitUsage;
   }
   // The same shape as a CSV row: the point, then its field.
   std::vector<std::string> header{"decimal_year", "height_km", "lat_deg", "lon_deg"};
@@ -85,5 +87,5 @@ int main(int argc, char** argv) {
   const auto evaluated = field::field_cells(*field);
   cells.insert(cells.end(), evaluated.begin(), evaluated.end());
   std::cout << common::format_csv_row(header) << '\n' << common::format_csv_row(cells) << '\n';
-  return 0;
+  return service::kExitOk;
 }
