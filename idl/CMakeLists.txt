@@ -17,11 +17,15 @@ foreach(_name IN LISTS _mwd_idl_names)
   list(APPEND _mwd_gen_headers ${_mwd_gen_dir}/${_name}.h ${_mwd_gen_dir}/${_name}PubSubTypes.h)
 endforeach()
 
-# fastddsgen refuses to write into a directory that does not exist yet.
+# fastddsgen refuses to write into a directory that does not exist yet. Its preprocessing goes to
+# a temporary directory of this build's own: in the shared system one, two builds on one machine
+# overwrite each other's files.
+set(_mwd_gen_tmp ${CMAKE_CURRENT_BINARY_DIR}/fastddsgen-tmp)
 add_custom_command(
   OUTPUT ${_mwd_gen_sources} ${_mwd_gen_headers}
-  COMMAND ${CMAKE_COMMAND} -E make_directory ${_mwd_gen_dir}
-  COMMAND ${MWD_FASTDDSGEN} -replace -d ${_mwd_gen_dir} -I ${_mwd_idl_dir} ${_mwd_idl_files}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${_mwd_gen_dir} ${_mwd_gen_tmp}
+  COMMAND ${MWD_FASTDDSGEN} -replace -t ${_mwd_gen_tmp} -d ${_mwd_gen_dir} -I ${_mwd_idl_dir}
+          ${_mwd_idl_files}
   DEPENDS ${_mwd_idl_files}
   COMMENT "fastddsgen: generating type support for ${_mwd_idl_names}"
   VERBATIM)
