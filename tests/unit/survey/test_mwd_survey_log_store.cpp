@@ -160,7 +160,7 @@ TEST_F(SurveyLogStoreTest, uncertainty_reads_the_stations_of_the_store) {
 TEST_F(SurveyLogStoreTest, msa_reads_the_stations_attitudes_and_measured_field) {
   // GIVEN a store holding 30 stations of a tool with 800 nT axial interference, as the solver
   // logs them (attitude, total field and dip; magnetic azimuth)
-  const std::string path = (dir_ / "msa.sqlite").string();
+  const std::string path = dir_.file("msa.sqlite");
   log_store::LogStoreConfig config;
   config.path = path;
   auto store = log_store::LogStore::open(config);

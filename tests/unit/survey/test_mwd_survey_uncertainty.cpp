@@ -15,7 +15,7 @@
 #include "mwd/core/attitude_solver.hpp"
 #include "mwd/core/sensor_simulator.hpp"
 #include "mwd/test/csv_table.hpp"
-#include "subprocess.hpp"
+#include "mwd/test/process.hpp"
 
 namespace mwd {
 namespace {
