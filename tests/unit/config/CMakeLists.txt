@@ -1,5 +1,5 @@
 # The example configs of deploy/config/ against the services' readers and built-in defaults.
 mwd_add_unit_test(test_example_configs
   SOURCES test_example_configs.cpp
-  LIBS mwd::acquisition mwd::gateway mwd::solver mwd::can_bridge mwd::service_bus)
+  LIBS mwd::acquisition mwd::gateway mwd::solver mwd::can_link mwd::service_bus)
 target_compile_definitions(test_example_configs PRIVATE MWD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

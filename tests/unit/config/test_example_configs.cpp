@@ -15,6 +15,8 @@
 #include <yaml-cpp/yaml.h>
 
 #include "mwd/acquisition/service_config.hpp"
+#include "mwd/can/can_link_config.hpp"
+#include "mwd/can/node_map.hpp"
 #include "mwd/gateway/gateway_config.hpp"
 #include "mwd/runtime/yaml_config.hpp"
 #include "mwd/service/bus_options.hpp"
@@ -83,8 +85,8 @@ void compare_bus(Differences& d, const transport::FastDdsBusConfig& read,
   d.check("bus.reader_profiles", read.reader_profiles, built_in.reader_profiles);
 }
 
-void compare_can(Differences& d, const can_bridge::CanLinkConfig& read,
-                 const can_bridge::CanLinkConfig& built_in) {
+void compare_can(Differences& d, const can::CanLinkConfig& read,
+                 const can::CanLinkConfig& built_in) {
   d.check("can.interface", read.interface, built_in.interface);
   d.check("can.nodes", read.nodes, built_in.nodes);
   d.check("can.send_timeout_ms", read.send_timeout_ms, built_in.send_timeout_ms);
@@ -202,11 +204,11 @@ core::Status read_can_bridge(const YAML::Node& root, const std::string& where) {
       !st.ok()) {
     return st;
   }
-  can_bridge::CanLinkConfig link;
-  if (auto st = can_bridge::read_can_link_config(root["can"], link, where + ".can"); !st.ok()) {
+  can::CanLinkConfig link;
+  if (auto st = can::read_can_link_config(root["can"], link, where + ".can"); !st.ok()) {
     return st;
   }
-  return can_bridge::make_node_map(link, {"tool-1"}).status();
+  return can::make_node_map(link, {"tool-1"}).status();
 }
 
 // The services whose defaults a file may claim, and those that only have examples.
