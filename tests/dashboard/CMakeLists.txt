@@ -24,7 +24,8 @@ set_tests_properties(dashboard_npm_install PROPERTIES
 
 add_executable(test_dashboard_rig test_dashboard_rig.cpp)
 target_link_libraries(test_dashboard_rig PRIVATE mwd::core mwd::common mwd::log_store
-  mwd::transport nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main mwd_warnings)
+  mwd::transport mwd::test_support nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main
+  mwd_warnings)
 target_compile_definitions(test_dashboard_rig PRIVATE
   MWD_BIN_DIR="$<TARGET_FILE_DIR:mwd-solver>" MWD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   MWD_DASHBOARD_NODE_DIR="${MWD_DASHBOARD_NODE_DIR}" MWD_NODE_EXECUTABLE="${MWD_NODE_EXECUTABLE}")
