@@ -118,11 +118,11 @@ core::Result<RunResult> run_path(const Context& ctx, PathKind path, int tools, i
     return Status{made_bus.status().code(), "bus: " + made_bus.status().message()};
   }
   std::unique_ptr<mwd::transport::MessageBus> bus = std::move(made_bus).value();
-  auto made_writer = bus->raw_sample_writer();
+  auto made_writer = bus->writer<mwd::transport::RawSampleMsg>();
   if (!made_writer.ok()) return made_writer.status();
   std::unique_ptr<mwd::transport::Writer<mwd::transport::RawSampleMsg>> writer =
       std::move(made_writer).value();
-  auto made_subscription = bus->subscribe_attitude(
+  auto made_subscription = bus->subscribe<mwd::transport::AttitudeMsg>(
       [&](const mwd::transport::AttitudeMsg& attitude, const mwd::transport::ReceiveInfo&) {
         const std::int64_t t_receive = mwd::runtime::wall_clock_ns();
         if (SampleLedger* l = ledger_ptr.load(std::memory_order_acquire)) {
@@ -277,7 +277,7 @@ core::Result<AcquisitionResult> run_acquisition(const Context& ctx, int tools, i
     return Status{made_bus.status().code(), "bus: " + made_bus.status().message()};
   }
   std::unique_ptr<mwd::transport::MessageBus> bus = std::move(made_bus).value();
-  auto made_subscription = bus->subscribe_raw_samples(
+  auto made_subscription = bus->subscribe<mwd::transport::RawSampleMsg>(
       [&](const mwd::transport::RawSampleMsg&, const mwd::transport::ReceiveInfo&) { ++received; });
   if (!made_subscription.ok()) return made_subscription.status();
   std::unique_ptr<mwd::transport::Subscription> subscription = std::move(made_subscription).value();
