@@ -13,7 +13,7 @@ mwd_add_unit_test(test_executables_cli SOURCES test_executables_cli.cpp LABEL un
 target_compile_definitions(test_executables_cli PRIVATE MWD_BIN_DIR="$<TARGET_FILE_DIR:mwd-solver>")
 add_dependencies(test_executables_cli mwd-acquisition mwd-solver mwd-gateway mwd-can-bridge
   mwd-rig-depth mwd-record mwd-replay mwd-calibrate mwd-log mwd-mcap mwd-monitor mwd-solve
-  mwd-survey mwd-turntable)
+  mwd-survey mwd-turntable mwd-field mwd-dashboard)
 if(MWD_BUILD_BENCHMARKS)  # bench/ comes later in the tree: its targets are not known yet
   add_dependencies(test_executables_cli mwd-bare-relay mwd-pipeline-latency)
   target_compile_definitions(test_executables_cli PRIVATE MWD_WITH_LATENCY_BENCH=1)

@@ -5,7 +5,7 @@
 
 #include <gtest/gtest.h>
 
-#include "../support/subprocess.hpp"
+#include "mwd/test/process.hpp"
 
 namespace mwd::test {
 namespace {
@@ -13,9 +13,10 @@ namespace {
 const std::vector<std::string>& executables() {
   static const std::vector<std::string> kExecutables = [] {
     std::vector<std::string> names{
-        "mwd-acquisition", "mwd-solver", "mwd-gateway",   "mwd-can-bridge", "mwd-rig-depth",
-        "mwd-record",      "mwd-replay", "mwd-calibrate", "mwd-log",        "mwd-mcap",
-        "mwd-monitor",     "mwd-solve",  "mwd-survey",    "mwd-turntable"};
+        "mwd-acquisition", "mwd-solver",    "mwd-gateway", "mwd-can-bridge",
+        "mwd-rig-depth",   "mwd-record",    "mwd-replay",  "mwd-calibrate",
+        "mwd-log",         "mwd-mcap",      "mwd-monitor", "mwd-solve",
+        "mwd-survey",      "mwd-turntable", "mwd-field",   "mwd-dashboard"};
 #ifdef MWD_WITH_LATENCY_BENCH
     names.insert(names.end(), {"mwd-bare-relay", "mwd-pipeline-latency"});
 #endif
@@ -56,8 +57,8 @@ TEST(ExecutablesCliTest, a_flag_no_executable_has_is_a_usage_error) {
 TEST(ExecutablesCliTest, every_service_takes_the_standard_flags) {
   for (const std::string& exe : executables()) {
     const ProcessResult help = run_process({bin_path(exe), "--help"});
-    const bool file_tool =
-        exe == "mwd-mcap" || exe == "mwd-solve" || exe == "mwd-survey" || exe == "mwd-turntable";
+    const bool file_tool = exe == "mwd-mcap" || exe == "mwd-solve" || exe == "mwd-survey" ||
+                           exe == "mwd-turntable" || exe == "mwd-field";
     if (file_tool) continue;  // no config file, no logger: CliApp only
     for (const char* flag : {"--config", "--log-level", "--version"}) {
       EXPECT_NE(help.out.find(flag), std::string::npos) << exe << " lacks " << flag;
