@@ -388,8 +388,13 @@ TEST_F(CanBridgeVmTest, a_candump_log_replayed_with_canplayer_gives_the_same_sam
 
   // WHEN a fresh bridge gets the log through canplayer
   listener.clear_samples();
+  const std::size_t health_before = listener.health_count();
   start_bridge();
-  std::this_thread::sleep_for(2s);  // discovery with the listener (no probe: the log is fixed)
+  // No probe sample (the log is fixed): the fresh bridge's own health reports show that the
+  // listener has discovered it, however long discovery takes on a loaded machine; a fixed wait
+  // lost the first replayed sample there.
+  ASSERT_TRUE(eventually([&] { return listener.health_count() >= health_before + 2; }, 30s, 50ms));
+  std::this_thread::sleep_for(300ms);
   const auto played = test::run_process({can_util("canplayer"), "-I", path("candump.log"),
                                          std::string(kInterface) + "=" + kInterface});
   ASSERT_EQ(played.exit_code, 0) << played.err;
