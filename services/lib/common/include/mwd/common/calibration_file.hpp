@@ -10,6 +10,7 @@
 namespace mwd::common {
 
 core::Result<core::MagCalibration> load_calibration_file(const std::string& path);
-core::Status save_calibration_file(const std::string& path, const core::MagCalibration& calibration);
+core::Status save_calibration_file(const std::string& path,
+                                   const core::MagCalibration& calibration);
 
 }  // namespace mwd::common
