@@ -234,6 +234,39 @@ TEST_F(RecordWriterTest, splits_by_log_time_duration) {
   EXPECT_EQ(counts, (std::vector<std::uint64_t>{2, 2, 1}));
 }
 
+TEST_F(RecordWriterTest, a_topics_log_time_never_runs_backwards_so_a_replay_keeps_the_order_taken) {
+  // GIVEN a writer for two topics
+  auto writer = RecordWriter::open(options("order.mcap"), two_topics(), 0);
+  ASSERT_TRUE(writer.ok());
+  // WHEN the first attitude taken carries a later reception time than the next two (it had
+  // none and was stamped when taken), and a raw sample arrives earlier than both
+  ASSERT_TRUE((*writer)->write(sample(1, 30, 5 * kSecond)).ok());
+  ASSERT_TRUE((*writer)->write(sample(1, 31, 4 * kSecond)).ok());
+  ASSERT_TRUE((*writer)->write(sample(1, 32, 6 * kSecond)).ok());
+  ASSERT_TRUE((*writer)->write(sample(0, 10, 3 * kSecond)).ok());
+  ASSERT_TRUE((*writer)->close().ok());
+  auto reader = mcap::Reader::open(path("order.mcap"));
+  ASSERT_TRUE(reader.ok());
+  // THEN in log-time order the attitudes come as taken (the second raised to the first's log
+  // time), and the other topic keeps its own, earlier, reception time
+  auto messages = read_all(reader.value());
+  ASSERT_EQ(messages.size(), 4u);
+  EXPECT_EQ(messages[0].channel->topic, "mwd/raw_sample");
+  EXPECT_EQ(messages[0].view.log_time_ns, static_cast<std::uint64_t>(3 * kSecond));
+  std::vector<std::uint32_t> sequences;
+  std::vector<std::uint64_t> log_times;
+  std::vector<std::uint8_t> tags;
+  for (std::size_t i = 1; i < messages.size(); ++i) {
+    EXPECT_EQ(messages[i].channel->topic, "mwd/attitude");
+    sequences.push_back(messages[i].view.sequence);
+    log_times.push_back(messages[i].view.log_time_ns);
+    tags.push_back(messages[i].data[5]);
+  }
+  EXPECT_EQ(sequences, (std::vector<std::uint32_t>{0, 1, 2}));
+  EXPECT_EQ(tags, (std::vector<std::uint8_t>{30, 31, 32}));
+  EXPECT_EQ(log_times, (std::vector<std::uint64_t>{5 * kSecond, 5 * kSecond, 6 * kSecond}));
+}
+
 TEST_F(RecordWriterTest, rejects_a_sample_of_a_topic_it_does_not_record) {
   auto writer = RecordWriter::open(options("x.mcap"), two_topics(), 0);
   ASSERT_TRUE(writer.ok());

@@ -1,5 +1,6 @@
 #include "mwd/recorder/record_writer.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <numeric>
@@ -19,6 +20,7 @@ RecordWriter::RecordWriter(RecordWriterOptions options, std::vector<RecordTopic>
     : options_(std::move(options)),
       topics_(std::move(topics)),
       sequences_(topics_.size(), 0),
+      last_log_ns_(topics_.size(), 0),
       written_(topics_.size(), 0) {}
 
 RecordWriter::~RecordWriter() {
@@ -101,12 +103,18 @@ core::Status RecordWriter::write(const ReceivedSample& sample) {
             "topic index " + std::to_string(sample.topic_index) + " is not recorded"};
   }
   if (!writer_) return {core::StatusCode::kIoError, "no open file (an earlier split failed)"};
-  if (auto status = roll_if_due(sample.reception_timestamp_ns); !status.ok()) return status;
-  if (file_start_log_ns_ < 0) file_start_log_ns_ = sample.reception_timestamp_ns;
+  // Readers play a file in log-time order: a topic's log time must not run backwards in the
+  // order its samples were taken, or the replay would swap them. Reception times can (a
+  // sample with no reception time is stamped when taken, after a later one that has one).
+  std::int64_t& last_log_ns = last_log_ns_[sample.topic_index];
+  const std::int64_t log_ns = std::max(sample.reception_timestamp_ns, last_log_ns);
+  last_log_ns = log_ns;
+  if (auto status = roll_if_due(log_ns); !status.ok()) return status;
+  if (file_start_log_ns_ < 0) file_start_log_ns_ = log_ns;
   mcap::MessageView message;
   message.channel_id = channel_ids_[sample.topic_index];
   message.sequence = sequences_[sample.topic_index];
-  message.log_time_ns = static_cast<std::uint64_t>(sample.reception_timestamp_ns);
+  message.log_time_ns = static_cast<std::uint64_t>(log_ns);
   message.publish_time_ns = static_cast<std::uint64_t>(sample.source_timestamp_ns);
   message.data = sample.data.data();
   message.size = sample.data.size();

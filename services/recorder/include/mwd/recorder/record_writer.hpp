@@ -1,9 +1,10 @@
 #pragma once
 // Writes received samples to MCAP files as eProsima DDS Record & Replay does: one schema per
 // type (encoding "omgidl", data = the IDL text), one channel per topic (encoding "cdr", QoS in
-// the metadata), log time = reception time, publish time = source time, Message.sequence = a
-// per-channel counter that runs on across split files. A chunk is flushed to disk at least
-// every flush_interval, so a recorder killed without warning loses at most that much.
+// the metadata), log time = reception time (raised to the topic's previous log time where
+// reception times run backwards, so a replay keeps the order taken), publish time = source time,
+// Message.sequence = a per-channel counter that runs on across split files. A chunk is flushed to
+// disk at least every flush_interval, so a recorder killed without warning loses at most that much.
 //
 // Splitting: with split_size_bytes or split_duration_ns set, the files are
 // <stem>-000<ext>, <stem>-001<ext>, ...; each file carries every schema and channel.
@@ -74,6 +75,7 @@ class RecordWriter {
   std::unique_ptr<mcap::Writer> writer_;
   std::vector<std::uint16_t> channel_ids_;
   std::vector<std::uint32_t> sequences_;
+  std::vector<std::int64_t> last_log_ns_;  // per topic: log times never run backwards
   std::vector<std::uint64_t> written_;
   std::vector<std::string> files_;
   std::int64_t file_start_log_ns_ = -1;  // log time of the current file's first message
