@@ -6,12 +6,12 @@
 
 #include "mwd/acquisition/acquisition_service.hpp"
 #include "mwd/acquisition/hardware_source.hpp"
-#include "mwd/acquisition/scenario.hpp"
 #include "mwd/acquisition/service_config.hpp"
 #include "mwd/acquisition/simulator_source.hpp"
 #include "mwd/can/can_output_bus.hpp"
 #include "mwd/can/socketcan_port.hpp"
 #include "mwd/runtime/clock.hpp"
+#include "mwd/scenario/scenario.hpp"
 #include "mwd/service/bus_options.hpp"
 #include "mwd/service/service_app.hpp"
 
@@ -86,16 +86,16 @@ int main(int argc, char** argv) {
 
   // Sources before the bus: a missing device stops the service before DDS starts.
   std::vector<std::unique_ptr<acquisition::SampleSource>> sources;
-  std::shared_ptr<const acquisition::Scenario> scenario;
+  std::shared_ptr<const scenario::Scenario> scenario;
   double rate = 0.0;
   if (config.source == acquisition::SourceKind::kSimulator) {
-    auto loaded = config.scenario.empty() ? acquisition::load_embedded_demo_scenario()
-                                          : acquisition::load_scenario_file(config.scenario);
+    auto loaded = config.scenario.empty() ? scenario::load_embedded_demo_scenario()
+                                          : scenario::load_scenario_file(config.scenario);
     if (!loaded.ok()) return fail(kExitUsage, loaded.status().message());
-    acquisition::Scenario s = std::move(loaded).value();
+    scenario::Scenario s = std::move(loaded).value();
     if (config.rate_hz) s.rate_hz = *config.rate_hz;  // the truth follows the rate used
     rate = s.rate_hz;
-    scenario = std::make_shared<const acquisition::Scenario>(std::move(s));
+    scenario = std::make_shared<const scenario::Scenario>(std::move(s));
     auto made =
         acquisition::make_simulator_sources(scenario, config.tools, runtime::wall_clock_ns());
     if (!made.ok()) return fail(kExitUsage, made.status().message());

@@ -10,11 +10,11 @@
 #include <optional>
 #include <string>
 
-#include "mwd/acquisition/scenario.hpp"
 #include "mwd/depth/drilling_profile.hpp"
 #include "mwd/runtime/clock.hpp"
 #include "mwd/runtime/peer_text.hpp"
 #include "mwd/runtime/yaml_config.hpp"
+#include "mwd/scenario/scenario.hpp"
 #include "mwd/service/bus_options.hpp"
 #include "mwd/service/service_app.hpp"
 
@@ -105,11 +105,11 @@ int main(int argc, char** argv) {
   auto log = logger.value();
 
   // The simulated tool, before DDS starts: a bad scenario stops here.
-  std::optional<acquisition::Scenario> scenario;
-  const acquisition::ToolProgram* program = nullptr;
+  std::optional<scenario::Scenario> scenario;
+  const scenario::ToolProgram* program = nullptr;
   if (!set_depth && !manual) {
-    auto loaded = scenario_path.empty() ? acquisition::load_embedded_demo_scenario()
-                                        : acquisition::load_scenario_file(scenario_path);
+    auto loaded = scenario_path.empty() ? scenario::load_embedded_demo_scenario()
+                                        : scenario::load_scenario_file(scenario_path);
     if (!loaded.ok()) return fail(kExitUsage, loaded.status().message());
     scenario = std::move(loaded).value();
     program = tool.empty() ? &scenario->tools.front() : scenario->find_tool(tool);

@@ -15,7 +15,7 @@ node_dir="$build/tests/dashboard-node"
 work="$(mktemp -d)"
 domain=$((150 + $$ % 50))
 port=$((20000 + $$ % 20000))
-qos="$root/deploy/fastdds/mwd_test_loopback.xml"
+qos="${MWD_BENCH_QOS:-$root/deploy/fastdds/mwd_single_host.xml}"
 sh "$root/tests/dashboard/install.sh" "$root/tests/dashboard" "$node_dir" >/dev/null
 
 {

@@ -2,13 +2,14 @@
 
 #include <cstdio>
 
-#include "mwd/acquisition/linux_bus.hpp"
+#include "mwd/drivers/linux_bus.hpp"
 #include "mwd/runtime/clock.hpp"
 
 namespace mwd::acquisition {
 
-HardwareSource::HardwareSource(std::unique_ptr<SpiBus> spi, std::unique_ptr<I2cBus> i2c,
-                               std::string tool_id, WallClock clock)
+HardwareSource::HardwareSource(std::unique_ptr<drivers::SpiBus> spi,
+                               std::unique_ptr<drivers::I2cBus> i2c, std::string tool_id,
+                               WallClock clock)
     : spi_(std::move(spi)),
       i2c_(std::move(i2c)),
       inclinometer_(*spi_),
@@ -16,10 +17,9 @@ HardwareSource::HardwareSource(std::unique_ptr<SpiBus> spi, std::unique_ptr<I2cB
       tool_id_(std::move(tool_id)),
       clock_(clock ? std::move(clock) : WallClock{runtime::wall_clock_ns}) {}
 
-core::Result<std::unique_ptr<HardwareSource>> HardwareSource::create(std::unique_ptr<SpiBus> spi,
-                                                                     std::unique_ptr<I2cBus> i2c,
-                                                                     const HardwareConfig& config,
-                                                                     WallClock clock) {
+core::Result<std::unique_ptr<HardwareSource>> HardwareSource::create(
+    std::unique_ptr<drivers::SpiBus> spi, std::unique_ptr<drivers::I2cBus> i2c,
+    const HardwareConfig& config, WallClock clock) {
   if (config.tool_id.empty()) {
     return core::Status{core::StatusCode::kInvalidArgument, "hardware.tool_id must not be empty"};
   }
@@ -34,14 +34,14 @@ core::Result<std::unique_ptr<HardwareSource>> HardwareSource::create(std::unique
 
 core::Result<std::unique_ptr<HardwareSource>> HardwareSource::open(const HardwareConfig& config) {
   // Checked before any device is touched, so a bad config never half-initialises a sensor.
-  if (auto rate = hmc5843::rate_code_for(config.rate_hz); !rate.ok()) return rate.status();
-  if (auto gain = hmc5843::counts_per_gauss(config.gain); !gain.ok()) return gain.status();
-  SpiOptions spi_options;
+  if (auto rate = drivers::hmc5843::rate_code_for(config.rate_hz); !rate.ok()) return rate.status();
+  if (auto gain = drivers::hmc5843::counts_per_gauss(config.gain); !gain.ok()) return gain.status();
+  drivers::SpiOptions spi_options;
   spi_options.device = config.spi_device;
   spi_options.speed_hz = config.spi_speed_hz;
-  auto spi = open_spi_bus(spi_options);
+  auto spi = drivers::open_spi_bus(spi_options);
   if (!spi.ok()) return spi.status();
-  auto i2c = open_i2c_bus(config.i2c_device, config.i2c_address);
+  auto i2c = drivers::open_i2c_bus(config.i2c_device, config.i2c_address);
   if (!i2c.ok()) return i2c.status();
   return create(std::move(spi).value(), std::move(i2c).value(), config);
 }

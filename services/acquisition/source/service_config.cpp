@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "mwd/acquisition/linux_bus.hpp"
+#include "mwd/drivers/linux_bus.hpp"
 #include "mwd/runtime/peer_text.hpp"
 #include "mwd/runtime/yaml_config.hpp"
 
@@ -108,18 +108,18 @@ core::Status validate_service_config(const ServiceConfig& config, const std::str
   if (config.source != SourceKind::kHardware) return {};
   const HardwareConfig& hw = config.hardware;
   const double rate = config.rate_hz.value_or(hw.rate_hz);
-  if (auto code = hmc5843::rate_code_for(rate); !code.ok()) {
+  if (auto code = drivers::hmc5843::rate_code_for(rate); !code.ok()) {
     return invalid(where + (config.rate_hz ? ".rate_hz: " : ".hardware.rate_hz: ") +
                    code.status().message());
   }
-  if (hw.spi_speed_hz == 0 || hw.spi_speed_hz > kMaxSpiSpeedHz) {
+  if (hw.spi_speed_hz == 0 || hw.spi_speed_hz > drivers::kMaxSpiSpeedHz) {
     return invalid(where + ".hardware.spi_speed_hz: must be in 1.." +
-                   std::to_string(kMaxSpiSpeedHz));
+                   std::to_string(drivers::kMaxSpiSpeedHz));
   }
   if (hw.i2c_address < 0x03 || hw.i2c_address > 0x77) {
     return invalid(where + ".hardware.i2c_address: must be a 7-bit address in 0x03..0x77");
   }
-  if (auto gain = hmc5843::counts_per_gauss(hw.gain); !gain.ok()) {
+  if (auto gain = drivers::hmc5843::counts_per_gauss(hw.gain); !gain.ok()) {
     return invalid(where + ".hardware.gain: " + gain.status().message());
   }
   if (hw.tool_id.empty()) return invalid(where + ".hardware.tool_id: must not be empty");

@@ -21,17 +21,18 @@ transport::RawSampleMsg to_raw_sample(const core::SimulatedSample& sample,
   return msg;
 }
 
-SimulatorSource::SimulatorSource(std::shared_ptr<const Scenario> scenario,
-                                 const ToolProgram* program, std::int64_t start_ns)
+SimulatorSource::SimulatorSource(std::shared_ptr<const scenario::Scenario> scenario,
+                                 const scenario::ToolProgram* program, std::int64_t start_ns)
     : scenario_(std::move(scenario)),
       program_(program),
       start_ns_(start_ns),
-      simulator_(scenario_->earth, errors_for_tool(*scenario_, program->tool_id)) {}
+      simulator_(scenario_->earth, scenario::errors_for_tool(*scenario_, program->tool_id)) {}
 
 core::Result<std::unique_ptr<SimulatorSource>> SimulatorSource::create(
-    std::shared_ptr<const Scenario> scenario, const std::string& tool_id, std::int64_t start_ns) {
+    std::shared_ptr<const scenario::Scenario> scenario, const std::string& tool_id,
+    std::int64_t start_ns) {
   if (!scenario) return core::Status{core::StatusCode::kInvalidArgument, "no scenario"};
-  const ToolProgram* program = scenario->find_tool(tool_id);
+  const scenario::ToolProgram* program = scenario->find_tool(tool_id);
   if (program == nullptr) {
     return core::Status{core::StatusCode::kInvalidArgument,
                         scenario->origin + ": no tool '" + tool_id + "' in the scenario"};
@@ -48,21 +49,22 @@ core::Result<std::optional<transport::RawSampleMsg>> SimulatorSource::read(
                             std::to_string(sequence) + ", expected " +
                             std::to_string(next_sequence_)};
   }
-  const auto attitude = attitude_at(*program_, sample_time_s(*scenario_, sequence));
+  const auto attitude = attitude_at(*program_, scenario::sample_time_s(*scenario_, sequence));
   if (!attitude) return std::optional<transport::RawSampleMsg>{};
   transport::RawSampleMsg msg =
       to_raw_sample(simulator_.sample(*attitude), simulator_.errors(), scenario_->temperature_c);
   msg.tool_id = program_->tool_id;
   msg.sequence = sequence;
-  msg.t_sample_ns = start_ns_ + static_cast<std::int64_t>(
-                                    std::llround(sample_time_s(*scenario_, sequence) * 1e9));
+  msg.t_sample_ns =
+      start_ns_ +
+      static_cast<std::int64_t>(std::llround(scenario::sample_time_s(*scenario_, sequence) * 1e9));
   ++next_sequence_;
   return std::optional<transport::RawSampleMsg>{std::move(msg)};
 }
 
 core::Result<std::vector<std::unique_ptr<SampleSource>>> make_simulator_sources(
-    const std::shared_ptr<const Scenario>& scenario, const std::vector<std::string>& tools,
-    std::int64_t start_ns) {
+    const std::shared_ptr<const scenario::Scenario>& scenario,
+    const std::vector<std::string>& tools, std::int64_t start_ns) {
   std::vector<std::string> ids = tools;
   if (ids.empty()) {
     for (const auto& tool : scenario->tools) ids.push_back(tool.tool_id);
@@ -86,8 +88,9 @@ std::string truth_csv_header() {
   return "tool,sequence,t_sample_ns,inclination_deg,azimuth_magnetic_deg,toolface_deg\n";
 }
 
-std::string truth_csv_row(const Scenario& scenario, const transport::RawSampleMsg& sample) {
-  const auto truth = true_attitude_at(scenario, sample.tool_id, sample.sequence);
+std::string truth_csv_row(const scenario::Scenario& scenario,
+                          const transport::RawSampleMsg& sample) {
+  const auto truth = scenario::true_attitude_at(scenario, sample.tool_id, sample.sequence);
   if (!truth) return {};
   char numbers[160];
   std::snprintf(numbers, sizeof numbers, ",%.6f,%.6f,%.6f\n", truth->inclination_deg,

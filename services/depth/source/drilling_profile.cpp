@@ -7,16 +7,16 @@ namespace mwd::depth {
 namespace {
 
 // Seconds of drilling (ramps and spins) in the first t_s seconds of one pass of the program.
-double drilling_seconds(const acquisition::ToolProgram& program, double t_s) {
+double drilling_seconds(const scenario::ToolProgram& program, double t_s) {
   double drilled = 0.0;
   double start = 0.0;
-  for (const acquisition::AttitudeSegment& segment : program.segments) {
+  for (const scenario::AttitudeSegment& segment : program.segments) {
     if (t_s <= start) break;
     const double into = t_s - start;
     // A hold segment: ramp (drilling), then hold (still). A spin: ramp, then spin (drilling).
     const double ramp = std::min(into, segment.ramp_s);
     drilled += ramp;
-    if (segment.kind == acquisition::AttitudeSegment::Kind::kSpin) {
+    if (segment.kind == scenario::AttitudeSegment::Kind::kSpin) {
       drilled += std::clamp(into - segment.ramp_s, 0.0, segment.spin_s());
     }
     start += segment.duration_s();
@@ -37,14 +37,14 @@ core::Status check_profile(const DrillingProfile& profile) {
   return {};
 }
 
-double bit_depth_at(const acquisition::ToolProgram& program, double t_s,
+double bit_depth_at(const scenario::ToolProgram& program, double t_s,
                     const DrillingProfile& profile) {
   const double cycle = program.duration_s();
   const double t = std::max(t_s, 0.0);
   double drilled_s = 0.0;
   if (cycle <= 0.0) {
     drilled_s = 0.0;
-  } else if (program.at_end == acquisition::AtEnd::kLoop) {
+  } else if (program.at_end == scenario::AtEnd::kLoop) {
     const double cycles = std::floor(t / cycle);
     drilled_s =
         cycles * drilling_seconds(program, cycle) + drilling_seconds(program, t - cycles * cycle);

@@ -1,8 +1,8 @@
-# The acquisition library: drivers on fake buses, scenarios, the service on the in-process bus.
+# The acquisition library: the hardware source on fake buses, the service on the in-process bus.
 mwd_add_unit_test(test_acquisition
-  SOURCES test_adis16209.cpp test_hmc5843.cpp test_scenario.cpp test_acquisition_service.cpp
-          test_hardware_source.cpp test_service_config.cpp
+  SOURCES test_acquisition_service.cpp test_hardware_source.cpp test_service_config.cpp
   LIBS mwd::acquisition)
+target_include_directories(test_acquisition PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../drivers)
 target_compile_definitions(test_acquisition PRIVATE
   MWD_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/deploy/scenarios")
 

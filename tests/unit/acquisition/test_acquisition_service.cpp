@@ -55,10 +55,10 @@ struct Recorder {
   }
 };
 
-std::shared_ptr<const Scenario> three_tools() {
-  auto s = load_scenario_file(std::string(MWD_SCENARIO_DIR) + "/three_tools.yaml");
+std::shared_ptr<const scenario::Scenario> three_tools() {
+  auto s = scenario::load_scenario_file(std::string(MWD_SCENARIO_DIR) + "/three_tools.yaml");
   EXPECT_TRUE(s.ok()) << s.status().message();
-  return std::make_shared<const Scenario>(std::move(s).value());
+  return std::make_shared<const scenario::Scenario>(std::move(s).value());
 }
 
 class AcquisitionServiceTest : public ::testing::Test {
@@ -88,12 +88,12 @@ TEST_F(AcquisitionServiceTest, simulated_tools_publish_gap_free_sequences_equal_
     const auto& samples = by_tool[id];
     ASSERT_EQ(samples.size(), 40u) << id;
     // AND every value equals a fresh SensorSimulator fed the true attitudes in order
-    core::SensorSimulator reference(scenario->earth, errors_for_tool(*scenario, id));
+    core::SensorSimulator reference(scenario->earth, scenario::errors_for_tool(*scenario, id));
     for (std::uint64_t seq = 0; seq < samples.size(); ++seq) {
       const auto& msg = samples[seq];
       EXPECT_EQ(msg.sequence, seq);
       EXPECT_EQ(msg.t_sample_ns, kStart + static_cast<std::int64_t>(seq) * 200'000'000);
-      const auto truth = true_attitude_at(*scenario, id, seq);
+      const auto truth = scenario::true_attitude_at(*scenario, id, seq);
       ASSERT_TRUE(truth.has_value());
       const core::SimulatedSample expected = reference.sample(*truth);
       EXPECT_EQ(msg.alpha_x_deg, expected.inclinometer.alpha_x_deg) << id << " #" << seq;

@@ -4,20 +4,20 @@
 
 #include "fake_buses.hpp"
 #include "mwd/acquisition/hardware_source.hpp"
-#include "mwd/acquisition/linux_bus.hpp"
+#include "mwd/drivers/linux_bus.hpp"
 
 namespace mwd::acquisition {
 namespace {
 
-using test::FakeAdisBus;
-using test::FakeI2cBus;
+using drivers::test::FakeAdisBus;
+using drivers::test::FakeI2cBus;
 
 class HardwareSourceTest : public ::testing::Test {
  protected:
   void SetUp() override {
     spi = std::make_unique<FakeAdisBus>();
     i2c = std::make_unique<FakeI2cBus>();
-    spi->registers[adis16209::kSupplyOut] = 0x8000 | 10813;
+    spi->registers[drivers::adis16209::kSupplyOut] = 0x8000 | 10813;
     i2c->set_identity();
   }
   std::unique_ptr<FakeAdisBus> spi;
@@ -28,9 +28,9 @@ TEST_F(HardwareSourceTest, combines_both_sensors_into_one_raw_sample) {
   // GIVEN 10 deg / -2.5 deg, 72 degC and counts (500, -300, 1200)
   FakeAdisBus& adis = *spi;
   FakeI2cBus& hmc = *i2c;
-  adis.registers[adis16209::kXInclOut] = 0x8000 | 400;
-  adis.registers[adis16209::kYInclOut] = 0x8000 | (0x4000 - 100);
-  adis.registers[adis16209::kTempOut] = 0x8000 | 1178;
+  adis.registers[drivers::adis16209::kXInclOut] = 0x8000 | 400;
+  adis.registers[drivers::adis16209::kYInclOut] = 0x8000 | (0x4000 - 100);
+  adis.registers[drivers::adis16209::kTempOut] = 0x8000 | 1178;
   hmc.set_counts(500, -300, 1200);
   HardwareConfig config;
   config.tool_id = "rig-tool";
@@ -60,9 +60,9 @@ TEST_F(HardwareSourceTest, combines_both_sensors_into_one_raw_sample) {
 TEST_F(HardwareSourceTest, alarm_and_overflow_reach_the_status_fields_and_the_detail) {
   FakeAdisBus& adis = *spi;
   FakeI2cBus& hmc = *i2c;
-  adis.registers[adis16209::kXInclOut] = 0x8000 | 0x4000;  // EA
-  adis.registers[adis16209::kYInclOut] = 0x0000;           // stale
-  adis.registers[adis16209::kStatus] = adis16209::kStatusSpiFailure;
+  adis.registers[drivers::adis16209::kXInclOut] = 0x8000 | 0x4000;  // EA
+  adis.registers[drivers::adis16209::kYInclOut] = 0x0000;           // stale
+  adis.registers[drivers::adis16209::kStatus] = drivers::adis16209::kStatusSpiFailure;
   hmc.set_counts(-4096, 0, 0);
   auto source = HardwareSource::create(std::move(spi), std::move(i2c), HardwareConfig{});
   ASSERT_TRUE(source.ok());
@@ -103,11 +103,12 @@ TEST_F(HardwareSourceTest, rate_above_fifty_hz_fails_before_opening_devices) {
 }
 
 TEST_F(HardwareSourceTest, linux_buses_check_their_arguments) {
-  SpiOptions fast;
+  drivers::SpiOptions fast;
   fast.speed_hz = 2'000'000;
-  EXPECT_EQ(open_spi_bus(fast).status().code(), core::StatusCode::kInvalidArgument);
-  EXPECT_EQ(open_i2c_bus("/dev/i2c-1", 0x80).status().code(), core::StatusCode::kInvalidArgument);
-  auto missing = open_i2c_bus("/dev/i2c-does-not-exist", 0x1E);
+  EXPECT_EQ(drivers::open_spi_bus(fast).status().code(), core::StatusCode::kInvalidArgument);
+  EXPECT_EQ(drivers::open_i2c_bus("/dev/i2c-1", 0x80).status().code(),
+            core::StatusCode::kInvalidArgument);
+  auto missing = drivers::open_i2c_bus("/dev/i2c-does-not-exist", 0x1E);
   EXPECT_EQ(missing.status().code(), core::StatusCode::kIoError);
   EXPECT_NE(missing.status().message().find("does not exist"), std::string::npos);
 }

@@ -12,7 +12,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "mwd/acquisition/scenario.hpp"
+#include "mwd/scenario/scenario.hpp"
 #include "mwd/test/process.hpp"
 
 namespace mwd::acquisition {
@@ -85,7 +85,7 @@ TEST_F(MwdAcquisitionTest, counted_simulator_run_writes_the_true_attitude_of_eve
   std::string line;
   std::getline(in, line);
   EXPECT_EQ(line, "tool,sequence,t_sample_ns,inclination_deg,azimuth_magnetic_deg,toolface_deg");
-  auto scenario = load_embedded_demo_scenario();
+  auto scenario = scenario::load_embedded_demo_scenario();
   ASSERT_TRUE(scenario.ok());
   scenario.value().rate_hz = 200.0;
   int rows = 0;
@@ -100,7 +100,7 @@ TEST_F(MwdAcquisitionTest, counted_simulator_run_writes_the_true_attitude_of_eve
     std::getline(cells, tf, ',');
     EXPECT_EQ(tool, "tool-1");
     EXPECT_EQ(std::stoull(seq), static_cast<unsigned long long>(rows));
-    const auto truth = true_attitude_at(scenario.value(), "tool-1", std::stoull(seq));
+    const auto truth = scenario::true_attitude_at(scenario.value(), "tool-1", std::stoull(seq));
     ASSERT_TRUE(truth.has_value());
     EXPECT_NEAR(std::stod(inc), truth->inclination_deg, 1e-6);
     EXPECT_NEAR(std::stod(az), truth->azimuth_magnetic_deg, 1e-6);

@@ -9,19 +9,19 @@
 namespace mwd::depth {
 namespace {
 
-acquisition::ToolProgram program(acquisition::AtEnd at_end) {
-  acquisition::ToolProgram p;
+scenario::ToolProgram program(scenario::AtEnd at_end) {
+  scenario::ToolProgram p;
   p.tool_id = "tool-1";
   p.at_end = at_end;
-  acquisition::AttitudeSegment still;
+  scenario::AttitudeSegment still;
   still.inclination_deg = 30;
   still.hold_s = 100;  // 0..100 s: still
-  acquisition::AttitudeSegment build;
+  scenario::AttitudeSegment build;
   build.inclination_deg = 40;
   build.ramp_s = 360;  // 100..460 s: drilling
   build.hold_s = 40;   // 460..500 s: still
-  acquisition::AttitudeSegment spin;
-  spin.kind = acquisition::AttitudeSegment::Kind::kSpin;
+  scenario::AttitudeSegment spin;
+  spin.kind = scenario::AttitudeSegment::Kind::kSpin;
   spin.inclination_deg = 40;
   spin.toolface_deg = 0;
   spin.toolface_to_deg = 360;
@@ -36,7 +36,7 @@ class DrillingProfileTest : public ::testing::Test {
 };
 
 TEST_F(DrillingProfileTest, depth_stands_still_while_the_attitude_holds) {
-  const auto p = program(acquisition::AtEnd::kStop);
+  const auto p = program(scenario::AtEnd::kStop);
   EXPECT_DOUBLE_EQ(bit_depth_at(p, 0, profile_), 1000.0);
   EXPECT_DOUBLE_EQ(bit_depth_at(p, 99, profile_), 1000.0);
   EXPECT_DOUBLE_EQ(bit_depth_at(p, 460, profile_), 1003.6);
@@ -44,7 +44,7 @@ TEST_F(DrillingProfileTest, depth_stands_still_while_the_attitude_holds) {
 }
 
 TEST_F(DrillingProfileTest, depth_grows_at_the_rate_of_penetration_while_drilling) {
-  const auto p = program(acquisition::AtEnd::kStop);
+  const auto p = program(scenario::AtEnd::kStop);
   EXPECT_NEAR(bit_depth_at(p, 280, profile_), 1001.8, 1e-9);  // half the build
   EXPECT_NEAR(bit_depth_at(p, 680, profile_), 1005.4, 1e-9);  // half the spin
   EXPECT_NEAR(bit_depth_at(p, 860, profile_), 1007.2, 1e-9);
@@ -52,7 +52,7 @@ TEST_F(DrillingProfileTest, depth_grows_at_the_rate_of_penetration_while_drillin
 }
 
 TEST_F(DrillingProfileTest, a_looping_program_drills_on_every_cycle) {
-  const auto p = program(acquisition::AtEnd::kLoop);
+  const auto p = program(scenario::AtEnd::kLoop);
   EXPECT_NEAR(bit_depth_at(p, 860 + 50, profile_), 1007.2, 1e-9);  // the next cycle's hold
   EXPECT_NEAR(bit_depth_at(p, 2 * 860 + 280, profile_), 1000.0 + 2 * 7.2 + 1.8, 1e-9);
 }

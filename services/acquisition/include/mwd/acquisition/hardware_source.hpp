@@ -13,10 +13,10 @@
 #include <memory>
 #include <string>
 
-#include "mwd/acquisition/adis16209.hpp"
-#include "mwd/acquisition/bus.hpp"
-#include "mwd/acquisition/hmc5843.hpp"
 #include "mwd/acquisition/sample_source.hpp"
+#include "mwd/drivers/adis16209.hpp"
+#include "mwd/drivers/bus.hpp"
+#include "mwd/drivers/hmc5843.hpp"
 
 namespace mwd::acquisition {
 
@@ -24,10 +24,10 @@ struct HardwareConfig {
   std::string spi_device = "/dev/spidev0.0";
   std::uint32_t spi_speed_hz = 1000000;
   std::string i2c_device = "/dev/i2c-1";
-  int i2c_address = hmc5843::kDefaultAddress;
+  int i2c_address = drivers::hmc5843::kDefaultAddress;
   std::string tool_id = "tool-1";
   double rate_hz = 10.0;
-  int gain = hmc5843::kDefaultGain;
+  int gain = drivers::hmc5843::kDefaultGain;
 };
 
 class HardwareSource final : public SampleSource {
@@ -37,8 +37,8 @@ class HardwareSource final : public SampleSource {
   // Opens both devices and initialises both sensors at rate_hz.
   static core::Result<std::unique_ptr<HardwareSource>> open(const HardwareConfig& config);
   // On buses already open (tests hand in fakes).
-  static core::Result<std::unique_ptr<HardwareSource>> create(std::unique_ptr<SpiBus> spi,
-                                                              std::unique_ptr<I2cBus> i2c,
+  static core::Result<std::unique_ptr<HardwareSource>> create(std::unique_ptr<drivers::SpiBus> spi,
+                                                              std::unique_ptr<drivers::I2cBus> i2c,
                                                               const HardwareConfig& config,
                                                               WallClock clock = {});
 
@@ -48,13 +48,13 @@ class HardwareSource final : public SampleSource {
   std::string detail() const override;
 
  private:
-  HardwareSource(std::unique_ptr<SpiBus> spi, std::unique_ptr<I2cBus> i2c, std::string tool_id,
-                 WallClock clock);
+  HardwareSource(std::unique_ptr<drivers::SpiBus> spi, std::unique_ptr<drivers::I2cBus> i2c,
+                 std::string tool_id, WallClock clock);
 
-  std::unique_ptr<SpiBus> spi_;
-  std::unique_ptr<I2cBus> i2c_;
-  Adis16209 inclinometer_;
-  Hmc5843 magnetometer_;
+  std::unique_ptr<drivers::SpiBus> spi_;
+  std::unique_ptr<drivers::I2cBus> i2c_;
+  drivers::Adis16209 inclinometer_;
+  drivers::Hmc5843 magnetometer_;
   std::string tool_id_;
   WallClock clock_;
   std::uint64_t stale_inclinometer_ = 0;

@@ -8,8 +8,8 @@
 // What can fail: check_profile() refuses (kInvalidArgument) a start depth or rate that is not a
 // finite number >= 0.
 
-#include "mwd/acquisition/scenario.hpp"
 #include "mwd/core/status.hpp"
+#include "mwd/scenario/scenario.hpp"
 
 namespace mwd::depth {
 
@@ -22,7 +22,7 @@ core::Status check_profile(const DrillingProfile& profile);
 
 // The bit depth t_s seconds after the program's start (a looping program drills on each
 // cycle; a stopped or held program keeps its last depth).
-double bit_depth_at(const acquisition::ToolProgram& program, double t_s,
+double bit_depth_at(const scenario::ToolProgram& program, double t_s,
                     const DrillingProfile& profile);
 
 }  // namespace mwd::depth

@@ -7,9 +7,9 @@
 #include <map>
 #include <vector>
 
-#include "mwd/acquisition/bus.hpp"
+#include "mwd/drivers/bus.hpp"
 
-namespace mwd::acquisition::test {
+namespace mwd::drivers::test {
 
 class FakeAdisBus final : public SpiBus {
  public:
@@ -99,4 +99,4 @@ class FakeI2cBus final : public I2cBus {
   }
 };
 
-}  // namespace mwd::acquisition::test
+}  // namespace mwd::drivers::test

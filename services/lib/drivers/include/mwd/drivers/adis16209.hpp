@@ -43,10 +43,10 @@
 #include <array>
 #include <cstdint>
 
-#include "mwd/acquisition/bus.hpp"
 #include "mwd/core/sensor_reading.hpp"
+#include "mwd/drivers/bus.hpp"
 
-namespace mwd::acquisition {
+namespace mwd::drivers {
 
 namespace adis16209 {
 inline constexpr std::uint8_t kSupplyOut = 0x02;
@@ -140,4 +140,4 @@ class Adis16209 {
   double supply_v_ = 0.0;
 };
 
-}  // namespace mwd::acquisition
+}  // namespace mwd::drivers

@@ -29,10 +29,10 @@
 #include <array>
 #include <cstdint>
 
-#include "mwd/acquisition/bus.hpp"
 #include "mwd/core/sensor_reading.hpp"
+#include "mwd/drivers/bus.hpp"
 
-namespace mwd::acquisition {
+namespace mwd::drivers {
 
 namespace hmc5843 {
 inline constexpr int kDefaultAddress = 0x1E;
@@ -104,4 +104,4 @@ class Hmc5843 {
   double counts_per_gauss_ = hmc5843::kCountsPerGauss[hmc5843::kDefaultGain];
 };
 
-}  // namespace mwd::acquisition
+}  // namespace mwd::drivers

@@ -2,9 +2,9 @@
 #include <gtest/gtest.h>
 
 #include "fake_buses.hpp"
-#include "mwd/acquisition/adis16209.hpp"
+#include "mwd/drivers/adis16209.hpp"
 
-namespace mwd::acquisition {
+namespace mwd::drivers {
 namespace {
 
 using test::FakeAdisBus;
@@ -153,4 +153,4 @@ TEST_F(Adis16209Test, clear_status_writes_glob_cmd_bit_four) {
 }
 
 }  // namespace
-}  // namespace mwd::acquisition
+}  // namespace mwd::drivers

@@ -1,4 +1,4 @@
-#include "mwd/acquisition/linux_bus.hpp"
+#include "mwd/drivers/linux_bus.hpp"
 
 #include <fcntl.h>
 #include <linux/i2c-dev.h>
@@ -9,7 +9,7 @@
 #include <cerrno>
 #include <cstring>
 
-namespace mwd::acquisition {
+namespace mwd::drivers {
 namespace {
 
 core::Status io_error(const std::string& what, int err) {
@@ -154,4 +154,4 @@ core::Result<std::unique_ptr<I2cBus>> open_i2c_bus(const std::string& device, in
   return std::unique_ptr<I2cBus>(std::move(bus));
 }
 
-}  // namespace mwd::acquisition
+}  // namespace mwd::drivers

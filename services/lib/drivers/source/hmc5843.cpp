@@ -1,10 +1,10 @@
-#include "mwd/acquisition/hmc5843.hpp"
+#include "mwd/drivers/hmc5843.hpp"
 
 #include <cctype>
 #include <cstdio>
 #include <string>
 
-namespace mwd::acquisition {
+namespace mwd::drivers {
 
 namespace hmc5843 {
 core::Result<std::uint8_t> rate_code_for(double rate_hz) {
@@ -88,4 +88,4 @@ core::Result<Hmc5843Sample> Hmc5843::read_sample() {
   return sample;
 }
 
-}  // namespace mwd::acquisition
+}  // namespace mwd::drivers

@@ -5,9 +5,9 @@
 #include <fstream>
 #include <sstream>
 
-#include "mwd/acquisition/scenario.hpp"
+#include "mwd/scenario/scenario.hpp"
 
-namespace mwd::acquisition {
+namespace mwd::scenario {
 namespace {
 
 const std::string kMinimal = R"(
@@ -330,4 +330,4 @@ TEST_F(AttitudeProgramTest, noise_seed_depends_on_scenario_seed_and_tool_id_only
 }
 
 }  // namespace
-}  // namespace mwd::acquisition
+}  // namespace mwd::scenario

@@ -12,7 +12,7 @@
 
 #include "mwd/core/status.hpp"
 
-namespace mwd::acquisition {
+namespace mwd::drivers {
 
 // A full-duplex SPI device. Each call is one chip-select frame: the chip select is asserted
 // for the whole call and released after it (the ADIS16209 needs it released between words).
@@ -37,4 +37,4 @@ class I2cBus {
                                                                  std::size_t count) = 0;
 };
 
-}  // namespace mwd::acquisition
+}  // namespace mwd::drivers

@@ -1,15 +1,15 @@
-#include "mwd/acquisition/scenario.hpp"
+#include "mwd/scenario/scenario.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <set>
 
-#include "mwd/acquisition/hmc5843.hpp"
 #include "mwd/core/angles.hpp"
+#include "mwd/drivers/hmc5843.hpp"
 #include "mwd/runtime/peer_text.hpp"
 #include "mwd/runtime/yaml_config.hpp"
 
-namespace mwd::acquisition {
+namespace mwd::scenario {
 namespace {
 
 using core::Status;
@@ -150,7 +150,7 @@ Status parse_magnetometer_errors(const YAML::Node& node, core::SensorErrorModel&
   if (node["gain"]) {
     int gain = 0;
     if (Status st = runtime::read_optional(node, "gain", gain, where); !st.ok()) return st;
-    auto counts = hmc5843::counts_per_gauss(gain);
+    auto counts = drivers::hmc5843::counts_per_gauss(gain);
     if (!counts.ok()) return invalid(where + ".gain: " + counts.status().message());
     e.mag_counts_per_gauss = counts.value();
   }
@@ -491,4 +491,4 @@ core::SensorErrorModel errors_for_tool(const Scenario& scenario, const std::stri
   return errors;
 }
 
-}  // namespace mwd::acquisition
+}  // namespace mwd::scenario

@@ -1,10 +1,10 @@
-#include "mwd/acquisition/adis16209.hpp"
+#include "mwd/drivers/adis16209.hpp"
 
 #include <cmath>
 #include <cstdio>
 #include <string>
 
-namespace mwd::acquisition {
+namespace mwd::drivers {
 
 namespace adis16209 {
 double inclination_deg(std::uint16_t word) {
@@ -90,4 +90,4 @@ core::Result<Adis16209Sample> Adis16209::read_sample() {
   return sample;
 }
 
-}  // namespace mwd::acquisition
+}  // namespace mwd::drivers

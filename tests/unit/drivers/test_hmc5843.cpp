@@ -2,10 +2,10 @@
 #include <gtest/gtest.h>
 
 #include "fake_buses.hpp"
-#include "mwd/acquisition/hmc5843.hpp"
 #include "mwd/core/sensor_simulator.hpp"
+#include "mwd/drivers/hmc5843.hpp"
 
-namespace mwd::acquisition {
+namespace mwd::drivers {
 namespace {
 
 using test::FakeI2cBus;
@@ -155,4 +155,4 @@ TEST_F(Hmc5843Test, bus_failure_is_returned) {
 }
 
 }  // namespace
-}  // namespace mwd::acquisition
+}  // namespace mwd::drivers

@@ -20,7 +20,7 @@
 #include "mwd/core/sensor_simulator.hpp"
 #include "mwd/core/status.hpp"
 
-namespace mwd::acquisition {
+namespace mwd::scenario {
 
 // One piece of an attitude program. A hold segment reaches its attitude by a linear ramp of
 // ramp_s seconds from where the previous segment ended (inclination linearly, azimuth and
@@ -90,4 +90,4 @@ std::optional<core::TrueAttitude> true_attitude_at(const Scenario& scenario,
 // and the tool id, so selecting a subset of tools does not change any tool's samples).
 core::SensorErrorModel errors_for_tool(const Scenario& scenario, const std::string& tool_id);
 
-}  // namespace mwd::acquisition
+}  // namespace mwd::scenario

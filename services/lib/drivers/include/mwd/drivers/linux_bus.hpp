@@ -11,9 +11,9 @@
 #include <memory>
 #include <string>
 
-#include "mwd/acquisition/bus.hpp"
+#include "mwd/drivers/bus.hpp"
 
-namespace mwd::acquisition {
+namespace mwd::drivers {
 
 struct SpiOptions {
   std::string device = "/dev/spidev0.0";
@@ -30,4 +30,4 @@ core::Result<std::unique_ptr<SpiBus>> open_spi_bus(const SpiOptions& options);
 
 core::Result<std::unique_ptr<I2cBus>> open_i2c_bus(const std::string& device, int address);
 
-}  // namespace mwd::acquisition
+}  // namespace mwd::drivers
