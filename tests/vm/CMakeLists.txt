@@ -8,6 +8,7 @@ add_executable(mwd_vm_tests
   cases/test_kernel_can.cpp
   cases/test_can_utils.cpp
   cases/test_can_bridge.cpp
+  cases/test_can_rig.cpp
 )
 target_include_directories(mwd_vm_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cases)
 target_link_libraries(mwd_vm_tests PRIVATE mwd::test_support GTest::gtest GTest::gtest_main mwd_version mwd_warnings

@@ -8,7 +8,7 @@ mwd_add_unit_test(test_core
     test_qc.cpp
     test_sensor_simulator.cpp
     test_mag_calibration.cpp
-    test_legacy_frame.cpp
+    test_legacy_frame_encoder.cpp test_legacy_frame_decoder.cpp test_legacy_frame_corruption.cpp
     test_survey_detector.cpp
     test_multi_station.cpp
     test_geomagnetism.cpp

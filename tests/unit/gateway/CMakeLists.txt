@@ -1,6 +1,6 @@
 mwd_add_unit_test(test_gateway_logic SOURCES test_gateway_logic.cpp LIBS mwd::gateway LABEL unit)
 target_compile_definitions(test_gateway_logic PRIVATE MWD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-mwd_add_unit_test(test_gateway_service SOURCES test_gateway_service.cpp
+mwd_add_unit_test(test_gateway_service SOURCES test_gateway_service.cpp test_gateway_service_line.cpp
   LIBS mwd::gateway mwd::serial_test_support LABEL integration)
 
 # The line's tools as real processes on real ptys.

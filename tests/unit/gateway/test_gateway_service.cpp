@@ -1,11 +1,10 @@
 // GatewayService end to end in one process: attitudes on an InProcessBus, frames on a real pty
 // (decoded at the far end with the legacy decoder), every attitude in a real SQLite log store.
-
-#include "mwd/gateway/gateway_service.hpp"
+// This file: what is framed and what is not.
 
 #include <gtest/gtest.h>
+#include <spdlog/sinks/null_sink.h>
 #include <unistd.h>
-
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -14,10 +13,9 @@
 #include <string>
 #include <thread>
 #include <vector>
-
-#include <spdlog/sinks/null_sink.h>
-
+#include "gateway_service_fixture.hpp"
 #include "mwd/core/qc_flags.hpp"
+#include "mwd/gateway/gateway_service.hpp"
 #include "mwd/log_store/log_store.hpp"
 #include "mwd/log_store/log_writer.hpp"
 #include "mwd/serial/test_support/pty_pair.hpp"
@@ -26,187 +24,8 @@
 namespace mwd::gateway {
 namespace {
 
+using namespace service_test;  // NOLINT(google-build-using-namespace): the fixture
 using namespace std::chrono_literals;
-using serial::test_support::PtyPair;
-
-constexpr auto kFrameWait = 3000ms;  // generous: the machine may be busy
-
-// An InProcessBus whose attitude deliveries claim to have been written `age` before they
-// arrived, as the history a late-joining DDS reader receives does. It carries only what the
-// gateway uses: attitudes and survey stations in, health out.
-class AgedBus final : public transport::MessageBus {
- public:
-  explicit AgedBus(transport::MessageBus& inner)
-      : MessageBus("the aged bus"), attitudes_(inner, age_ns), stations_(inner), health_(inner) {
-    add_subscriber(attitudes_);
-    add_subscriber(stations_);
-    add_publisher(health_);
-  }
-  std::atomic<std::int64_t> age_ns{0};
-
- private:
-  class AgedAttitudes final : public transport::Subscriber<transport::AttitudeMsg> {
-   public:
-    AgedAttitudes(transport::MessageBus& inner, const std::atomic<std::int64_t>& age)
-        : inner_(inner), age_ns_(age) {}
-    core::Result<std::unique_ptr<transport::Subscription>> subscribe(
-        transport::Handler<transport::AttitudeMsg> handler) override {
-      return inner_.subscribe<transport::AttitudeMsg>(
-          [this, handler = std::move(handler)](const transport::AttitudeMsg& msg,
-                                               const transport::ReceiveInfo& info) {
-            transport::ReceiveInfo aged = info;
-            aged.source_timestamp_ns -= age_ns_.load();
-            handler(msg, aged);
-          });
-    }
-
-   private:
-    transport::MessageBus& inner_;
-    const std::atomic<std::int64_t>& age_ns_;
-  };
-  class Stations final : public transport::Subscriber<transport::SurveyStationMsg> {
-   public:
-    explicit Stations(transport::MessageBus& inner) : inner_(inner) {}
-    core::Result<std::unique_ptr<transport::Subscription>> subscribe(
-        transport::Handler<transport::SurveyStationMsg> handler) override {
-      return inner_.subscribe<transport::SurveyStationMsg>(std::move(handler));
-    }
-
-   private:
-    transport::MessageBus& inner_;
-  };
-  class Health final : public transport::Publisher<transport::ServiceHealthMsg> {
-   public:
-    explicit Health(transport::MessageBus& inner) : inner_(inner) {}
-    core::Result<std::unique_ptr<transport::Writer<transport::ServiceHealthMsg>>> make_writer()
-        override {
-      return inner_.writer<transport::ServiceHealthMsg>();
-    }
-
-   private:
-    transport::MessageBus& inner_;
-  };
-
-  AgedAttitudes attitudes_;
-  Stations stations_;
-  Health health_;
-};
-
-transport::AttitudeMsg attitude(const std::string& tool, std::uint64_t sequence, double inc,
-                                double az, double tf, std::uint32_t qc = 0) {
-  transport::AttitudeMsg msg;
-  msg.tool_id = tool;
-  msg.sequence = sequence;
-  msg.t_sample_ns = static_cast<std::int64_t>(sequence) * 1000000;
-  msg.inclination_deg = inc;
-  msg.azimuth_magnetic_deg = az;
-  msg.toolface_deg = tf;
-  msg.qc = qc;
-  msg.model = "exact";
-  return msg;
-}
-
-std::string temp_path(const std::string& name) {
-  return ::testing::TempDir() + "gateway_service_" + std::to_string(::getpid()) + "_" + name;
-}
-
-class GatewayServiceTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    auto pty = PtyPair::open();
-    ASSERT_TRUE(pty.ok()) << pty.status().message();
-    pty_.emplace(std::move(pty).value());
-    log_path_ = temp_path(
-        std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + ".sqlite");
-    std::remove(log_path_.c_str());
-    logger_ = std::make_shared<spdlog::logger>("gateway-test",
-                                               std::make_shared<spdlog::sinks::null_sink_mt>());
-    config_.line.device = pty_->slave_path();
-    config_.tool_id = "tool-1";
-    auto writer = bus_.writer<transport::AttitudeMsg>();
-    ASSERT_TRUE(writer.ok());
-    attitude_writer_ = std::move(writer).value();
-  }
-
-  void TearDown() override {
-    service_.reset();
-    log_writer_.reset();
-    for (const char* suffix : {"", "-wal", "-shm"}) std::remove((log_path_ + suffix).c_str());
-  }
-
-  void start(transport::MessageBus* bus = nullptr) {
-    auto store = log_store::LogStore::open({log_path_});
-    ASSERT_TRUE(store.ok()) << store.status().message();
-    log_store::LogWriterConfig writer_config;
-    writer_config.flush_interval = 10ms;
-    log_writer_ =
-        std::make_unique<log_store::LogWriter>(std::move(store).value(), writer_config, logger_);
-    service_ = std::make_unique<GatewayService>(bus ? *bus : bus_, *log_writer_, config_, logger_);
-    const core::Status status = service_->start();
-    ASSERT_TRUE(status.ok()) << status.message();
-  }
-
-  void publish(const transport::AttitudeMsg& msg) {
-    ASSERT_TRUE(attitude_writer_->write(msg).ok());
-  }
-
-  // The next frame at the far end of the line, decoded; nullopt if none came.
-  std::optional<core::LegacyFrameValues> next_frame(PtyPair& pty) {
-    const auto deadline = std::chrono::steady_clock::now() + kFrameWait;
-    while (std::chrono::steady_clock::now() < deadline) {
-      if (!decoded_.empty()) {
-        const core::LegacyFrameValues frame = decoded_.front();
-        decoded_.erase(decoded_.begin());
-        return frame;
-      }
-      const std::vector<std::uint8_t> bytes = pty.read_master(1, 100ms);
-      decoder_.push(bytes.data(), bytes.size(), decoded_);
-    }
-    return std::nullopt;
-  }
-  std::optional<core::LegacyFrameValues> next_frame() { return next_frame(*pty_); }
-
-  static void expect_frame(const std::optional<core::LegacyFrameValues>& frame, double inc,
-                           double az, double tf) {
-    ASSERT_TRUE(frame.has_value()) << "no frame arrived";
-    // The frame carries tenths, rounded half away from zero.
-    EXPECT_NEAR(frame->inclination_deg, inc, 0.05 + 1e-9);
-    EXPECT_NEAR(frame->azimuth_deg, az, 0.05 + 1e-9);
-    EXPECT_NEAR(frame->toolface_deg, tf, 0.05 + 1e-9);
-  }
-
-  // The far end can read a frame before the writer thread has counted it: wait for the count.
-  void wait_frames_written(std::uint64_t count) {
-    const auto deadline = std::chrono::steady_clock::now() + kFrameWait;
-    while (service_->stats().frames_written < count &&
-           std::chrono::steady_clock::now() < deadline) {
-      std::this_thread::sleep_for(1ms);
-    }
-  }
-
-  std::vector<log_store::StoredAttitude> logged() {
-    log_writer_->flush();
-    log_store::LogStoreConfig read_config{log_path_};
-    read_config.read_only = true;
-    auto store = log_store::LogStore::open(read_config);
-    EXPECT_TRUE(store.ok()) << store.status().message();
-    if (!store.ok()) return {};
-    auto rows = store.value()->query({});
-    EXPECT_TRUE(rows.ok()) << rows.status().message();
-    return rows.ok() ? rows.value() : std::vector<log_store::StoredAttitude>{};
-  }
-
-  std::optional<PtyPair> pty_;
-  std::string log_path_;
-  std::shared_ptr<spdlog::logger> logger_;
-  transport::InProcessBus bus_;
-  std::unique_ptr<transport::Writer<transport::AttitudeMsg>> attitude_writer_;
-  GatewayConfig config_;
-  std::unique_ptr<log_store::LogWriter> log_writer_;
-  std::unique_ptr<GatewayService> service_;
-  core::LegacyFrameDecoder decoder_;
-  std::vector<core::LegacyFrameValues> decoded_;
-};
 
 TEST_F(GatewayServiceTest, frames_decoded_at_the_far_end_match_the_attitudes) {
   start();
@@ -389,125 +208,6 @@ TEST_F(GatewayServiceTest, a_stalled_line_resumes_with_the_newest_frame_not_a_ba
   expect_frame(next_frame(), 77.7, 88.8, 99.9);
   std::printf("[ measured ] stall after %llu frames; %zu bytes left at the far end\n",
               static_cast<unsigned long long>(written_before), drained.size());
-}
-
-TEST_F(GatewayServiceTest, history_older_than_max_age_is_logged_not_framed) {
-  // GIVEN a gateway whose bus delivers attitudes written 10 s ago (a late join's history)
-  AgedBus aged(bus_);
-  aged.age_ns = 10'000'000'000;
-  config_.max_age = 2000ms;
-  start(&aged);
-  publish(attitude("tool-1", 1, 10.0, 20.0, 30.0));
-  publish(attitude("tool-1", 2, 11.0, 21.0, 31.0));
-  // WHEN live attitudes follow
-  aged.age_ns = 5'000'000;  // 5 ms: the ordinary delay of a live sample
-  publish(attitude("tool-1", 3, 12.0, 22.0, 32.0));
-  // THEN the first frame is the live one; the old ones are counted as stale and logged
-  expect_frame(next_frame(), 12.0, 22.0, 32.0);
-  EXPECT_EQ(service_->stats().stale, 2u);
-  EXPECT_EQ(service_->stats().rejected, 0u);
-  EXPECT_EQ(logged().size(), 3u);
-}
-
-TEST_F(GatewayServiceTest, zero_max_age_frames_history_too) {
-  AgedBus aged(bus_);
-  aged.age_ns = 10'000'000'000;
-  config_.max_age = 0ms;
-  start(&aged);
-  publish(attitude("tool-1", 1, 10.0, 20.0, 30.0));
-  expect_frame(next_frame(), 10.0, 20.0, 30.0);
-  EXPECT_EQ(service_->stats().stale, 0u);
-}
-
-TEST_F(GatewayServiceTest, suspect_magnetic_attitudes_are_framed_and_counted) {
-  start();
-  publish(attitude("tool-1", 1, 10.0, 20.0, 30.0, core::kQcDipOutOfTolerance));
-  expect_frame(next_frame(), 10.0, 20.0, 30.0);
-  EXPECT_EQ(service_->stats().frames_suspect, 1u);
-  EXPECT_EQ(service_->stats().qc_flagged, 1u);
-}
-
-TEST_F(GatewayServiceTest, reopens_the_line_after_the_device_goes_away) {
-  // GIVEN the gateway's device is a link to a pty, as udev links name a USB adapter
-  const std::string link = temp_path("line-link");
-  std::remove(link.c_str());
-  ASSERT_EQ(::symlink(pty_->slave_path().c_str(), link.c_str()), 0);
-  config_.line.device = link;
-  config_.reopen_backoff_initial = 20ms;
-  config_.reopen_backoff_max = 100ms;
-  start();
-  publish(attitude("tool-1", 1, 10.0, 20.0, 30.0));
-  expect_frame(next_frame(), 10.0, 20.0, 30.0);
-  // WHEN the adapter is pulled (the pty's far end closes) and a frame is due
-  pty_->close_master();
-  pty_->close_slave();
-  publish(attitude("tool-1", 2, 11.0, 21.0, 31.0));
-  for (int i = 0; i < 300 && service_->stats().write_errors == 0; ++i) {
-    std::this_thread::sleep_for(10ms);
-  }
-  // THEN the write error is counted and attitudes still reach the log store
-  EXPECT_GE(service_->stats().write_errors, 1u);
-  publish(attitude("tool-1", 3, 12.0, 22.0, 32.0));
-  // WHEN a new adapter appears under the same name
-  auto replacement = PtyPair::open();
-  ASSERT_TRUE(replacement.ok());
-  const std::string staged = link + ".new";
-  std::remove(staged.c_str());
-  ASSERT_EQ(::symlink(replacement.value().slave_path().c_str(), staged.c_str()), 0);
-  ASSERT_EQ(::rename(staged.c_str(), link.c_str()), 0);
-  publish(attitude("tool-1", 4, 13.0, 23.0, 33.0));
-  // THEN the port is reopened and the newest attitude goes out on it
-  decoded_.clear();
-  decoder_ = core::LegacyFrameDecoder();
-  expect_frame(next_frame(replacement.value()), 13.0, 23.0, 33.0);
-  EXPECT_EQ(service_->stats().port_reopens, 1u);
-  EXPECT_EQ(logged().size(), 4u);
-  service_.reset();
-  std::remove(link.c_str());
-}
-
-TEST_F(GatewayServiceTest, publishes_its_counters_on_the_health_topic) {
-  std::vector<transport::ServiceHealthMsg> health;
-  auto subscription = bus_.subscribe<transport::ServiceHealthMsg>(
-      [&](const transport::ServiceHealthMsg& msg, const transport::ReceiveInfo&) {
-        health.push_back(msg);
-      });
-  ASSERT_TRUE(subscription.ok());
-  start();
-  publish(attitude("tool-1", 1, 10.0, 20.0, 30.0));
-  expect_frame(next_frame(), 10.0, 20.0, 30.0);
-  wait_frames_written(1);
-  publish(attitude("tool-1", 2, 10.0, 20.0, 30.0, core::kQcNonFinite));
-  publish(attitude("tool-7", 1, 10.0, 20.0, 30.0));
-  // WHEN the health is published
-  ASSERT_TRUE(service_->publish_health().ok());
-  // THEN one message carries the counters under the service's name
-  ASSERT_EQ(health.size(), 1u);
-  EXPECT_EQ(health[0].service, "mwd-gateway");
-  EXPECT_EQ(health[0].samples_received, 3u);
-  EXPECT_EQ(health[0].solutions_published, 1u);
-  EXPECT_EQ(health[0].samples_rejected, 1u);
-  EXPECT_EQ(health[0].unknown_tools, 1u);
-  EXPECT_EQ(health[0].qc_flagged, 1u);
-  EXPECT_NE(health[0].detail.find("frames_superseded=0"), std::string::npos) << health[0].detail;
-  EXPECT_NE(health[0].detail.find("write_errors=0"), std::string::npos);
-  EXPECT_GT(health[0].t_report_ns, 0);
-}
-
-TEST_F(GatewayServiceTest, start_fails_clearly_on_a_missing_device_or_no_tool) {
-  config_.line.device = "/dev/mwd-no-such-tty";
-  auto store = log_store::LogStore::open({log_path_});
-  ASSERT_TRUE(store.ok());
-  log_store::LogWriter writer(std::move(store).value(), {}, logger_);
-  GatewayService missing(bus_, writer, config_, logger_);
-  const core::Status status = missing.start();
-  EXPECT_FALSE(status.ok());
-  EXPECT_NE(status.message().find("does not exist"), std::string::npos) << status.message();
-
-  config_.line.device = pty_->slave_path();
-  config_.tool_id.clear();
-  GatewayService no_tool(bus_, writer, config_, logger_);
-  EXPECT_NE(no_tool.start().message().find("tool id"), std::string::npos);
 }
 
 }  // namespace
