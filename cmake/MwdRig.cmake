@@ -44,6 +44,7 @@ set(MWD_SYSTEMD_UNITS
     mwd-rig-depth.service
     mwd-can-bridge.service
     mwd-record.service
+    mwd-dashboard.service
     mwd-rig.target)
 
 # The default configs, installed as /etc/mwd/<name> (dpkg conffiles: an upgrade keeps edits).
@@ -51,7 +52,8 @@ set(MWD_CONFIG_FILES
     acquisition.yaml
     solver.yaml
     gateway.yaml
-    can_bridge.yaml)
+    can_bridge.yaml
+    dashboard.yaml)
 
 foreach(_exe IN LISTS MWD_INSTALLED_EXECUTABLES)
   if(NOT TARGET ${_exe})

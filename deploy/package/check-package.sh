@@ -105,7 +105,7 @@ grep -q 'adduser .*--system .*mwd$' "$control/postinst" || fail "postinst does n
 
 # 4. The systemd units.
 unit_dir="$root/usr/lib/systemd/system"
-services=(mwd-acquisition mwd-solver mwd-gateway mwd-rig-depth mwd-can-bridge mwd-record)
+services=(mwd-acquisition mwd-solver mwd-gateway mwd-rig-depth mwd-can-bridge mwd-record mwd-dashboard)
 key_of() { sed -n "s/^$2=//p" "$1"; } # key_of UNIT KEY: its values, one a line
 for name in "${services[@]}"; do
   unit="$unit_dir/$name.service"
@@ -123,7 +123,7 @@ for name in "${services[@]}"; do
 done
 [[ "$(key_of "$unit_dir/mwd-gateway.service" SupplementaryGroups)" == dialout ]] ||
   fail "mwd-gateway: the serial line's group dialout is not granted"
-for name in mwd-acquisition mwd-solver mwd-gateway mwd-rig-depth; do
+for name in mwd-acquisition mwd-solver mwd-gateway mwd-rig-depth mwd-dashboard; do
   grep -q "^Wants=.*$name.service" "$unit_dir/mwd-rig.target" || fail "mwd-rig.target does not want $name"
 done
 

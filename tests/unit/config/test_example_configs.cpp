@@ -19,6 +19,9 @@
 #include "mwd/can/node_map.hpp"
 #include "mwd/gateway/gateway_config.hpp"
 #include "mwd/runtime/yaml_config.hpp"
+#ifdef MWD_HAVE_DASHBOARD
+#include "dashboard_config.hpp"
+#endif
 #include "mwd/service/bus_options.hpp"
 #include "mwd/solver/solver_config.hpp"
 
@@ -211,6 +214,21 @@ core::Status read_can_bridge(const YAML::Node& root, const std::string& where) {
   return can::make_node_map(link, {"tool-1"}).status();
 }
 
+#ifdef MWD_HAVE_DASHBOARD
+core::Status read_dashboard(const YAML::Node& root, const std::string& where) {
+  if (auto st = runtime::reject_unknown_keys(root, {"log_level", "bus", "dashboard"}, where);
+      !st.ok()) {
+    return st;
+  }
+  dashboard::DashboardConfig read;
+  if (auto st = dashboard::read_dashboard_config(root["dashboard"], read, where + ": dashboard");
+      !st.ok()) {
+    return st;
+  }
+  return dashboard::validate_dashboard_config(read);
+}
+#endif
+
 // The services whose defaults a file may claim, and those that only have examples.
 using Comparison = std::function<core::Status(const YAML::Node&, const std::string&, Differences&)>;
 const std::map<std::string, Comparison>& comparisons() {
@@ -222,7 +240,12 @@ const std::map<std::string, std::function<core::Status(const YAML::Node&, const 
 example_readers() {
   static const std::map<std::string,
                         std::function<core::Status(const YAML::Node&, const std::string&)>>
-      kReaders{{"solver.yaml", read_solver}, {"can_bridge.yaml", read_can_bridge}};
+      kReaders{{"solver.yaml", read_solver},
+               {"can_bridge.yaml", read_can_bridge},
+#ifdef MWD_HAVE_DASHBOARD
+               {"dashboard.yaml", read_dashboard}
+#endif
+      };
   return kReaders;
 }
 
