@@ -1,6 +1,11 @@
 #include "bus_feed.hpp"
 
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <mutex>
 #include <string>
+#include <thread>
 
 #include "json_messages.hpp"
 #include "mwd/recorder/dds_recorder.hpp"
@@ -23,12 +28,15 @@ std::size_t topic_index(const char* topic) {
   return topics.size();
 }
 
-// The verbatim samples to their cdr channel.
+// The verbatim samples to their cdr channel. rig_topic maps the readers' topic index (of the
+// subset being read) to the rig topic's index.
 class CdrSink final : public recorder::SampleSink {
  public:
-  explicit CdrSink(DashboardServer& server) : server_(server) {}
+  CdrSink(DashboardServer& server, std::vector<std::size_t> rig_topic)
+      : server_(server), rig_topic_(std::move(rig_topic)) {}
   void on_sample(recorder::ReceivedSample&& sample) override {
-    const std::uint32_t channel = cdr_channel(sample.topic_index);
+    if (sample.topic_index >= rig_topic_.size()) return;
+    const std::uint32_t channel = cdr_channel(rig_topic_[sample.topic_index]);
     if (!server_.wants(channel)) return;
     server_.post_channel_message(channel, std::string(sample.data.begin(), sample.data.end()),
                                  static_cast<std::uint64_t>(sample.reception_timestamp_ns));
@@ -36,7 +44,10 @@ class CdrSink final : public recorder::SampleSink {
 
  private:
   DashboardServer& server_;
+  std::vector<std::size_t> rig_topic_;
 };
+
+constexpr auto kDemandPoll = std::chrono::milliseconds(250);
 
 }  // namespace
 
@@ -52,22 +63,121 @@ std::vector<foxglove::Channel> rig_channels() {
   return channels;
 }
 
+// What is read only while a Foxglove client asks for it: the raw samples are the rig's busiest
+// topic (a tool's full rate) and nothing on the page needs them, and the verbatim (cdr)
+// readers copy every sample of their topics. A thread polls the subscriber counts, so the
+// server's threads never create or delete DDS entities.
 struct BusFeed::Impl {
-  std::unique_ptr<CdrSink> sink;
-  std::unique_ptr<recorder::DdsRecorder> raw;
+  Impl(transport::MessageBus& typed_bus, transport::FastDdsBusConfig raw_config,
+       DashboardServer& dashboard, std::shared_ptr<spdlog::logger> log)
+      : bus(typed_bus), raw_bus(std::move(raw_config)), server(dashboard), logger(std::move(log)) {}
+
+  void follow_demand();
+  void update_raw_samples();
+  void update_verbatim();
+
+  transport::MessageBus& bus;
+  const transport::FastDdsBusConfig raw_bus;
+  DashboardServer& server;
+  std::shared_ptr<spdlog::logger> logger;
   std::vector<std::unique_ptr<transport::Subscription>> subscriptions;
+
+  std::unique_ptr<transport::Subscription> raw_samples;  // while the raw json channel is wanted
+  std::vector<std::size_t> verbatim_topics;              // the rig topics read verbatim now
+  std::unique_ptr<CdrSink> sink;
+  std::unique_ptr<recorder::DdsRecorder> verbatim;
+
+  std::mutex mutex;
+  std::condition_variable wake;
+  bool stopping = false;
+  std::thread demand;
 };
+
+void BusFeed::Impl::follow_demand() {
+  std::unique_lock<std::mutex> lock(mutex);
+  while (!stopping) {
+    lock.unlock();
+    update_raw_samples();
+    update_verbatim();
+    lock.lock();
+    wake.wait_for(lock, kDemandPoll, [this] { return stopping; });
+  }
+}
+
+void BusFeed::Impl::update_raw_samples() {
+  const std::uint32_t channel = json_channel(topic_index(transport::kRawSampleTopic));
+  const bool wanted = server.wants(channel);
+  if (wanted && !raw_samples) {
+    auto sub = bus.subscribe<transport::RawSampleMsg>(
+        [this, channel](const transport::RawSampleMsg& msg, const transport::ReceiveInfo& info) {
+          if (!server.wants(channel)) return;
+          server.post_channel_message(channel, to_json(msg).dump(),
+                                      static_cast<std::uint64_t>(info.reception_timestamp_ns));
+        });
+    if (!sub.ok()) {
+      logger->error("raw samples for a Foxglove client: {}", sub.status().message());
+      return;
+    }
+    raw_samples = std::move(sub).value();
+    logger->info("reading raw samples: a Foxglove client subscribed");
+  } else if (!wanted && raw_samples) {
+    raw_samples.reset();
+    logger->info("no longer reading raw samples: no Foxglove client wants them");
+  }
+}
+
+void BusFeed::Impl::update_verbatim() {
+  const auto& topics = transport::fastdds_topics();
+  std::vector<std::size_t> wanted;
+  for (std::size_t i = 0; i < topics.size(); ++i) {
+    if (server.wants(cdr_channel(i))) wanted.push_back(i);
+  }
+  if (wanted == verbatim_topics) return;
+  // One participant reads the wanted set; a change replaces it (a second or so of discovery).
+  verbatim.reset();
+  sink.reset();
+  verbatim_topics.clear();
+  if (wanted.empty()) {
+    logger->info("no verbatim (cdr) reader: no Foxglove client wants one");
+    return;
+  }
+  std::vector<std::string> names;
+  for (std::size_t i : wanted) names.push_back(topics[i].topic);
+  auto created = recorder::DdsRecorder::create(raw_bus, names);
+  if (!created.ok()) {
+    logger->error("verbatim readers for a Foxglove client: {}", created.status().message());
+    return;
+  }
+  auto reader = std::move(created).value();
+  auto new_sink = std::make_unique<CdrSink>(server, wanted);
+  if (auto st = reader->start(*new_sink); !st.ok()) {
+    logger->error("verbatim readers for a Foxglove client: {}", st.message());
+    return;
+  }
+  verbatim = std::move(reader);
+  sink = std::move(new_sink);
+  verbatim_topics = std::move(wanted);
+  logger->info("reading {} topic(s) verbatim for Foxglove clients", verbatim_topics.size());
+}
 
 BusFeed::BusFeed(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 BusFeed::~BusFeed() {
-  if (impl_->raw) impl_->raw->stop();
+  {
+    std::lock_guard<std::mutex> lock(impl_->mutex);
+    impl_->stopping = true;
+  }
+  impl_->wake.notify_all();
+  if (impl_->demand.joinable()) impl_->demand.join();
+  impl_->verbatim.reset();
+  impl_->raw_samples.reset();
   impl_->subscriptions.clear();
 }
 
 core::Result<std::unique_ptr<BusFeed>> BusFeed::start(transport::MessageBus& bus,
                                                       const transport::FastDdsBusConfig& raw_bus,
-                                                      DashboardServer& server) {
-  auto impl = std::make_unique<Impl>();
+                                                      DashboardServer& server,
+                                                      std::shared_ptr<spdlog::logger> logger) {
+  auto impl = std::make_unique<Impl>(bus, raw_bus, server, std::move(logger));
 
   // A typed message to its json channel (when someone listens) and, for the page's topics,
   // to the model.
@@ -81,7 +191,6 @@ core::Result<std::unique_ptr<BusFeed>> BusFeed::start(transport::MessageBus& bus
   const std::uint32_t station_json = json_channel(topic_index(transport::kSurveyStationTopic));
   const std::uint32_t health_json = json_channel(topic_index(transport::kHealthTopic));
   const std::uint32_t depth_json = json_channel(topic_index(transport::kRigDepthTopic));
-  const std::uint32_t raw_json = json_channel(topic_index(transport::kRawSampleTopic));
   const std::uint32_t calibration_json = json_channel(topic_index(transport::kCalibrationTopic));
 
   std::vector<core::Result<std::unique_ptr<transport::Subscription>>> results;
@@ -109,11 +218,6 @@ core::Result<std::unique_ptr<BusFeed>> BusFeed::start(transport::MessageBus& bus
         server.post_model([msg](DashboardModel& m, std::int64_t now) { m.on_depth(msg, now); });
         to_json_channel(depth_json, msg, info);
       }));
-  results.push_back(bus.subscribe<transport::RawSampleMsg>(
-      [to_json_channel, raw_json](const transport::RawSampleMsg& msg,
-                                  const transport::ReceiveInfo& info) {
-        to_json_channel(raw_json, msg, info);
-      }));
   results.push_back(bus.subscribe<transport::MagCalibrationMsg>(
       [to_json_channel, calibration_json](const transport::MagCalibrationMsg& msg,
                                           const transport::ReceiveInfo& info) {
@@ -124,13 +228,15 @@ core::Result<std::unique_ptr<BusFeed>> BusFeed::start(transport::MessageBus& bus
     impl->subscriptions.push_back(std::move(r).value());
   }
 
-  std::vector<std::string> topics;
-  for (const auto& t : transport::fastdds_topics()) topics.push_back(t.topic);
-  auto raw = recorder::DdsRecorder::create(raw_bus, topics);
-  if (!raw.ok()) return raw.status();
-  impl->raw = std::move(raw).value();
-  impl->sink = std::make_unique<CdrSink>(server);
-  if (auto s = impl->raw->start(*impl->sink); !s.ok()) return s;
+  // The verbatim readers' config (participant and every topic's profiles) is checked now, so a
+  // bad one stops the start, not the first Foxglove subscription.
+  std::vector<std::string> all_topics;
+  for (const auto& t : transport::fastdds_topics()) all_topics.push_back(t.topic);
+  if (auto probe = recorder::DdsRecorder::create(raw_bus, all_topics); !probe.ok()) {
+    return probe.status();
+  }
+  Impl* state = impl.get();
+  impl->demand = std::thread([state] { state->follow_demand(); });
   return std::unique_ptr<BusFeed>(new BusFeed(std::move(impl)));
 }
 

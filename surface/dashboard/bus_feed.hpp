@@ -2,11 +2,15 @@
 // The dashboard's side of the bus, in one place: typed subscriptions (MessageBus) feed the
 // page's model and the `json` Foxglove channels; the recorder's verbatim readers
 // (mwd::recorder::DdsRecorder) feed the `cdr` channels with the bytes as they were on the bus.
+// The raw samples (json) and the verbatim readers exist only while a Foxglove client has
+// subscribed to them: with no such client the dashboard reads the page's topics only.
 // Channel ids: for the i-th rig topic (transport::fastdds_topics()), 2i+1 is cdr, 2i+2 json.
 //
 // What can fail: start (a subscription or reader the bus refused, with its Status).
 
 #include <memory>
+
+#include <spdlog/spdlog.h>
 #include <vector>
 
 #include "dashboard_server.hpp"
@@ -25,7 +29,8 @@ class BusFeed {
   // bus: the typed subscriptions; raw_bus: the config of the verbatim readers' participant.
   static core::Result<std::unique_ptr<BusFeed>> start(transport::MessageBus& bus,
                                                       const transport::FastDdsBusConfig& raw_bus,
-                                                      DashboardServer& server);
+                                                      DashboardServer& server,
+                                                      std::shared_ptr<spdlog::logger> logger);
   ~BusFeed();
   BusFeed(const BusFeed&) = delete;
   BusFeed& operator=(const BusFeed&) = delete;

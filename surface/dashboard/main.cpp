@@ -91,7 +91,7 @@ int main(int argc, char** argv) {
     if (auto s = server.start(); !s.ok()) return fail(s.message(), service::kExitUnavailable);
     transport::FastDdsBusConfig raw_bus = bus_config;
     raw_bus.participant_name = std::string(kService) + ".foxglove";
-    auto feed = dashboard::BusFeed::start(**bus, raw_bus, server);
+    auto feed = dashboard::BusFeed::start(**bus, raw_bus, server, *logger);
     if (!feed.ok()) return fail("bus: " + feed.status().message(), service::kExitUnavailable);
     // The launcher and the tests read this line for the URL (the port may have been 0).
     (*logger)->info("serving http://{}:{}/ on domain {}", config.server.address, server.port(),
