@@ -35,6 +35,15 @@
 
     <participant profile_name="mwd_participant">
       <rtps>
+        <builtin>
+          <!-- A participant that dies without a goodbye (SIGKILL, power loss) is forgotten
+               after 3 s, not Fast DDS's default 20 s: until then its proxy holds the ports a
+               restarted process reuses, and the restarted one receives nothing. -->
+          <discovery_config>
+            <leaseDuration><sec>3</sec></leaseDuration>
+            <leaseAnnouncement><sec>1</sec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
         <userTransports>
           <transport_id>mwd_shm</transport_id>
           <transport_id>mwd_udpv4</transport_id>

@@ -45,6 +45,13 @@
               </udpv4>
             </locator>
           </initialPeersList>
+          <!-- A participant that dies without a goodbye (SIGKILL, power loss) is forgotten
+               after 3 s, not Fast DDS's default 20 s: until then its proxy holds the ports a
+               restarted process reuses, and the restarted one receives nothing. -->
+          <discovery_config>
+            <leaseDuration><sec>3</sec></leaseDuration>
+            <leaseAnnouncement><sec>1</sec></leaseAnnouncement>
+          </discovery_config>
         </builtin>
         <userTransports>
           <transport_id>mwd_udpv4_loopback</transport_id>

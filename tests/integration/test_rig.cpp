@@ -2,6 +2,7 @@
 // DDS domain, the serial line on a real pty, the log store a real SQLite file.
 #include <cmath>
 #include <map>
+#include <random>
 #include <set>
 #include <sstream>
 
@@ -253,6 +254,63 @@ TEST_F(RigEndToEndTest, gateway_restarted_mid_run_logs_every_solution_once) {
   for (std::uint64_t s : sequences) EXPECT_EQ(sequences.count(s), 1u) << "sequence " << s;
   EXPECT_GT(rows->size(), before_restart);
   EXPECT_GT(line.frames().size(), frames_before);
+}
+
+TEST_F(RigEndToEndTest, gateway_killed_repeatedly_at_100_hz_logs_every_solution_once) {
+  // GIVEN the whole rig at 100 Hz (the solver keeps 500 solutions a tool: 5 s). A killed
+  // participant says no goodbye: the profiles' 3 s lease is what lets the restarted gateway,
+  // which reuses its ports, receive at all (with the 20 s default it got nothing for 20 s).
+  LegacyLine line;
+  ASSERT_TRUE(line.ok());
+  write_file("scenario.yaml", noise_free_scenario(kOneTool, 100.0));
+  const std::vector<std::string> gateway_args{"--device", line.device(), "--tool-id",
+                                              "tool-1",   "--log-store", path("log.sqlite")};
+  int generation = 0;
+  auto* gateway = &start("gateway-0", "mwd-gateway", gateway_args);
+  auto& solver = start("solver", "mwd-solver", {});
+  std::this_thread::sleep_for(1500ms);
+  const std::uint64_t kSamples = 2500;
+  auto& acquisition = start("acquisition", "mwd-acquisition",
+                            {"--scenario", path("scenario.yaml"), "--count",
+                             std::to_string(kSamples), "--wait-for-readers-s", "10"});
+  ASSERT_TRUE(wait_for_log(50)) << gateway->err();
+  // WHEN the gateway is killed without warning five times, each outage 0 to 3 s (seeded)
+  std::mt19937 random(13);
+  for (int kill = 0; kill < 5; ++kill) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(500 + random() % 1500));
+    gateway->send(SIGKILL);
+    ASSERT_TRUE(gateway->wait_for_exit(5s).has_value());
+    std::this_thread::sleep_for(std::chrono::milliseconds(random() % 3000));
+    gateway = &start("gateway-" + std::to_string(++generation), "mwd-gateway", gateway_args);
+  }
+  const std::size_t frames_before_last_restart = line.frames().size();
+  ASSERT_EQ(acquisition.wait_for_exit(60s), 0) << acquisition.err();
+  // THEN every solution is in the log store exactly once, and the line carries frames again
+  wait_for_log(kSamples, {}, 20s);
+  EXPECT_GT(line.frames().size(), frames_before_last_restart);
+  EXPECT_EQ(gateway->stop(), 0) << gateway->err();
+  EXPECT_EQ(solver.stop(), 0);
+  auto store = open_log("log.sqlite");
+  ASSERT_TRUE(store);
+  auto rows = store->query({});
+  ASSERT_TRUE(rows.ok());
+  std::multiset<std::uint64_t> sequences;
+  for (const auto& row : *rows) sequences.insert(row.attitude.sequence);
+  EXPECT_EQ(sequences.size(), kSamples);
+  std::vector<std::uint64_t> missing, twice;
+  for (std::uint64_t s = 0; s < kSamples; ++s) {
+    if (sequences.count(s) == 0) missing.push_back(s);
+    if (sequences.count(s) > 1) twice.push_back(s);
+  }
+  std::ostringstream ranges;  // the missing sequences as ranges, to see each outage's gap
+  for (std::size_t i = 0; i < missing.size(); ++i) {
+    std::size_t j = i;
+    while (j + 1 < missing.size() && missing[j + 1] == missing[j] + 1) ++j;
+    ranges << " " << missing[i] << "-" << missing[j];
+    i = j;
+  }
+  EXPECT_TRUE(missing.empty()) << missing.size() << " missing:" << ranges.str();
+  EXPECT_TRUE(twice.empty()) << twice.size() << " twice";
 }
 
 }  // namespace
