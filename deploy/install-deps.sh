@@ -52,6 +52,7 @@ PACKAGES=(
   libfastrtps-dev
   libfastcdr-dev
   fastddsgen
+  fastdds-tools          # fast-discovery-server: the discovery servers of a rig over hosts
   # recording: MCAP chunk compression
   libzstd-dev
   liblz4-dev
@@ -59,7 +60,7 @@ PACKAGES=(
   qemu-system-x86
   busybox-static
   can-utils
-  iproute2               # ip link add ... type vcan, in the guest
+  iproute2               # ip link add ... type vcan, in the guest; ip netns for tests/hosts/
   cpio                   # the guest's initramfs
   # survey plots: SVG to PNG (mwd-survey plot)
   librsvg2-bin

@@ -1,11 +1,14 @@
 // The topic table the recorder uses: names, type names and IDL agree with the generated types.
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
 #include "convert.hpp"
+#include "mwd/test/process.hpp"
 #include "mwd/transport/fastdds_topics.hpp"
 
 namespace mwd::transport {
@@ -73,20 +76,39 @@ TEST_F(FastDdsTopicsTest, embedded_profiles_are_the_single_host_file) {
             read_file(std::string(MWD_SOURCE_DIR) + "/deploy/fastdds/mwd_single_host.xml"));
 }
 
-TEST_F(FastDdsTopicsTest, both_profile_files_define_the_same_endpoints) {
-  // Only the participant may differ between the deployment and the test profiles.
+TEST_F(FastDdsTopicsTest, every_profile_file_defines_the_same_endpoints) {
+  // Only the participant may differ between the deployment, the site and the test profiles.
   auto endpoints = [](const std::string& xml) {
     const auto first = xml.find("<data_writer");
     const auto end = xml.find("</profiles>");
     return first == std::string::npos || end == std::string::npos ? std::string()
                                                                   : xml.substr(first, end - first);
   };
-  const std::string single =
-      endpoints(read_file(std::string(MWD_SOURCE_DIR) + "/deploy/fastdds/mwd_single_host.xml"));
-  const std::string loopback =
-      endpoints(read_file(std::string(MWD_SOURCE_DIR) + "/deploy/fastdds/mwd_test_loopback.xml"));
+  const std::string dir = std::string(MWD_SOURCE_DIR) + "/deploy/fastdds/";
+  const std::string single = endpoints(read_file(dir + "mwd_single_host.xml"));
   ASSERT_FALSE(single.empty());
-  EXPECT_EQ(single, loopback);
+  for (const char* file :
+       {"mwd_test_loopback.xml", "mwd_discovery_server.xml", "mwd_unicast_peers.xml"}) {
+    EXPECT_EQ(single, endpoints(read_file(dir + file))) << file;
+  }
+}
+
+TEST_F(FastDdsTopicsTest, site_profiles_are_what_mwd_profile_sh_writes_for_the_example_site) {
+  // deploy/rig-hosts.example's addresses; the file's header names the command that wrote it.
+  const std::string dir = std::string(MWD_SOURCE_DIR) + "/deploy/fastdds/";
+  const std::map<std::string, std::vector<std::string>> written{
+      {"mwd_discovery_server.xml", {"server", "192.168.10.11:11811", "192.168.10.12:11811"}},
+      {"mwd_unicast_peers.xml", {"peers", "192.168.10.11", "192.168.10.12", "192.168.10.13"}}};
+  for (const auto& [file, args] : written) {
+    std::vector<std::string> argv{dir + "mwd-profile.sh"};
+    argv.insert(argv.end(), args.begin(), args.end());
+    const auto made = test::run_process(argv);
+    ASSERT_EQ(made.exit_code, 0) << made.err;
+    EXPECT_EQ(made.out, read_file(dir + file))
+        << file << " is not mwd-profile.sh's output: write it again with the script";
+  }
+  EXPECT_NE(test::run_process({dir + "mwd-profile.sh", "peers", "300.1.1.1"}).exit_code, 0);
+  EXPECT_NE(test::run_process({dir + "mwd-profile.sh", "server", "10.0.0.1"}).exit_code, 0);
 }
 
 }  // namespace

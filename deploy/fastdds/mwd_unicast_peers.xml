@@ -1,0 +1,261 @@
+<?xml version="1.0" encoding="UTF-8" ?>
+<!--
+  Written by deploy/fastdds/mwd-profile.sh peers 192.168.10.11 192.168.10.12 192.168.10.13
+  The profile names and endpoint QoS are mwd_single_host.xml's (see its header); only the
+  participant differs: shared memory between processes of one host, UDPv4 between hosts,
+  discovery by unicast to the initial peers only: no multicast is sent or joined (a network
+  that drops multicast). A peer address reaches the first 8 participants of a domain there.
+-->
+<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <profiles>
+    <transport_descriptors>
+      <transport_descriptor>
+        <transport_id>mwd_shm</transport_id>
+        <type>SHM</type>
+      </transport_descriptor>
+      <transport_descriptor>
+        <transport_id>mwd_udpv4</transport_id>
+        <type>UDPv4</type>
+        <maxInitialPeersRange>8</maxInitialPeersRange>
+      </transport_descriptor>
+    </transport_descriptors>
+
+    <participant profile_name="mwd_participant">
+      <rtps>
+        <builtin>
+          <metatrafficUnicastLocatorList>
+            <locator/>
+          </metatrafficUnicastLocatorList>
+          <initialPeersList>
+            <locator><udpv4><address>192.168.10.11</address></udpv4></locator>
+            <locator><udpv4><address>192.168.10.12</address></udpv4></locator>
+            <locator><udpv4><address>192.168.10.13</address></udpv4></locator>
+          </initialPeersList>
+        </builtin>
+        <userTransports>
+          <transport_id>mwd_shm</transport_id>
+          <transport_id>mwd_udpv4</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+      </rtps>
+    </participant>
+
+    <!-- mwd/raw_sample: every sample matters to the solver and the recorder; a bounded history
+         per tool keeps a slow reader from stalling the writer forever. -->
+    <data_writer profile_name="mwd/raw_sample.writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>100</depth></historyQos>
+        <resourceLimitsQos><max_instances>1000</max_instances><max_samples_per_instance>100</max_samples_per_instance><max_samples>100000</max_samples></resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="mwd/raw_sample.reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>100</depth></historyQos>
+        <resourceLimitsQos><max_instances>1000</max_instances><max_samples_per_instance>100</max_samples_per_instance><max_samples>100000</max_samples></resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+    </data_reader>
+
+    <!-- mwd/attitude: the writer keeps its recent history TRANSIENT_LOCAL, so a late gateway
+         can get the latest solution of each tool; ordinary readers stay VOLATILE (live data
+         only), the ".latest" reader asks for what the writer kept. -->
+    <data_writer profile_name="mwd/attitude.writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>500</depth></historyQos>
+        <resourceLimitsQos><max_instances>1000</max_instances><max_samples_per_instance>500</max_samples_per_instance><max_samples>500000</max_samples></resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="mwd/attitude.reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>100</depth></historyQos>
+        <resourceLimitsQos><max_instances>1000</max_instances><max_samples_per_instance>100</max_samples_per_instance><max_samples>100000</max_samples></resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+    </data_reader>
+    <data_reader profile_name="mwd/attitude.latest.reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <resourceLimitsQos><max_instances>1000</max_instances><max_samples_per_instance>1</max_samples_per_instance><max_samples>1000</max_samples></resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+    </data_reader>
+    <data_reader profile_name="mwd/attitude.history.reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>500</depth></historyQos>
+        <resourceLimitsQos><max_instances>1000</max_instances><max_samples_per_instance>500</max_samples_per_instance><max_samples>500000</max_samples></resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+    </data_reader>
+
+    <!-- mwd/mag_calibration: durable, the latest calibration of each tool reaches a solver
+         that starts later. -->
+    <data_writer profile_name="mwd/mag_calibration.writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <resourceLimitsQos><max_instances>1000</max_instances><max_samples_per_instance>1</max_samples_per_instance><max_samples>1000</max_samples></resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="mwd/mag_calibration.reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <resourceLimitsQos><max_instances>1000</max_instances><max_samples_per_instance>1</max_samples_per_instance><max_samples>1000</max_samples></resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+    </data_reader>
+
+    <!-- mwd/survey_station: durable, a late surveyor gets the recent stations of each tool. -->
+    <data_writer profile_name="mwd/survey_station.writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>100</depth></historyQos>
+        <resourceLimitsQos><max_instances>1000</max_instances><max_samples_per_instance>100</max_samples_per_instance><max_samples>100000</max_samples></resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="mwd/survey_station.reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>100</depth></historyQos>
+        <resourceLimitsQos><max_instances>1000</max_instances><max_samples_per_instance>100</max_samples_per_instance><max_samples>100000</max_samples></resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+    </data_reader>
+
+    <!-- mwd/service_health: periodic counters; only the newest few matter. -->
+    <data_writer profile_name="mwd/service_health.writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>5</depth></historyQos>
+        <resourceLimitsQos><max_instances>1000</max_instances><max_samples_per_instance>5</max_samples_per_instance><max_samples>5000</max_samples></resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="mwd/service_health.reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>5</depth></historyQos>
+        <resourceLimitsQos><max_instances>1000</max_instances><max_samples_per_instance>5</max_samples_per_instance><max_samples>5000</max_samples></resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+    </data_reader>
+    <!-- mwd/rig_depth: the rig's depth, durable: a solver that starts later gets the current
+         depth of each well at once. -->
+    <data_writer profile_name="mwd/rig_depth.writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <resourceLimitsQos><max_instances>1000</max_instances><max_samples_per_instance>1</max_samples_per_instance><max_samples>1000</max_samples></resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="mwd/rig_depth.reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <resourceLimitsQos><max_instances>1000</max_instances><max_samples_per_instance>1</max_samples_per_instance><max_samples>1000</max_samples></resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+    </data_reader>
+    <!-- The recorder's readers (mwd-record): every sample kept until it is written (KEEP_ALL,
+         room for 1000 per instance, 10 s at 100 Hz), durability as the topic's readers. -->
+    <data_reader profile_name="mwd/raw_sample.recorder.reader">
+      <topic>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
+        <resourceLimitsQos><max_instances>1000</max_instances><max_samples_per_instance>1000</max_samples_per_instance><max_samples>1000000</max_samples></resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+    </data_reader>
+    <data_reader profile_name="mwd/attitude.recorder.reader">
+      <topic>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
+        <resourceLimitsQos><max_instances>1000</max_instances><max_samples_per_instance>1000</max_samples_per_instance><max_samples>1000000</max_samples></resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+    </data_reader>
+    <data_reader profile_name="mwd/mag_calibration.recorder.reader">
+      <topic>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
+        <resourceLimitsQos><max_instances>1000</max_instances><max_samples_per_instance>1000</max_samples_per_instance><max_samples>1000000</max_samples></resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+    </data_reader>
+    <data_reader profile_name="mwd/survey_station.recorder.reader">
+      <topic>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
+        <resourceLimitsQos><max_instances>1000</max_instances><max_samples_per_instance>1000</max_samples_per_instance><max_samples>1000000</max_samples></resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+    </data_reader>
+    <data_reader profile_name="mwd/service_health.recorder.reader">
+      <topic>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
+        <resourceLimitsQos><max_instances>1000</max_instances><max_samples_per_instance>1000</max_samples_per_instance><max_samples>1000000</max_samples></resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+    </data_reader>
+    <data_reader profile_name="mwd/rig_depth.recorder.reader">
+      <topic>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
+        <resourceLimitsQos><max_instances>1000</max_instances><max_samples_per_instance>1000</max_samples_per_instance><max_samples>1000000</max_samples></resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+    </data_reader>
+  </profiles>
+</dds>
