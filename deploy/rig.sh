@@ -31,6 +31,7 @@ stations with their depth) in an SQLite file.
                      beside the bin directory; the build writes it from cmake/MwdRig.cmake)
   --check            check the executables and the list, start nothing
   --csv              the monitor prints CSV instead of live lines
+  --hosts FILE       the rig over several hosts instead (deploy/rig-hosts.sh --help)
   --help             this text
 
 Each service's log goes to WORK_DIR/<service>.log; the monitor's output to the terminal.
@@ -40,6 +41,11 @@ USAGE
 }
 
 die() { printf 'rig.sh: ERROR: %s\n' "$*" >&2; exit 2; }
+
+# Over several hosts (a hosts file, deploy/rig-hosts.example): deploy/rig-hosts.sh does it.
+for arg in "$@"; do
+  [[ "$arg" == --hosts ]] && exec "$ROOT/deploy/rig-hosts.sh" "$@"
+done
 say() { printf '=== rig.sh: %s\n' "$*" >&2; }
 
 seconds=""

@@ -161,6 +161,62 @@ TEST_F(HostsDiscoveryTest, unicast_initial_peers_on_a_link_without_multicast) {
   run_rig_and_check();
 }
 
+TEST_F(HostsDiscoveryTest, rig_sh_starts_the_rig_over_hosts_from_one_hosts_file) {
+  // GIVEN three hosts on a link without multicast and a hosts file placing a service on each,
+  // the discovery servers on the acquisition's and the solver's hosts, reached by command prefix
+  ASSERT_TRUE(make_hosts({"a", "b", "c"}, /*multicast=*/false));
+  std::ostringstream file;
+  for (const char* h : {"a", "b", "c"}) {
+    file << "host " << h << "-pc " << hosts().address(h) << " exec";
+    for (const auto& word : hosts().on(h, {})) file << " " << word;
+    file << "\n";
+  }
+  file << "service acquisition a-pc\nservice solver b-pc\nservice gateway c-pc\n"
+       << "discovery server a-pc:11811 b-pc:11811  # the two servers\ndomain " << domain_id_
+       << "\n";
+  write_file("rig.hosts", file.str());
+  write_file("scenario.yaml", noise_free_scenario(R"(  - id: tool-1
+    program: [{inclination_deg: 20, azimuth_deg: 120, toolface_deg: 220, hold_s: 60}]
+)"));
+  // WHEN deploy/rig.sh runs the rig from it for 8 s
+  auto& rig = *processes_.emplace_back(std::make_unique<ChildProcess>(
+      std::vector<std::string>{std::string(MWD_SOURCE_DIR) + "/deploy/rig.sh", "--hosts",
+                               path("rig.hosts"), "--seconds", "8", "--scenario",
+                               path("scenario.yaml"), "--work-dir", path("rig"), "--bin-dir",
+                               MWD_BIN_DIR, "--csv"},
+      path("rig.out"), path("rig.err")));
+  ASSERT_EQ(rig.wait_for_exit(90s), 0) << rig.err();
+  // THEN the monitor beside the gateway decoded the true attitude, frame after frame
+  std::istringstream csv(rig.out());
+  std::string row;
+  std::getline(csv, row);
+  EXPECT_EQ(row, "frame,t_received_ns,inc_deg,azi_deg,tf_deg");
+  int frames = 0;
+  while (std::getline(csv, row)) {
+    ++frames;
+    // frame,t_received_ns then the three angles, as the 0.1 deg frames carry them
+    const auto angles = row.find(',', row.find(',') + 1);
+    EXPECT_EQ(angles == std::string::npos ? row : row.substr(angles), ",20.0,120.0,220.0") << row;
+  }
+  EXPECT_GE(frames, 20) << rig.err();
+  // AND the log store on the gateway's host holds the true attitude, each sequence once
+  auto store = open_log("rig/mwd-log.sqlite");
+  ASSERT_TRUE(store) << rig.err();
+  auto rows = store->query({});
+  ASSERT_TRUE(rows.ok());
+  EXPECT_GE(rows->size(), 50u) << rig.err();
+  std::set<std::uint64_t> sequences;
+  for (const auto& r : *rows) {
+    sequences.insert(r.attitude.sequence);
+    EXPECT_EQ(r.attitude.tool_id, "tool-1");
+    EXPECT_NEAR(r.attitude.inclination_deg, 20.0, 1e-6);
+    EXPECT_LT(angle_error_deg(r.attitude.azimuth_magnetic_deg, 120.0), 1e-6);
+    EXPECT_LT(angle_error_deg(r.attitude.toolface_deg, 220.0), 1e-6);
+  }
+  EXPECT_EQ(sequences.size(), rows->size());
+  EXPECT_NE(rig.err().find("discovery: server"), std::string::npos) << rig.err();
+}
+
 TEST_F(HostsDiscoveryTest, a_link_without_multicast_stops_the_default_discovery) {
   // The control of the two tests above: their link really carries no multicast.
   // GIVEN two hosts on a link without multicast and the built-in (multicast) profiles
