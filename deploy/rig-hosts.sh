@@ -134,11 +134,15 @@ case "$discovery" in
 esac
 
 # --- running things on hosts -----------------------------------------------------------------
-# The ssh sessions' stdin: a pipe nobody writes, open as long as this script lives, so a remote
-# command (which waits on it) ends when the session ends.
-mkfifo "$work_dir/.ssh-stdin.$$"
-exec 3<>"$work_dir/.ssh-stdin.$$"
-rm -f "$work_dir/.ssh-stdin.$$"
+# The ssh sessions' stdin: the read end of a pipe whose only writer is this script (fd 3; every
+# child closes it), which nobody writes: a remote command waits on it, so it ends when its
+# session ends or this script goes, killed or not.
+fifo="$work_dir/.ssh-stdin.$$"
+mkfifo "$fifo"
+exec 4<>"$fifo"  # held open for a moment, so that neither open below blocks
+exec 3>"$fifo" 5<"$fifo"
+exec 4>&-
+rm -f "$fifo"
 
 quote() { local a out=""; for a in "$@"; do out+="$(printf '%q' "$a") "; done; printf '%s' "$out"; }
 # on HOST COMMAND...: runs COMMAND there in the foreground (stdin from /dev/null for exec).
@@ -147,9 +151,9 @@ on() {
   shift
   read -r -a prefix <<<"${run[$host]}"
   if [[ "${kind[$host]}" == exec ]]; then
-    "${prefix[@]}" "$@" </dev/null
+    "${prefix[@]}" "$@" </dev/null 3>&- 5<&-
   else
-    ssh -o BatchMode=yes "${prefix[@]}" "$(quote "$@")" </dev/null
+    ssh -o BatchMode=yes "${prefix[@]}" "$(quote "$@")" </dev/null 3>&- 5<&-
   fi
 }
 # copy_to HOST FILE: FILE at the same name in the host's work dir; prints the host's path.
@@ -159,7 +163,7 @@ copy_to() {
   on "$host" mkdir -p "$remote_dir" >/dev/null
   local prefix
   read -r -a prefix <<<"${run[$host]}"
-  ssh -o BatchMode=yes "${prefix[@]}" "cat > $(quote "$remote_dir/$(basename "$file")")" <"$file"
+  ssh -o BatchMode=yes "${prefix[@]}" "cat > $(quote "$remote_dir/$(basename "$file")")" <"$file" 3>&- 5<&-
   printf '%s\n' "$remote_dir/$(basename "$file")"
 }
 
@@ -173,12 +177,12 @@ start() {
   read -r -a prefix <<<"${run[$host]}"
   [[ "$name" == monitor ]] || exec {out}>>"$work_dir/$name.log"
   if [[ "${kind[$host]}" == exec ]]; then
-    "${prefix[@]}" "$@" </dev/null >&"$out" 2>>"$work_dir/$name.log" &
+    "${prefix[@]}" "$@" </dev/null >&"$out" 2>>"$work_dir/$name.log" 3>&- 5<&- &
   else
     # The service runs while the session's stdin is open; then it gets SIGTERM.
     ssh -o BatchMode=yes "${prefix[@]}" \
       "sh -c '\"\$@\" </dev/null & p=\$!; trap \"kill -TERM \$p\" HUP TERM; read _; kill -TERM \$p; wait \$p' sh $(quote "$@")" \
-      <&3 >&"$out" 2>>"$work_dir/$name.log" &
+      <&5 >&"$out" 2>>"$work_dir/$name.log" 3>&- 5<&- &
   fi
   [[ "$out" -eq 1 ]] || exec {out}>&-
   pids+=($!)

@@ -1,6 +1,6 @@
 # The rig over several hosts on one machine (network namespaces, tests/hosts/netns.sh): needs root
 # and iproute2, as CI has; a machine without them fails these tests with the reason (label hosts).
-add_executable(test_hosts test_hosts.cpp)
+add_executable(test_hosts test_hosts.cpp test_hosts_links.cpp)
 target_link_libraries(test_hosts PRIVATE mwd::core mwd::common mwd::log_store mwd::test_support
   GTest::gtest GTest::gtest_main mwd_warnings)
 target_compile_definitions(test_hosts PRIVATE

@@ -46,6 +46,11 @@ class Hosts {
   // Empty when the hosts are up, else why not (the test fails with it).
   const std::string& error() const { return error_; }
   std::string address(const std::string& host) const { return hosts_.at(host).second; }
+  // Cuts the host's cable at the switch (false) or heals it (true); whether that worked.
+  bool set_link(const std::string& host, bool up) const {
+    return run_process({netns_script(), "link", std::to_string(getpid()), host, up ? "up" : "down"})
+               .exit_code == 0;
+  }
   // argv run on `host` (its network namespace, private /dev/shm).
   std::vector<std::string> on(const std::string& host, const std::vector<std::string>& argv) const {
     std::vector<std::string> out{netns_script(), "exec", hosts_.at(host).first};

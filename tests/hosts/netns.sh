@@ -12,6 +12,9 @@
 #   netns.sh down OWNER_PID           kill what runs in them, delete them (idempotent)
 #   netns.sh reap                     `down` every run whose owner process is gone (stale ones)
 #   netns.sh exec NS COMMAND...       run COMMAND on the host whose namespace is NS
+#   netns.sh link OWNER_PID HOST down|up
+#                                     cut the host's cable at the switch (its bridge port), or heal it;
+#                                     the host keeps its address and routes, as with a pulled cable
 #   netns.sh check                    exit 1 with the reason if namespaces cannot be made here
 #
 # Namespaces are named mwdh-OWNER_PID-HOST (the bridge: mwdh-OWNER_PID-br), so parallel runs do
@@ -86,9 +89,9 @@ up() {
     ip netns add "$ns"
     # Both ends made inside the bridge's namespace, the host's end then moved: the root
     # namespace never holds a link of the run.
-    ip -n "$br" link add "p$i" type veth peer name eth0 netns "$ns"
-    ip -n "$br" link set "p$i" master br0 up
-    [[ $multicast -eq 1 ]] || ip netns exec "$br" bridge link set dev "p$i" mcast_flood off mcast_router 0
+    ip -n "$br" link add "to-$name" type veth peer name eth0 netns "$ns"
+    ip -n "$br" link set "to-$name" master br0 up
+    [[ $multicast -eq 1 ]] || ip netns exec "$br" bridge link set dev "to-$name" mcast_flood off mcast_router 0
     ip -n "$ns" link set lo up
     ip -n "$ns" addr add "169.254.10.$i/24" dev eth0
     ip -n "$ns" link set eth0 up
@@ -115,7 +118,13 @@ exec_on() {
     "${ns#"$PREFIX"-*-}" "$@"
 }
 
-[[ $# -ge 1 ]] || die "usage: netns.sh up|down|reap|exec|check ... (see the header)"
+link() {
+  [[ $# -eq 3 && "$1" =~ ^[0-9]+$ && ( "$3" == up || "$3" == down ) ]] ||
+    die "usage: netns.sh link OWNER_PID HOST down|up"
+  ip -n "$PREFIX-$1-br" link set "to-$2" "$3" || die "no host '$2' of owner $1"
+}
+
+[[ $# -ge 1 ]] || die "usage: netns.sh up|down|reap|exec|link|check ... (see the header)"
 command="$1"
 shift
 case "$command" in
@@ -123,6 +132,7 @@ case "$command" in
   down) [[ $# -eq 1 ]] || die "usage: netns.sh down OWNER_PID"; down "$1" ;;
   reap) reap ;;
   exec) exec_on "$@" ;;
+  link) link "$@" ;;
   check) check ;;
   *) die "unknown command '$command'" ;;
 esac
