@@ -13,7 +13,7 @@ namespace {
 
 using namespace std::chrono_literals;
 
-const char* kOneTool = R"(  - id: tool-1
+constexpr const char* kOneTool = R"(  - id: tool-1
     at_end: loop
     program:
       - {inclination_deg: 30, azimuth_deg: 89.4, toolface_deg: 132.1, hold_s: 1}
