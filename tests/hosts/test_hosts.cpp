@@ -178,14 +178,15 @@ TEST_F(HostsDiscoveryTest, rig_sh_starts_the_rig_over_hosts_from_one_hosts_file)
   write_file("scenario.yaml", noise_free_scenario(R"(  - id: tool-1
     program: [{inclination_deg: 20, azimuth_deg: 120, toolface_deg: 220, hold_s: 60}]
 )"));
-  // WHEN deploy/rig.sh runs the rig from it for 8 s
+  // WHEN deploy/rig.sh runs the rig from it until 100 solutions are logged, then gets SIGTERM
   auto& rig = *processes_.emplace_back(std::make_unique<ChildProcess>(
       std::vector<std::string>{std::string(MWD_SOURCE_DIR) + "/deploy/rig.sh", "--hosts",
-                               path("rig.hosts"), "--seconds", "8", "--scenario",
-                               path("scenario.yaml"), "--work-dir", path("rig"), "--bin-dir",
-                               MWD_BIN_DIR, "--csv"},
+                               path("rig.hosts"), "--scenario", path("scenario.yaml"), "--work-dir",
+                               path("rig"), "--bin-dir", MWD_BIN_DIR, "--csv"},
       path("rig.out"), path("rig.err")));
-  ASSERT_EQ(rig.wait_for_exit(90s), 0) << rig.err();
+  EXPECT_TRUE(eventually([&] { return log_count("rig/mwd-log.sqlite") >= 100; }, 60s, 200ms))
+      << rig.err();
+  ASSERT_EQ(rig.stop(30s), 0) << rig.err();
   // THEN the monitor beside the gateway decoded the true attitude, frame after frame
   std::istringstream csv(rig.out());
   std::string row;
@@ -204,7 +205,7 @@ TEST_F(HostsDiscoveryTest, rig_sh_starts_the_rig_over_hosts_from_one_hosts_file)
   ASSERT_TRUE(store) << rig.err();
   auto rows = store->query({});
   ASSERT_TRUE(rows.ok());
-  EXPECT_GE(rows->size(), 50u) << rig.err();
+  EXPECT_GE(rows->size(), 100u) << rig.err();
   std::set<std::uint64_t> sequences;
   for (const auto& r : *rows) {
     sequences.insert(r.attitude.sequence);
