@@ -51,6 +51,11 @@ class Hosts {
     return run_process({netns_script(), "link", std::to_string(getpid()), host, up ? "up" : "down"})
                .exit_code == 0;
   }
+  // Limits the host's link to `rate` (tc's notation, e.g. "1mbit") both ways.
+  bool shape(const std::string& host, const std::string& rate) const {
+    return run_process({netns_script(), "shape", std::to_string(getpid()), host, rate}).exit_code ==
+           0;
+  }
   // argv run on `host` (its network namespace, private /dev/shm).
   std::vector<std::string> on(const std::string& host, const std::vector<std::string>& argv) const {
     std::vector<std::string> out{netns_script(), "exec", hosts_.at(host).first};

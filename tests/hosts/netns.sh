@@ -15,6 +15,8 @@
 #   netns.sh link OWNER_PID HOST down|up
 #                                     cut the host's cable at the switch (its bridge port), or heal it;
 #                                     the host keeps its address and routes, as with a pulled cable
+#   netns.sh shape OWNER_PID HOST RATE
+#                                     limit the host's link to RATE (tc tbf, e.g. 1mbit) both ways
 #   netns.sh check                    exit 1 with the reason if namespaces cannot be made here
 #
 # Namespaces are named mwdh-OWNER_PID-HOST (the bridge: mwdh-OWNER_PID-br), so parallel runs do
@@ -124,7 +126,17 @@ link() {
   ip -n "$PREFIX-$1-br" link set "to-$2" "$3" || die "no host '$2' of owner $1"
 }
 
-[[ $# -ge 1 ]] || die "usage: netns.sh up|down|reap|exec|link|check ... (see the header)"
+shape() {
+  [[ $# -eq 3 && "$1" =~ ^[0-9]+$ && "$3" =~ ^[0-9]+[kmg]?bit$ ]] ||
+    die "usage: netns.sh shape OWNER_PID HOST RATE (e.g. 1mbit)"
+  # Out of the host (its eth0) and into it (its bridge port): a token bucket each way.
+  ip netns exec "$PREFIX-$1-$2" tc qdisc replace dev eth0 root tbf rate "$3" burst 16kb latency 500ms ||
+    die "cannot shape host '$2' of owner $1 (tc tbf)"
+  ip netns exec "$PREFIX-$1-br" tc qdisc replace dev "to-$2" root tbf rate "$3" burst 16kb latency 500ms ||
+    die "cannot shape host '$2' of owner $1 (tc tbf)"
+}
+
+[[ $# -ge 1 ]] || die "usage: netns.sh up|down|reap|exec|link|shape|check ... (see the header)"
 command="$1"
 shift
 case "$command" in
@@ -133,6 +145,7 @@ case "$command" in
   reap) reap ;;
   exec) exec_on "$@" ;;
   link) link "$@" ;;
+  shape) shape "$@" ;;
   check) check ;;
   *) die "unknown command '$command'" ;;
 esac

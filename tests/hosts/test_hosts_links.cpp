@@ -1,6 +1,8 @@
-// A host's cable cut for a short while and healed, with the rig split over three hosts
-// (acquisition on a, solver on b, gateway on c; the built-in profiles, multicast discovery):
-// a cut shorter than the kept histories loses nothing and duplicates nothing in the log store.
+// A host's link cut for a short while and healed, or limited to 1 Mbit/s, with the rig split over
+// three hosts (acquisition on a, solver on b, gateway on c; the built-in profiles, multicast
+// discovery): a cut shorter than the kept histories loses nothing and duplicates nothing in the log
+// store.
+#include <map>
 #include <set>
 
 #include "../integration/rig_truth.hpp"
@@ -13,12 +15,12 @@ using namespace std::chrono_literals;
 
 constexpr std::uint64_t kSamples = 500;  // 10 s at 50 Hz
 
-class HostsLinkCutTest : public HostsRigTest {
+class HostsLinkTest : public HostsRigTest {
  protected:
   void cut_for_one_second_and_check(const std::string& cut_host);
 };
 
-void HostsLinkCutTest::cut_for_one_second_and_check(const std::string& cut_host) {
+void HostsLinkTest::cut_for_one_second_and_check(const std::string& cut_host) {
   // GIVEN the rig over three hosts, the acquisition publishing 500 samples at 50 Hz
   ASSERT_TRUE(make_hosts({"a", "b", "c"}));
   LegacyLine line;
@@ -82,12 +84,62 @@ void HostsLinkCutTest::cut_for_one_second_and_check(const std::string& cut_host)
   }
 }
 
-TEST_F(HostsLinkCutTest, a_one_second_cut_of_the_acquisition_loses_and_duplicates_nothing) {
+TEST_F(HostsLinkTest, a_one_second_cut_of_the_acquisition_loses_and_duplicates_nothing) {
   cut_for_one_second_and_check("a");  // the raw samples' writer to the solver
 }
 
-TEST_F(HostsLinkCutTest, a_one_second_cut_of_the_gateway_loses_and_duplicates_nothing) {
+TEST_F(HostsLinkTest, a_one_second_cut_of_the_gateway_loses_and_duplicates_nothing) {
   cut_for_one_second_and_check("c");  // the attitudes' reader, from the solver
+}
+
+TEST_F(HostsLinkTest, three_tools_through_a_one_megabit_link_lose_nothing) {
+  // GIVEN the solver's host on a 1 Mbit/s link (both ways), three tools at 50 Hz
+  ASSERT_TRUE(make_hosts({"a", "b", "c"}));
+  ASSERT_TRUE(hosts().shape("b", "1mbit"));
+  write_file("scenario.yaml", noise_free_scenario(R"(  - id: tool-1
+    program: [{inclination_deg: 10, azimuth_deg: 10, toolface_deg: 10, hold_s: 60}]
+  - id: tool-2
+    program: [{inclination_deg: 20, azimuth_deg: 120, toolface_deg: 220, hold_s: 60}]
+  - id: tool-3
+    program: [{inclination_deg: 60, azimuth_deg: 250, toolface_deg: 330, hold_s: 60}]
+)"));
+  LegacyLine line;
+  ASSERT_TRUE(line.ok());
+  auto& gateway = start_service(
+      "c", "gateway", "mwd-gateway",
+      {"--device", line.device(), "--tool-id", "tool-2", "--log-store", path("log.sqlite")});
+  auto& solver = start_service("b", "solver", "mwd-solver", {});
+  // WHEN 200 samples of each are published
+  auto& acquisition = start_service(
+      "a", "acquisition", "mwd-acquisition",
+      {"--scenario", path("scenario.yaml"), "--count", "200", "--wait-for-readers-s", "30"});
+  ASSERT_EQ(acquisition.wait_for_exit(90s), 0) << acquisition.err();
+  EXPECT_TRUE(eventually([&] { return log_count("log.sqlite") >= 600; }, 60s, 200ms))
+      << "log holds " << log_count("log.sqlite") << "\n"
+      << solver.err() << gateway.err();
+  EXPECT_EQ(gateway.stop(), 0) << gateway.err();
+  EXPECT_EQ(solver.stop(), 0) << solver.err();
+  // THEN each tool has its 200 solutions, once each, with its own attitude
+  const std::map<std::string, double> inclination{{"tool-1", 10}, {"tool-2", 20}, {"tool-3", 60}};
+  auto store = open_log("log.sqlite");
+  ASSERT_TRUE(store);
+  for (const auto& [tool, inc] : inclination) {
+    log_store::LogStore::Query query;
+    query.tool_id = tool;
+    auto rows = store->query(query);
+    ASSERT_TRUE(rows.ok());
+    EXPECT_EQ(rows->size(), 200u) << tool;
+    std::set<std::uint64_t> sequences;
+    for (const auto& row : *rows) {
+      sequences.insert(row.attitude.sequence);
+      EXPECT_NEAR(row.attitude.inclination_deg, inc, 1e-6) << tool;
+    }
+    EXPECT_EQ(sequences.size(), 200u) << tool;
+  }
+  for (const auto& frame : line.frames()) {
+    EXPECT_NEAR(frame.inclination_deg, 20.0, 0.0501);
+    EXPECT_NEAR(frame.azimuth_deg, 120.0, 0.0501);
+  }
 }
 
 }  // namespace
