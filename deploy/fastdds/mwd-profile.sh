@@ -82,9 +82,16 @@ cat <<'EOF'
       <rtps>
         <builtin>
 EOF
+# The lease of mwd_single_host.xml: a participant killed without a goodbye is forgotten after
+# 3 s, so a restarted process that reuses its ports receives again (deploy/fastdds/README.md).
+lease() {
+  printf '            <leaseDuration><sec>3</sec></leaseDuration>\n'
+  printf '            <leaseAnnouncement><sec>1</sec></leaseAnnouncement>\n'
+}
 if [[ "$kind" == server ]]; then
   printf '          <discovery_config>\n'
   printf '            <discoveryProtocol>CLIENT</discoveryProtocol>\n'
+  lease
   printf '            <discoveryServersList>\n'
   id=0
   for s in "$@"; do
@@ -110,6 +117,9 @@ else
     printf '            <locator><udpv4><address>%s</address></udpv4></locator>\n' "$p"
   done
   printf '          </initialPeersList>\n'
+  printf '          <discovery_config>\n'
+  lease
+  printf '          </discovery_config>\n'
 fi
 cat <<'EOF'
         </builtin>

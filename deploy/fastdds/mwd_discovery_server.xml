@@ -25,6 +25,8 @@
         <builtin>
           <discovery_config>
             <discoveryProtocol>CLIENT</discoveryProtocol>
+            <leaseDuration><sec>3</sec></leaseDuration>
+            <leaseAnnouncement><sec>1</sec></leaseAnnouncement>
             <discoveryServersList>
               <RemoteServer prefix="44.53.00.5f.45.50.52.4f.53.49.4d.41">
                 <metatrafficUnicastLocatorList>

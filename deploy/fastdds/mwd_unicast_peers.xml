@@ -31,6 +31,10 @@
             <locator><udpv4><address>192.168.10.12</address></udpv4></locator>
             <locator><udpv4><address>192.168.10.13</address></udpv4></locator>
           </initialPeersList>
+          <discovery_config>
+            <leaseDuration><sec>3</sec></leaseDuration>
+            <leaseAnnouncement><sec>1</sec></leaseAnnouncement>
+          </discovery_config>
         </builtin>
         <userTransports>
           <transport_id>mwd_shm</transport_id>
