@@ -4,6 +4,7 @@
 
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
+#include "mwd/transport/fastdds_security.hpp"
 #include "mwd/transport/fastdds_topics.hpp"
 #include "payload_type.hpp"
 
@@ -50,12 +51,13 @@ core::Result<std::unique_ptr<DdsSession>> DdsSession::open(
         "no participant profile '" + config.participant_profile + "' in " + session->source_};
   }
   qos.name(config.participant_name);
+  if (auto status = transport::add_security(config, qos); !status.ok()) return status;
   session->participant_ =
       session->factory_->create_participant(static_cast<dds::DomainId_t>(config.domain_id), qos);
   if (session->participant_ == nullptr) {
-    return core::Status{
-        core::StatusCode::kIoError,
-        "Fast DDS could not start a participant on domain " + std::to_string(config.domain_id)};
+    return core::Status{core::StatusCode::kIoError,
+                        "Fast DDS could not start a participant on domain " +
+                            std::to_string(config.domain_id) + transport::security_note(config)};
   }
   session->publisher_ = session->participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
   session->subscriber_ = session->participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);

@@ -41,6 +41,23 @@ core::Status read_profile_map(const YAML::Node& section, const std::string& key,
   return {};
 }
 
+// The `security:` map of the bus section: {dir: DIR}.
+core::Status read_security(const YAML::Node& section, std::string& dir, const std::string& where) {
+  const YAML::Node node = section["security"];
+  if (!node) return {};
+  const std::string at = where + ".security";
+  if (!node.IsMap()) {
+    return {core::StatusCode::kInvalidArgument,
+            at + ": must be a map (dir) (line " + std::to_string(node.Mark().line + 1) + ")"};
+  }
+  if (auto status = runtime::reject_unknown_keys(node, {"dir"}, at); !status.ok()) return status;
+  std::string parsed;
+  if (auto status = runtime::read_optional(node, "dir", parsed, at); !status.ok()) return status;
+  if (parsed.empty()) return {core::StatusCode::kInvalidArgument, at + ".dir: empty"};
+  dir = std::move(parsed);
+  return {};
+}
+
 }  // namespace
 
 core::Status read_bus_config(const YAML::Node& bus_section, FastDdsBusConfig& config,
@@ -49,12 +66,12 @@ core::Status read_bus_config(const YAML::Node& bus_section, FastDdsBusConfig& co
     return {core::StatusCode::kInvalidArgument,
             where +
                 ": must be a map (domain_id, qos_file, participant_profile, "
-                "writer_profiles, reader_profiles)"};
+                "writer_profiles, reader_profiles, security)"};
   }
-  if (auto status = runtime::reject_unknown_keys(
-          bus_section,
-          {"domain_id", "qos_file", "participant_profile", "writer_profiles", "reader_profiles"},
-          where);
+  if (auto status = runtime::reject_unknown_keys(bus_section,
+                                                 {"domain_id", "qos_file", "participant_profile",
+                                                  "writer_profiles", "reader_profiles", "security"},
+                                                 where);
       !status.ok()) {
     return status;
   }
@@ -66,7 +83,8 @@ core::Status read_bus_config(const YAML::Node& bus_section, FastDdsBusConfig& co
         runtime::read_optional(bus_section, "participant_profile", parsed.participant_profile,
                                where),
         read_profile_map(bus_section, "writer_profiles", parsed.writer_profiles, where),
-        read_profile_map(bus_section, "reader_profiles", parsed.reader_profiles, where)}) {
+        read_profile_map(bus_section, "reader_profiles", parsed.reader_profiles, where),
+        read_security(bus_section, parsed.security_dir, where)}) {
     if (!status.ok()) return status;
   }
   if (parsed.domain_id < 0 || parsed.domain_id > kMaxDomainId) {
@@ -87,11 +105,16 @@ void add_bus_options(CLI::App& app, FastDdsBusConfig& config) {
   app.add_option("--qos-file", config.qos_file,
                  "Fast DDS XML profiles file (default: the built-in single-host profiles)")
       ->check(CLI::ExistingFile);
+  app.add_option("--security-dir", config.security_dir,
+                 "DDS Security: the directory made by mwd-pki (docs/SECURITY.md); the service "
+                 "authenticates as its own name in it")
+      ->check(CLI::ExistingDirectory);
 }
 
 BusOptions::BusOptions(ServiceApp& app) : cli_(app.cli()) {
   add_bus_options(app.cli(), flags_);
   config_.participant_name = app.name();
+  config_.security_identity = app.name();
   app.add_config_section(
       [this](const YAML::Node& root, const std::string& path) -> core::Status {
         if (!root.IsMap() || !root["bus"]) return {};
@@ -100,6 +123,7 @@ BusOptions::BusOptions(ServiceApp& app) : cli_(app.cli()) {
       [this] {
         if (cli_.count("--domain-id") > 0) config_.domain_id = flags_.domain_id;
         if (cli_.count("--qos-file") > 0) config_.qos_file = flags_.qos_file;
+        if (cli_.count("--security-dir") > 0) config_.security_dir = flags_.security_dir;
       });
   app.on_logger([this](const std::shared_ptr<spdlog::logger>& logger) {
     config_.logger = logger;

@@ -29,6 +29,7 @@ target_link_libraries(mwd_transport_topics PUBLIC mwd::messages PRIVATE mwd::idl
 add_library(mwd_transport_fastdds
   source/convert.cpp
   source/fastdds_bus.cpp
+  source/fastdds_security.cpp
 )
 add_library(mwd::transport_fastdds ALIAS mwd_transport_fastdds)
 target_include_directories(mwd_transport_fastdds

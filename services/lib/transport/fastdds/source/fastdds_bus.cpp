@@ -21,6 +21,7 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
 #include "convert.hpp"
+#include "mwd/transport/fastdds_security.hpp"
 #include "mwd/transport/fastdds_topics.hpp"
 
 namespace mwd::transport {
@@ -361,13 +362,15 @@ core::Result<std::unique_ptr<MessageBus>> make_fastdds_bus(const FastDdsBusConfi
         "no participant profile '" + config.participant_profile + "' in " + state->source};
   }
   qos.name(config.participant_name);
+  if (auto status = add_security(config, qos); !status.ok()) return status;
   state->participant =
       state->factory->create_participant(static_cast<dds::DomainId_t>(config.domain_id), qos);
   if (state->participant == nullptr) {
     return core::Status{core::StatusCode::kIoError,
                         "Fast DDS could not start a participant on domain " +
                             std::to_string(config.domain_id) + " with profile '" +
-                            config.participant_profile + "' of " + state->source};
+                            config.participant_profile + "' of " + state->source +
+                            security_note(config)};
   }
   state->publisher = state->participant->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
   state->subscriber = state->participant->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);

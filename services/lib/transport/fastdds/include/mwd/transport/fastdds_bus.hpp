@@ -8,7 +8,8 @@
 //
 // Failures: make_fastdds_bus fails with kIoError when the profiles file cannot be read or the
 // participant cannot start, kParseError when Fast DDS cannot parse the file, kInvalidArgument
-// when the participant profile does not exist, the domain id is out of range or a profile
+// when the participant profile does not exist, the security files are not usable (kIoError, see
+// fastdds_security.hpp), the domain id is out of range or a profile
 // override names an unknown topic. An endpoint (writer or subscription) fails with
 // kInvalidArgument when its profile does not exist and kIoError when Fast DDS refuses it.
 //
@@ -41,6 +42,10 @@ struct FastDdsBusConfig {
   std::string participant_profile = "mwd_participant";
   // Shown in discovery tools; services pass their own name.
   std::string participant_name = "mwd";
+  // DDS Security (fastdds_security.hpp): a directory made by deploy/security/mwd-pki, and the
+  // identity in it the participant authenticates as. Empty directory: an unsecured participant.
+  std::string security_dir;
+  std::string security_identity;
   // topic -> profile name, replacing "<topic>.writer" / "<topic>.reader" for that topic
   // (e.g. {"mwd/attitude", "mwd/attitude.latest.reader"} for a reader that wants the latest
   // solution of each tool on joining).
