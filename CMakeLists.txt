@@ -59,6 +59,7 @@ if(MWD_BUILD_SERVICES)
   if(MWD_WITH_FASTDDS)
     find_package(fastcdr REQUIRED)
     find_package(fastrtps REQUIRED)
+    find_package(OpenSSL REQUIRED)  # the security files checked before Fast DDS reads them
     add_subdirectory(idl)
   endif()
   add_subdirectory(services/lib/runtime)

@@ -52,6 +52,9 @@ PACKAGES=(
   libfastrtps-dev
   libfastcdr-dev
   fastddsgen
+  # DDS Security: the PKI script (deploy/security/mwd-pki) and the services' check of its files
+  openssl
+  libssl-dev
   # recording: MCAP chunk compression
   libzstd-dev
   liblz4-dev

@@ -30,6 +30,7 @@ add_library(mwd_transport_fastdds
   source/convert.cpp
   source/fastdds_bus.cpp
   source/fastdds_security.cpp
+  source/security_check.cpp
 )
 add_library(mwd::transport_fastdds ALIAS mwd_transport_fastdds)
 target_include_directories(mwd_transport_fastdds
@@ -37,4 +38,4 @@ target_include_directories(mwd_transport_fastdds
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/source)
 target_link_libraries(mwd_transport_fastdds
   PUBLIC mwd::transport mwd::transport_topics mwd::runtime yaml-cpp spdlog::spdlog CLI11::CLI11
-  PRIVATE mwd::idl fastrtps fastcdr mwd_warnings)
+  PRIVATE mwd::idl fastrtps fastcdr OpenSSL::Crypto mwd_warnings)

@@ -11,6 +11,7 @@
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 
 #include "mwd/transport/fastdds_bus.hpp"
+#include "security_check.hpp"
 
 namespace mwd::transport {
 namespace {
@@ -76,6 +77,13 @@ core::Result<PropertyList> fastdds_security_properties(const std::string& dir,
     if (auto status = check_readable(file, what); !status.ok()) return status;
   }
   if (auto status = check_private(key); !status.ok()) return status;
+  // Fast DDS checks these again; here a refusal names the file and the reason.
+  for (auto status :
+       {security_check::verify_certificate(cert, identity_ca, "identity certificate"),
+        security_check::verify_smime(governance, permissions_ca, "governance document"),
+        security_check::verify_smime(permissions, permissions_ca, "permissions document")}) {
+    if (!status.ok()) return status;
+  }
 
   const std::string auth = "dds.sec.auth.builtin.PKI-DH.";
   const std::string access = "dds.sec.access.builtin.Access-Permissions.";
