@@ -1,9 +1,10 @@
 include(GoogleTest)
 
-# mwd_add_unit_test(<name> SOURCES <files...> LIBS <targets...> [LABEL unit|integration]);
+# mwd_add_unit_test(<name> SOURCES <files...> LIBS <targets...> [LABEL unit|integration]
+#                   [FIXTURE <ctest fixture its tests require>]);
 # every test links mwd::test_support (tests/support).
 function(mwd_add_unit_test name)
-  cmake_parse_arguments(ARG "" "LABEL" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "" "LABEL;FIXTURE" "SOURCES;LIBS" ${ARGN})
   if(NOT ARG_LABEL)
     set(ARG_LABEL unit)
   endif()
@@ -13,7 +14,11 @@ function(mwd_add_unit_test name)
   target_compile_definitions(${name} PRIVATE
     MWD_REFS_DIR="${MWD_REFS_DIR}" MWD_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
-  gtest_discover_tests(${name} PROPERTIES LABELS ${ARG_LABEL} DISCOVERY_TIMEOUT 60)
+  set(_fixture)
+  if(ARG_FIXTURE)
+    set(_fixture FIXTURES_REQUIRED ${ARG_FIXTURE})
+  endif()
+  gtest_discover_tests(${name} PROPERTIES LABELS ${ARG_LABEL} ${_fixture} DISCOVERY_TIMEOUT 60)
 endfunction()
 
 # Public reference data (a copy with its provenance in tests/data/refs/README.md).
@@ -54,5 +59,6 @@ if(MWD_BUILD_SERVICES)
     add_subdirectory(integration)
     add_subdirectory(recording)
     add_subdirectory(dashboard)
+    add_subdirectory(security)
   endif()
 endif()

@@ -1,0 +1,19 @@
+# DDS Security (docs/SECURITY.md): the PKI script's outputs, and the rig secured as real processes.
+# One PKI per ctest run (mwd-pki takes seconds), made fresh by the fixture; a test that changes
+# files changes a copy. Run alone, the test binary makes its own.
+set(MWD_TEST_PKI_DIR ${CMAKE_CURRENT_BINARY_DIR}/pki)
+add_test(NAME security_make_pki
+  COMMAND bash -c "rm -rf \"$1\" && bash \"$0\" init \"$1\""
+          ${PROJECT_SOURCE_DIR}/deploy/security/mwd-pki ${MWD_TEST_PKI_DIR})
+set_tests_properties(security_make_pki PROPERTIES LABELS security FIXTURES_SETUP security_pki)
+
+mwd_add_unit_test(test_security
+  SOURCES test_pki.cpp test_secure_rig.cpp
+  LIBS mwd::core mwd::log_store
+  LABEL security
+  FIXTURE security_pki)
+target_include_directories(test_security PRIVATE ${PROJECT_SOURCE_DIR}/tests/integration)
+target_compile_definitions(test_security PRIVATE
+  MWD_BIN_DIR="$<TARGET_FILE_DIR:mwd-solver>" MWD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  MWD_TEST_PKI_DIR="${MWD_TEST_PKI_DIR}")
+add_dependencies(test_security mwd-acquisition mwd-solver mwd-gateway)

@@ -1,0 +1,242 @@
+// The rig secured (docs/SECURITY.md) as real processes: acquisition, solver and gateway each
+// with its own identity from mwd-pki, on a private domain, the line on a pty, the log store on
+// disk. A participant without security and the secured ones do not see each other; a service
+// whose files are not right does not start, and says why.
+#include <fstream>
+#include <set>
+
+#include "rig_fixture.hpp"
+#include "security_fixture.hpp"
+
+namespace mwd::test {
+namespace {
+
+using namespace std::chrono_literals;
+
+std::string one_tool(const std::string& id, double inclination_deg) {
+  return "  - id: " + id + "\n    program: [{inclination_deg: " + std::to_string(inclination_deg) +
+         ", azimuth_deg: 120, toolface_deg: 40, hold_s: 60}]\n";
+}
+
+// The gateway reads the solver's kept attitude history on joining, so a solution published
+// before its secured reader matched still reaches the log store.
+std::string gateway_config(const std::string& more_bus_keys) {
+  return "bus:\n  reader_profiles: {mwd/attitude: mwd/attitude.history.reader}" + more_bus_keys +
+         "\n";
+}
+
+class SecureRigTest : public RigTest {
+ protected:
+  void SetUp() override {
+    RigTest::SetUp();
+    ASSERT_FALSE(SharedPki::dir().empty()) << SharedPki::error();
+  }
+  // Starts exe secured with the PKI at `pki` (the shared one by default).
+  ChildProcess& start_secure(const std::string& label, const std::string& exe,
+                             std::vector<std::string> args, std::string pki = {}) {
+    args.insert(args.begin(), {"--security-dir", pki.empty() ? SharedPki::dir() : pki});
+    return start(label, exe, std::move(args));
+  }
+  std::string solver_counts(ChildProcess& solver) {
+    const std::string err = solver.err();
+    const auto at = err.find("stopped: ");
+    return at == std::string::npos ? "" : err.substr(at, err.find(',', at) - at);
+  }
+  // A solver run that must be refused: its exit status and log.
+  std::pair<std::optional<int>, std::string> refused_solver(const std::string& pki) {
+    auto& solver = start_secure("refused", "mwd-solver",
+                                {"--ref-field-nt", "50000", "--ref-dip-deg", "60"}, pki);
+    const auto status = solver.wait_for_exit(30s);
+    return {status, solver.err()};
+  }
+};
+
+TEST_F(SecureRigTest, secured_rig_frames_and_logs_every_solution) {
+  // GIVEN acquisition, solver and gateway secured, each as itself
+  LegacyLine line;
+  ASSERT_TRUE(line.ok());
+  write_file("scenario.yaml", noise_free_scenario(one_tool("tool-1", 30.0)));
+  // The gateway takes its security from its config file's bus section.
+  write_file("gateway.yaml", gateway_config("\n  security: {dir: " + SharedPki::dir() + "}"));
+  auto& gateway = start("gateway", "mwd-gateway",
+                        {"--config", path("gateway.yaml"), "--device", line.device(), "--tool-id",
+                         "tool-1", "--log-store", path("log.sqlite")});
+  auto& solver =
+      start_secure("solver", "mwd-solver", {"--ref-field-nt", "50000", "--ref-dip-deg", "60"});
+  std::this_thread::sleep_for(1500ms);  // discovery; the gateway's history reader covers the rest
+  // WHEN the acquisition publishes 100 samples
+  auto& acquisition = start_secure(
+      "acquisition", "mwd-acquisition",
+      {"--scenario", path("scenario.yaml"), "--count", "100", "--wait-for-readers-s", "20"});
+  ASSERT_EQ(acquisition.wait_for_exit(60s), 0) << acquisition.err();
+  // THEN the log store holds the 100 solutions, with the true inclination, and the line framed
+  ASSERT_TRUE(eventually([&] { return log_count("log.sqlite") >= 100; }, 30s, 200ms))
+      << "log holds " << log_count("log.sqlite") << "\n"
+      << gateway.err() << solver.err();
+  EXPECT_EQ(gateway.stop(), 0) << gateway.err();
+  EXPECT_EQ(solver.stop(), 0) << solver.err();
+  EXPECT_EQ(solver_counts(solver), "stopped: 100 samples received");
+  auto store = open_log("log.sqlite");
+  ASSERT_TRUE(store);
+  auto rows = store->query({});
+  ASSERT_TRUE(rows.ok()) << rows.status().message();
+  ASSERT_EQ(rows->size(), 100u);
+  std::set<std::uint64_t> sequences;
+  for (const auto& row : *rows) {
+    sequences.insert(row.attitude.sequence);
+    EXPECT_NEAR(row.attitude.inclination_deg, 30.0, 2e-6);
+    EXPECT_NEAR(row.attitude.azimuth_magnetic_deg, 120.0, 2e-6);
+  }
+  EXPECT_EQ(sequences.size(), 100u);
+  ASSERT_TRUE(eventually([&] { return line.frames().size() >= 5; }, 10s));
+  EXPECT_EQ(line.stats().bad_bytes, 0u);
+  for (const auto& frame : line.frames()) EXPECT_NEAR(frame.inclination_deg, 30.0, 0.0501);
+}
+
+TEST_F(SecureRigTest, secured_and_unsecured_participants_do_not_see_each_other) {
+  // GIVEN a secured acquisition and solver (tool-1), and on the same domain an unsecured
+  // acquisition, solver and gateway logging (tool-2)
+  LegacyLine line;
+  ASSERT_TRUE(line.ok());
+  write_file("secured.yaml", noise_free_scenario(one_tool("tool-1", 30.0)));
+  write_file("plain.yaml", noise_free_scenario(one_tool("tool-2", 60.0)));
+  write_file("gateway.yaml", gateway_config(""));
+  auto& gateway = start("gateway", "mwd-gateway",
+                        {"--config", path("gateway.yaml"), "--device", line.device(), "--tool-id",
+                         "tool-2", "--log-store", path("log.sqlite")});
+  auto& plain_solver =
+      start("plain-solver", "mwd-solver", {"--ref-field-nt", "50000", "--ref-dip-deg", "60"});
+  auto& secured_solver = start_secure("secured-solver", "mwd-solver",
+                                      {"--ref-field-nt", "50000", "--ref-dip-deg", "60"});
+  std::this_thread::sleep_for(1500ms);
+  // WHEN each acquisition publishes 100 samples (each waits for a reader it can match)
+  auto& secured = start_secure(
+      "secured-acquisition", "mwd-acquisition",
+      {"--scenario", path("secured.yaml"), "--count", "100", "--wait-for-readers-s", "20"});
+  auto& plain =
+      start("plain-acquisition", "mwd-acquisition",
+            {"--scenario", path("plain.yaml"), "--count", "100", "--wait-for-readers-s", "20"});
+  ASSERT_EQ(secured.wait_for_exit(60s), 0) << secured.err();
+  ASSERT_EQ(plain.wait_for_exit(60s), 0) << plain.err();
+  ASSERT_TRUE(eventually([&] { return log_count("log.sqlite", "tool-2") >= 100; }, 30s, 200ms))
+      << gateway.err() << plain_solver.err();
+  EXPECT_EQ(plain_solver.stop(), 0);
+  EXPECT_EQ(secured_solver.stop(), 0);
+  EXPECT_EQ(gateway.stop(), 0);
+  // THEN each solver got its own world's 100 samples, none of the other's
+  EXPECT_EQ(solver_counts(secured_solver), "stopped: 100 samples received") << secured_solver.err();
+  EXPECT_EQ(solver_counts(plain_solver), "stopped: 100 samples received") << plain_solver.err();
+  // AND the unsecured log store holds no solution of the secured tool
+  EXPECT_EQ(log_count("log.sqlite", "tool-1"), 0u);
+  EXPECT_EQ(log_count("log.sqlite", "tool-2"), 100u);
+}
+
+TEST_F(SecureRigTest, a_service_without_the_permission_cannot_publish_the_topic) {
+  // GIVEN the acquisition holding the gateway's identity (which may not publish raw samples)
+  const std::string pki = path("pki");
+  ASSERT_TRUE(copy_pki(pki));
+  std::filesystem::remove_all(pki + "/mwd-acquisition");
+  std::filesystem::copy(pki + "/mwd-gateway", pki + "/mwd-acquisition");
+  write_file("scenario.yaml", noise_free_scenario(one_tool("tool-1", 30.0)));
+  // WHEN it starts
+  auto& acquisition = start_secure("acquisition", "mwd-acquisition",
+                                   {"--scenario", path("scenario.yaml"), "--count", "10"}, pki);
+  const auto status = acquisition.wait_for_exit(30s);
+  // THEN Fast DDS refuses its raw sample writer and it does not run
+  ASSERT_TRUE(status.has_value());
+  EXPECT_NE(*status, 0);
+  EXPECT_NE(acquisition.err().find("refused a writer of mwd/raw_sample"), std::string::npos)
+      << acquisition.err();
+}
+
+TEST_F(SecureRigTest, a_key_others_can_read_is_refused_with_the_reason) {
+  const std::string pki = path("pki");
+  ASSERT_TRUE(copy_pki(pki));
+  std::filesystem::permissions(pki + "/mwd-solver/key.pem", std::filesystem::perms::others_read,
+                               std::filesystem::perm_options::add);
+  const auto [status, log] = refused_solver(pki);
+  EXPECT_EQ(status, std::optional<int>(3)) << log;
+  EXPECT_NE(log.find("private key '" + pki +
+                     "/mwd-solver/key.pem' is accessible by its group or others (mode 0604)"),
+            std::string::npos)
+      << log;
+}
+
+TEST_F(SecureRigTest, a_missing_identity_file_is_refused_with_the_reason) {
+  const std::string pki = path("pki");
+  ASSERT_TRUE(copy_pki(pki));
+  std::filesystem::remove(pki + "/mwd-solver/cert.pem");
+  const auto [status, log] = refused_solver(pki);
+  EXPECT_EQ(status, std::optional<int>(3)) << log;
+  EXPECT_NE(
+      log.find("security: no identity certificate of mwd-solver '" + pki + "/mwd-solver/cert.pem'"),
+      std::string::npos)
+      << log;
+}
+
+TEST_F(SecureRigTest, permissions_signed_by_the_identity_ca_are_refused_with_the_reason) {
+  // GIVEN the solver's permissions signed by the identity CA (CVE-2023-24010's confusion)
+  const std::string pki = path("pki");
+  ASSERT_TRUE(copy_pki(pki));
+  const RunResult signed_doc =
+      run({on_path("openssl"), "smime", "-sign", "-in", pki + "/mwd-solver/permissions.xml",
+           "-text", "-out", pki + "/mwd-solver/permissions.p7s", "-signer",
+           pki + "/identity_ca.pem", "-inkey", pki + "/private/identity_ca.key"});
+  ASSERT_EQ(signed_doc.status, 0) << signed_doc.err;
+  const auto [status, log] = refused_solver(pki);
+  EXPECT_EQ(status, std::optional<int>(3)) << log;
+  EXPECT_NE(log.find("permissions document '" + pki +
+                     "/mwd-solver/permissions.p7s' is not signed by the permissions CA"),
+            std::string::npos)
+      << log;
+}
+
+TEST_F(SecureRigTest, a_tampered_governance_is_refused_with_the_reason) {
+  // GIVEN the signed governance with RTPS protection turned off after signing
+  const std::string pki = path("pki");
+  ASSERT_TRUE(copy_pki(pki));
+  std::string text = ChildProcess::read_file(pki + "/governance.p7s");
+  const std::string on = "<rtps_protection_kind>ENCRYPT<", off = "<rtps_protection_kind>NONE<";
+  const auto at = text.find(on);
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, on.size(), off);
+  std::ofstream(pki + "/governance.p7s", std::ios::trunc) << text;
+  const auto [status, log] = refused_solver(pki);
+  EXPECT_EQ(status, std::optional<int>(3)) << log;
+  EXPECT_NE(log.find("governance document '" + pki +
+                     "/governance.p7s' is not signed by the permissions CA"),
+            std::string::npos)
+      << log;
+}
+
+TEST_F(SecureRigTest, an_identity_of_another_ca_is_refused_with_the_reason) {
+  // GIVEN the solver's certificate replaced by one of a foreign PKI (same name, other CA)
+  const std::string pki = path("pki");
+  ASSERT_TRUE(copy_pki(pki));
+  const std::string openssl = on_path("openssl");
+  const std::string key = path("foreign.key"), cert = path("foreign.pem");
+  ASSERT_EQ(run({openssl, "genpkey", "-algorithm", "EC", "-pkeyopt", "ec_paramgen_curve:P-256",
+                 "-out", key})
+                .status,
+            0);
+  ASSERT_EQ(run({openssl, "req", "-new", "-x509", "-key", key, "-out", cert, "-days", "30", "-subj",
+                 "/CN=mwd-solver"})
+                .status,
+            0);
+  std::filesystem::copy_file(cert, pki + "/mwd-solver/cert.pem",
+                             std::filesystem::copy_options::overwrite_existing);
+  std::filesystem::copy_file(key, pki + "/mwd-solver/key.pem",
+                             std::filesystem::copy_options::overwrite_existing);
+  std::filesystem::permissions(
+      pki + "/mwd-solver/key.pem",
+      std::filesystem::perms::owner_read | std::filesystem::perms::owner_write);
+  const auto [status, log] = refused_solver(pki);
+  EXPECT_EQ(status, std::optional<int>(3)) << log;
+  EXPECT_NE(log.find("identity certificate '" + pki +
+                     "/mwd-solver/cert.pem' does not verify against '" + pki + "/identity_ca.pem'"),
+            std::string::npos)
+      << log;
+}
+
+}  // namespace
+}  // namespace mwd::test
