@@ -28,6 +28,7 @@ RelWithDebInfo, warnings as errors: as tests/run.sh does), builds the target mwd
 equipment decodes them from the serial line. Ctrl-C stops it cleanly.
 
   --seconds N   stop after N seconds (default: run until Ctrl-C)
+  --secure      the rig secured: DDS Security with a PKI made on first use (docs/SECURITY.md)
   --help        this text (deploy/rig.sh --help lists the other options)
 
 All arguments except --help are passed to deploy/rig.sh unchanged.

@@ -27,6 +27,10 @@ stations with their depth) in an SQLite file.
   --domain-id N      DDS domain id (default: 0, or the configs')
   --qos-file FILE    Fast DDS XML profiles (default: the built-in single-host profiles)
   --bin-dir DIR      where the executables are (default: build/bin)
+  --secure           DDS Security (docs/SECURITY.md): every service authenticates with its own
+                     identity, payloads encrypted; the PKI is WORK_DIR/security, made by
+                     deploy/security/mwd-pki on first use
+  --security-dir DIR --secure with an existing PKI (mwd-pki init DIR)
   --executables FILE the build's list of the rig's executables (default: rig-executables.txt
                      beside the bin directory; the build writes it from cmake/MwdRig.cmake)
   --check            check the executables and the list, start nothing
@@ -50,6 +54,8 @@ domain_id=""
 qos_file=""
 bin_dir="$ROOT/build/bin"
 executables_file=""
+secure=0
+security_dir=""
 check_only=0
 monitor_csv=0
 while [[ $# -gt 0 ]]; do
@@ -64,6 +70,8 @@ while [[ $# -gt 0 ]]; do
     --qos-file) [[ $# -ge 2 ]] || die "--qos-file needs a value"; qos_file="$2"; shift 2 ;;
     --bin-dir) [[ $# -ge 2 ]] || die "--bin-dir needs a value"; bin_dir="$2"; shift 2 ;;
     --executables) [[ $# -ge 2 ]] || die "--executables needs a value"; executables_file="$2"; shift 2 ;;
+    --secure) secure=1; shift ;;
+    --security-dir) [[ $# -ge 2 ]] || die "--security-dir needs a value"; secure=1; security_dir="$2"; shift 2 ;;
     --check) check_only=1; shift ;;
     --csv) monitor_csv=1; shift ;;
     *) die "unknown argument '$1' (see --help)" ;;
@@ -74,6 +82,7 @@ done
 [[ -z "$config_dir" || -d "$config_dir" ]] || die "--config-dir '$config_dir' is not a directory"
 [[ -z "$scenario" || -f "$scenario" ]] || die "--scenario '$scenario' does not exist"
 [[ -z "$qos_file" || -f "$qos_file" ]] || die "--qos-file '$qos_file' does not exist"
+[[ -z "$security_dir" || -d "$security_dir" ]] || die "--security-dir '$security_dir' is not a directory (make one with deploy/security/mwd-pki init DIR)"
 # The executables this script runs. Each must be in the build's list, so that the target mwd-rig
 # (which the demo builds) builds it: a service added here but not there fails on every machine.
 RUN_EXECUTABLES=(mwd-monitor mwd-gateway mwd-solver mwd-rig-depth mwd-acquisition mwd-log mwd-survey)
@@ -99,6 +108,17 @@ log_store="$work_dir/mwd-log.sqlite"
 common=()
 [[ -n "$domain_id" ]] && common+=(--domain-id "$domain_id")
 [[ -n "$qos_file" ]] && common+=(--qos-file "$qos_file")
+if [[ $secure -eq 1 ]]; then
+  if [[ -z "$security_dir" ]]; then
+    security_dir="$work_dir/security"
+    if [[ ! -e "$security_dir/governance.p7s" ]]; then
+      say "making the rig's PKI in $security_dir (deploy/security/mwd-pki init)"
+      "$ROOT/deploy/security/mwd-pki" init "$security_dir" >&2 || die "mwd-pki init failed"
+    fi
+  fi
+  common+=(--security-dir "$security_dir")
+  say "secured: identities, governance and permissions from $security_dir"
+fi
 config_of() {  # config_of SERVICE: the --config arguments for it, if the user gave one
   [[ -n "$config_dir" && -f "$config_dir/$1.yaml" ]] && printf '%s\n' --config "$config_dir/$1.yaml"
   return 0

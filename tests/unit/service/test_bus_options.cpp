@@ -64,6 +64,28 @@ TEST_F(BusConfigTest, rejects_unknown_key_naming_it) {
   EXPECT_EQ(config.domain_id, 0);
 }
 
+TEST_F(BusConfigTest, reads_the_security_directory) {
+  FastDdsBusConfig config;
+  const core::Status status = read("bus:\n  security: {dir: /etc/mwd/security}\n", config);
+  ASSERT_TRUE(status.ok()) << status.message();
+  EXPECT_EQ(config.security_dir, "/etc/mwd/security");
+}
+
+TEST_F(BusConfigTest, rejects_a_bad_security_section_naming_the_key) {
+  // GIVEN a typo inside security, an empty dir, a security that is not a map
+  for (const auto& [yaml, expected] :
+       {std::pair{"bus:\n  security: {directory: /x}\n", "security"},
+        std::pair{"bus:\n  security: {dir: ''}\n", "svc.yaml: bus.security.dir: empty"},
+        std::pair{"bus:\n  security: /x\n", "svc.yaml: bus.security: must be a map (dir)"}}) {
+    FastDdsBusConfig config;
+    const core::Status status = read(yaml, config);
+    // THEN each is refused by name, and the config stays unsecured
+    EXPECT_EQ(status.code(), core::StatusCode::kInvalidArgument) << yaml;
+    EXPECT_NE(status.message().find(expected), std::string::npos) << status.message();
+    EXPECT_EQ(config.security_dir, "");
+  }
+}
+
 TEST_F(BusConfigTest, rejects_wrong_type_naming_the_key) {
   FastDdsBusConfig config;
   const core::Status status = read("bus:\n  domain_id: seven\n", config);
