@@ -191,6 +191,38 @@ TEST_F(SecureRigTest, permissions_signed_by_the_identity_ca_are_refused_with_the
       << log;
 }
 
+TEST_F(SecureRigTest, permissions_a_participant_signed_itself_are_refused_even_with_one_ca) {
+  // GIVEN the unsafe one-CA setup (the identity CA as permissions CA too, the governance signed
+  // by it) and the solver's permissions signed by the solver's own identity: the certificate
+  // chains to the CA (CVE-2023-24010, which Debian's Fast DDS 2.9.1 may still accept)
+  const std::string pki = path("pki");
+  ASSERT_TRUE(copy_pki(pki));
+  std::filesystem::copy_file(pki + "/identity_ca.pem", pki + "/permissions_ca.pem",
+                             std::filesystem::copy_options::overwrite_existing);
+  const std::string openssl = on_path("openssl");
+  const RunResult governance =
+      run({openssl, "smime", "-sign", "-in", pki + "/governance.xml", "-text", "-out",
+           pki + "/governance.p7s", "-signer", pki + "/identity_ca.pem", "-inkey",
+           pki + "/private/identity_ca.key"});
+  ASSERT_EQ(governance.status, 0) << governance.err;
+  const RunResult own = run({openssl, "smime", "-sign", "-in", pki + "/mwd-solver/permissions.xml",
+                             "-text", "-out", pki + "/mwd-solver/permissions.p7s", "-signer",
+                             pki + "/mwd-solver/cert.pem", "-inkey", pki + "/mwd-solver/key.pem"});
+  ASSERT_EQ(own.status, 0) << own.err;
+  // (openssl's own default check accepts it: the signer chains to the CA)
+  EXPECT_EQ(run({openssl, "smime", "-verify", "-in", pki + "/mwd-solver/permissions.p7s", "-CAfile",
+                 pki + "/permissions_ca.pem", "-out", "/dev/null", "-purpose", "any"})
+                .status,
+            0);
+  // THEN the solver refuses its permissions: only the CA's own signature counts
+  const auto [status, log] = refused_solver(pki);
+  EXPECT_EQ(status, std::optional<int>(3)) << log;
+  EXPECT_NE(log.find("permissions document '" + pki +
+                     "/mwd-solver/permissions.p7s' is not signed by the permissions CA"),
+            std::string::npos)
+      << log;
+}
+
 TEST_F(SecureRigTest, a_tampered_governance_is_refused_with_the_reason) {
   // GIVEN the signed governance with RTPS protection turned off after signing
   const std::string pki = path("pki");

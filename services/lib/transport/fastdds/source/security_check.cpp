@@ -21,6 +21,10 @@ using Cert = std::unique_ptr<X509, Deleter<X509, X509_free>>;
 using Store = std::unique_ptr<X509_STORE, Deleter<X509_STORE, X509_STORE_free>>;
 using StoreContext = std::unique_ptr<X509_STORE_CTX, Deleter<X509_STORE_CTX, X509_STORE_CTX_free>>;
 using Pkcs7 = std::unique_ptr<PKCS7, Deleter<PKCS7, PKCS7_free>>;
+void free_cert_stack(STACK_OF(X509) * stack) {
+  sk_X509_free(stack);
+}  // sk_X509_free is a macro
+using CertStack = std::unique_ptr<STACK_OF(X509), Deleter<STACK_OF(X509), free_cert_stack>>;
 
 std::string openssl_reason() {
   const unsigned long code = ERR_get_error();
@@ -82,10 +86,18 @@ core::Status verify_smime(const std::string& signed_doc, const std::string& ca_c
     return failed(what + " '" + signed_doc +
                   "' is not an S/MIME signed document: " + openssl_reason());
   }
-  auto store = store_of(ca_cert);
-  if (!store.ok()) return store.status();
+  // The signer must be the CA itself (PKCS7_NOINTERN: certificates inside the document are not
+  // signers; PKCS7_NOVERIFY: the CA is not chained further). A document signed by a participant
+  // whose certificate chains to the CA is refused: CVE-2023-24010's attack on a shared CA.
+  Cert ca = read_cert(ca_cert);
+  if (!ca) return failed("'" + ca_cert + "' is not a PEM certificate: " + openssl_reason());
+  CertStack signers(sk_X509_new_null());
+  if (!signers || sk_X509_push(signers.get(), ca.get()) == 0) {
+    return failed("cannot load '" + ca_cert + "': " + openssl_reason());
+  }
   Bio out(BIO_new(BIO_s_mem()));
-  if (PKCS7_verify(p7.get(), nullptr, store->get(), content, out.get(), PKCS7_TEXT) != 1) {
+  if (PKCS7_verify(p7.get(), signers.get(), nullptr, content, out.get(),
+                   PKCS7_TEXT | PKCS7_NOINTERN | PKCS7_NOVERIFY) != 1) {
     return failed(what + " '" + signed_doc + "' is not signed by the permissions CA '" + ca_cert +
                   "': " + openssl_reason());
   }

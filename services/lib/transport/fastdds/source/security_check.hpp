@@ -12,7 +12,8 @@ namespace mwd::transport::security_check {
 core::Status verify_certificate(const std::string& cert, const std::string& ca_cert,
                                 const std::string& what);
 
-// signed_doc is S/MIME signed by ca_cert (kIoError with OpenSSL's reason otherwise).
+// signed_doc is S/MIME signed by ca_cert's own key, not by a certificate chaining to it
+// (kIoError with OpenSSL's reason otherwise).
 core::Status verify_smime(const std::string& signed_doc, const std::string& ca_cert,
                           const std::string& what);
 
