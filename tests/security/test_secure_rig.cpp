@@ -3,8 +3,12 @@
 // disk. A participant without security and the secured ones do not see each other; a service
 // whose files are not right does not start, and says why.
 #include <fstream>
+#include <iostream>
 #include <set>
 
+#include <cstring>
+
+#include "loopback_capture.hpp"
 #include "rig_fixture.hpp"
 #include "security_fixture.hpp"
 
@@ -268,6 +272,102 @@ TEST_F(SecureRigTest, an_identity_of_another_ca_is_refused_with_the_reason) {
                      "/mwd-solver/cert.pem' does not verify against '" + pki + "/identity_ca.pem'"),
             std::string::npos)
       << log;
+}
+
+// The 8 bytes of a double as CDR carries it on this (little-endian) host.
+std::string bytes_of(double value) {
+  std::string bytes(sizeof value, '\0');
+  std::memcpy(bytes.data(), &value, sizeof value);
+  return bytes;
+}
+
+class CaptureTest : public SecureRigTest {
+ protected:
+  struct Seen {
+    std::size_t datagrams = 0, with_tool_id = 0, with_attitude_value = 0;
+    std::size_t logged = 0;
+    std::string error;
+  };
+  // Runs gateway, solver and acquisition (50 samples of tool kTool) on this test's domain,
+  // secured or not, capturing the domain's traffic on lo; then looks for the tool id and the
+  // logged attitude values in what was captured.
+  Seen run_captured(bool secured, const std::string& label) {
+    Seen seen;
+    LoopbackCapture capture(domain_id_);
+    if (!capture.error().empty()) {
+      seen.error = capture.error();
+      return seen;
+    }
+    LegacyLine line;
+    write_file(label + ".yaml", noise_free_scenario(one_tool(kTool, 30.0)));
+    write_file(label + "-gateway.yaml",
+               gateway_config(secured ? "\n  security: {dir: " + SharedPki::dir() + "}" : ""));
+    const std::string log = label + ".sqlite";
+    const auto with = [&](std::vector<std::string> args) {
+      if (secured) args.insert(args.begin(), {"--security-dir", SharedPki::dir()});
+      return args;
+    };
+    auto& gateway = start(label + "-gateway", "mwd-gateway",
+                          {"--config", path(label + "-gateway.yaml"), "--device", line.device(),
+                           "--tool-id", kTool, "--log-store", path(log)});
+    auto& solver = start(label + "-solver", "mwd-solver",
+                         with({"--ref-field-nt", "50000", "--ref-dip-deg", "60"}));
+    auto& acquisition = start(
+        label + "-acquisition", "mwd-acquisition",
+        with({"--scenario", path(label + ".yaml"), "--count", "50", "--wait-for-readers-s", "20"}));
+    if (acquisition.wait_for_exit(60s) != std::optional<int>(0)) {
+      seen.error = "acquisition failed: " + acquisition.err();
+      return seen;
+    }
+    (void)eventually([&] { return log_count(log) >= 50; }, 30s, 200ms);
+    (void)gateway.stop();
+    (void)solver.stop();
+    capture.stop();
+    seen.logged = log_count(log);
+    seen.datagrams = capture.datagrams();
+    seen.with_tool_id = capture.count(kTool);
+    auto store = open_log(log);
+    if (!store) {
+      seen.error = "cannot open " + log;
+      return seen;
+    }
+    auto rows = store->query({});
+    if (!rows.ok()) {
+      seen.error = "cannot read " + log + ": " + rows.status().message();
+      return seen;
+    }
+    for (const auto& row : *rows) {
+      for (double value : {row.attitude.inclination_deg, row.attitude.azimuth_magnetic_deg,
+                           row.attitude.toolface_deg}) {
+        seen.with_attitude_value += capture.count(bytes_of(value));
+      }
+    }
+    return seen;
+  }
+  static constexpr const char* kTool = "tool-cleartext-7";
+};
+
+TEST_F(CaptureTest, the_secured_rig_shows_no_tool_id_or_attitude_value_in_clear) {
+  // GIVEN the rig run plain, its traffic captured on lo: the tool id and the logged attitude
+  // values are in the datagrams (the capture and the search work)
+  const Seen plain = run_captured(false, "plain");
+  ASSERT_TRUE(plain.error.empty()) << plain.error;
+  ASSERT_EQ(plain.logged, 50u);
+  EXPECT_GT(plain.with_tool_id, 0u);
+  EXPECT_GT(plain.with_attitude_value, 0u);
+  // WHEN the same rig runs secured
+  const Seen secured = run_captured(true, "secured");
+  ASSERT_TRUE(secured.error.empty()) << secured.error;
+  for (const auto& [name, run] : {std::pair{"plain", plain}, std::pair{"secured", secured}}) {
+    std::cout << name << ": " << run.datagrams << " datagrams, " << run.with_tool_id
+              << " with the tool id, " << run.with_attitude_value
+              << " hits of a logged attitude value\n";
+  }
+  // THEN it logs the same, over datagrams that hold neither the tool id nor any attitude value
+  ASSERT_EQ(secured.logged, 50u);
+  EXPECT_GT(secured.datagrams, 50u);
+  EXPECT_EQ(secured.with_tool_id, 0u);
+  EXPECT_EQ(secured.with_attitude_value, 0u);
 }
 
 }  // namespace
