@@ -17,3 +17,10 @@ target_compile_definitions(test_security PRIVATE
   MWD_BIN_DIR="$<TARGET_FILE_DIR:mwd-solver>" MWD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   MWD_TEST_PKI_DIR="${MWD_TEST_PKI_DIR}")
 add_dependencies(test_security mwd-acquisition mwd-solver mwd-gateway)
+
+# deploy/rig.sh --secure, the whole rig (the mwd-rig target builds what it starts).
+add_test(NAME security_rig_sh
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/rig_secure.sh ${PROJECT_SOURCE_DIR}
+          $<TARGET_FILE_DIR:mwd-solver>)
+set_tests_properties(security_rig_sh PROPERTIES LABELS security TIMEOUT 120)
+add_dependencies(test_security mwd-rig)
