@@ -29,6 +29,7 @@
 #include "mwd/runtime/yaml_config.hpp"
 #include "mwd/service/bus_options.hpp"
 #include "mwd/service/service_app.hpp"
+#include "mwd/transport/fastdds_security.hpp"
 #include "mwd/transport/fastdds_topics.hpp"
 #include "mwd/transport/message_bus.hpp"
 
@@ -134,12 +135,15 @@ int main(int argc, char** argv) {
     return fail("no participant profile '" + bus_config.participant_profile + "'");
   }
   participant_qos.name(kService);
+  if (auto secured = transport::add_security(bus_config, participant_qos); !secured.ok()) {
+    return fail(secured.message(), service::kExitUnavailable);
+  }
   fdds::DomainParticipant* participant = factory->create_participant(
       static_cast<fdds::DomainId_t>(bus_config.domain_id), participant_qos);
   if (participant == nullptr) {
-    return fail(
-        "Fast DDS could not start a participant on domain " + std::to_string(bus_config.domain_id),
-        service::kExitUnavailable);
+    return fail("Fast DDS could not start a participant on domain " +
+                    std::to_string(bus_config.domain_id) + transport::security_note(bus_config),
+                service::kExitUnavailable);
   }
 
   // From here on every exit goes through the clean-up below.

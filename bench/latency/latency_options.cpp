@@ -83,7 +83,7 @@ Status validate(Options& o, int runs) {
   if (o.bus.participant_profile != defaults.participant_profile || !o.bus.writer_profiles.empty() ||
       !o.bus.reader_profiles.empty()) {
     return {StatusCode::kInvalidArgument,
-            "bus: only domain_id and qos_file apply (the services run with their default "
+            "bus: only domain_id, qos_file and security apply (the services run with their default "
             "profile names)"};
   }
   if (!o.bus.qos_file.empty()) {
@@ -91,6 +91,9 @@ Status validate(Options& o, int runs) {
       return {StatusCode::kIoError, "cannot read Fast DDS profiles file '" + o.bus.qos_file + "'"};
     }
     o.bus.qos_file = std::filesystem::absolute(o.bus.qos_file).string();
+  }
+  if (!o.bus.security_dir.empty()) {
+    o.bus.security_dir = std::filesystem::absolute(o.bus.security_dir).string();
   }
   if (!o.domain_given) {
     // A private range per invocation, so concurrent runs and tests on this host stay apart.

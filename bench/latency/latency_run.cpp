@@ -53,6 +53,7 @@ mwd::transport::FastDdsBusConfig own_bus_config(const Context& ctx, int domain_i
   mwd::transport::FastDdsBusConfig config = ctx.options.bus;
   config.domain_id = domain_id;
   config.participant_name = kTool;
+  config.security_identity = kTool;  // secured: the mwd-pipeline-latency identity of mwd-pki
   config.logger = ctx.logger;
   return config;
 }

@@ -28,6 +28,9 @@ Status Services::start(const Context& ctx, const std::string& name, std::vector<
   std::vector<std::string> argv{ctx.bin_dir + "/" + name};
   argv.insert(argv.end(), args.begin(), args.end());
   argv.insert(argv.end(), {"--log-level", ctx.options.service_log_level});
+  if (!ctx.options.bus.security_dir.empty()) {  // each service as its own identity
+    argv.insert(argv.end(), {"--security-dir", ctx.options.bus.security_dir});
+  }
   if (!ctx.options.bus.qos_file.empty()) {
     argv.insert(argv.end(), {"--qos-file", ctx.options.bus.qos_file});
   }

@@ -140,6 +140,7 @@ int main(int argc, char** argv) {
     o.domain_given = true;
   }
   if (given("--qos-file")) o.bus.qos_file = flags.bus.qos_file;
+  if (given("--security-dir")) o.bus.security_dir = flags.bus.security_dir;
   const int runs = 2 * static_cast<int>(o.tools.size()) + (o.acquisition_seconds > 0 ? 1 : 0);
   if (auto s = validate(o, runs); !s.ok()) return fail(kExitBadConfig, s.message());
 

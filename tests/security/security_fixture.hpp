@@ -1,5 +1,5 @@
 #pragma once
-// The PKI of deploy/security/mwd-pki the tests share (openssl takes seconds for the nine
+// The PKI of deploy/security/mwd-pki the tests share (openssl takes seconds for all the
 // identities): the one ctest's fixture made (MWD_TEST_PKI_DIR), else one made once per test
 // process. A test that changes files copies it into its own directory.
 
