@@ -135,6 +135,28 @@ TEST_F(SecureRigTest, secured_and_unsecured_participants_do_not_see_each_other) 
   EXPECT_EQ(log_count("log.sqlite", "tool-2"), 100u);
 }
 
+TEST_F(SecureRigTest, a_secured_rig_records_and_replays) {
+  // GIVEN a secured recorder and a secured acquisition publishing 50 samples
+  write_file("scenario.yaml", noise_free_scenario(one_tool("tool-1", 30.0)));
+  auto& recorder = start_secure("record", "mwd-record",
+                                {"--output", path("rig.mcap"), "--topic", "mwd/raw_sample"});
+  auto& acquisition = start_secure(
+      "acquisition", "mwd-acquisition",
+      {"--scenario", path("scenario.yaml"), "--count", "50", "--wait-for-readers-s", "20"});
+  ASSERT_EQ(acquisition.wait_for_exit(60s), 0) << acquisition.err();
+  ASSERT_EQ(recorder.stop(), 0) << recorder.err();
+  // WHEN the recording is replayed, secured, to a secured solver
+  auto& solver =
+      start_secure("solver", "mwd-solver", {"--ref-field-nt", "50000", "--ref-dip-deg", "60"});
+  auto& replay = start_secure("replay", "mwd-replay",
+                              {path("rig.mcap"), "--as-fast-as-possible", "--wait-for-readers-s",
+                               "20", "--ack-timeout-s", "10"});
+  ASSERT_EQ(replay.wait_for_exit(60s), 0) << replay.err();
+  // THEN the solver gets the 50 recorded samples
+  EXPECT_EQ(solver.stop(), 0);
+  EXPECT_EQ(solver_counts(solver), "stopped: 50 samples received") << solver.err() << replay.err();
+}
+
 TEST_F(SecureRigTest, a_service_without_the_permission_cannot_publish_the_topic) {
   // GIVEN the acquisition holding the gateway's identity (which may not publish raw samples)
   const std::string pki = path("pki");
