@@ -53,6 +53,9 @@ PACKAGES=(
   libfastcdr-dev
   fastddsgen
   fastdds-tools          # fast-discovery-server: the discovery servers of a rig over hosts
+  # DDS Security: the PKI script (deploy/security/mwd-pki) and the services' check of its files
+  openssl
+  libssl-dev
   # recording: MCAP chunk compression
   libzstd-dev
   liblz4-dev
