@@ -1,5 +1,6 @@
 # Edge utilities shared by the executables: CSV reading and writing, calibration files and
-# their JSON text form, ISCWSA error-model term tables, geomagnetic model files.
+# their JSON text form, ISCWSA error-model term tables, geomagnetic model files and the site
+# reference field taken from them.
 
 # The built-in geomagnetic models (deploy/wmm/) go into the library, so no tool needs the files
 # at run time.
@@ -26,6 +27,7 @@ add_library(mwd_common
   source/calibration_json.cpp
   source/error_model_file.cpp
   source/geomagnetic_model.cpp
+  source/site_reference.cpp
   source/text_file.cpp
   ${_mwd_wmm_headers}
 )

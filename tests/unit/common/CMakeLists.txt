@@ -5,6 +5,7 @@ mwd_add_unit_test(test_common
     test_calibration_json.cpp
     test_error_model_file.cpp
     test_geomagnetic_model.cpp
+    test_site_reference.cpp
   LIBS mwd::common)
 target_compile_definitions(test_common PRIVATE MWD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   MWD_ERROR_MODELS_FILE="${PROJECT_SOURCE_DIR}/deploy/iscwsa/model_terms.csv")

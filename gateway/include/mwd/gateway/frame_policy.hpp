@@ -8,8 +8,10 @@
 //     reported (gravity_toolface_undefined for a gravity toolface, magnetic_toolface_undefined
 //     for a magnetic one), a QC bit this build does not know, or a value the codec refuses;
 //   - framed, counted as suspect: total_field_out_of_tolerance, dip_out_of_tolerance,
-//     hemisphere_ambiguous. The angles exist and are the solver's best; the legacy system never
-//     had QC, the log store keeps the flags. reject_suspect = true keeps them off the line.
+//     hemisphere_ambiguous, reference_unavailable (the field model has no value at the sample's
+//     date: the magnetic angles exist but could not be checked). The angles exist and are the
+//     solver's best; the legacy system never had QC, the log store keeps the flags. reject_suspect
+//     = true keeps them off the line.
 // An undefined toolface of the kind not reported (gravity_toolface_undefined at vertical, where
 // the magnetic toolface is reported) does not stop a frame.
 
@@ -46,8 +48,9 @@ bool too_old_to_frame(const transport::ReceiveInfo& info, std::chrono::milliseco
 
 // QC bits that make the magnetic angles suspect but not absent.
 inline constexpr std::uint32_t kQcSuspectMask =
-    core::kQcTotalFieldOutOfTolerance | core::kQcDipOutOfTolerance | core::kQcHemisphereAmbiguous;
+    core::kQcTotalFieldOutOfTolerance | core::kQcDipOutOfTolerance | core::kQcHemisphereAmbiguous |
+    core::kQcReferenceUnavailable;
 // The QC bits this build knows; any other bit is treated as invalidating.
-inline constexpr std::uint32_t kQcKnownMask = (core::kQcHemisphereAmbiguous << 1) - 1;
+inline constexpr std::uint32_t kQcKnownMask = (core::kQcReferenceUnavailable << 1) - 1;
 
 }  // namespace mwd::gateway

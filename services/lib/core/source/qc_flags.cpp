@@ -6,7 +6,7 @@
 namespace mwd::core {
 namespace {
 
-constexpr std::array<std::pair<std::uint32_t, std::string_view>, 12> kQcNames{{
+constexpr std::array<std::pair<std::uint32_t, std::string_view>, 13> kQcNames{{
     {kQcNonFinite, "non_finite"},
     {kQcInclinometerInconsistent, "inclinometer_inconsistent"},
     {kQcInclinometerAlarm, "inclinometer_alarm"},
@@ -19,6 +19,7 @@ constexpr std::array<std::pair<std::uint32_t, std::string_view>, 12> kQcNames{{
     {kQcGravityToolfaceUndefined, "gravity_toolface_undefined"},
     {kQcMagneticToolfaceUndefined, "magnetic_toolface_undefined"},
     {kQcHemisphereAmbiguous, "hemisphere_ambiguous"},
+    {kQcReferenceUnavailable, "reference_unavailable"},
 }};
 
 }  // namespace

@@ -27,6 +27,10 @@ enum QcFlag : std::uint32_t {
   kQcGravityToolfaceUndefined = 1u << 9,  // vertical: no high side
   kQcMagneticToolfaceUndefined = 1u << 10,
   kQcHemisphereAmbiguous = 1u << 11,  // two-axis inclinometer: dip could not decide I<90 or >90
+  // The reference field (a geomagnetic model's) does not exist at the sample's date: the values
+  // it would give are absent (no true/grid azimuth when it gives the declination, no field or
+  // dip check when it gives those), never replaced by a guess.
+  kQcReferenceUnavailable = 1u << 12,
 };
 
 inline constexpr std::uint32_t kQcInvalidatingMask =
