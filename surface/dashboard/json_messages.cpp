@@ -51,7 +51,8 @@ const std::map<std::string, std::string> kAttitudeFields{{"tool_id", "string"},
                                                          {"total_gravity_g", "number"},
                                                          {"dip_deg", "number"},
                                                          {"qc", "integer"},
-                                                         {"model", "string"}};
+                                                         {"model", "string"},
+                                                         {"reference_source", "string"}};
 
 }  // namespace
 
@@ -86,7 +87,8 @@ json to_json(const transport::AttitudeMsg& msg) {
           {"total_gravity_g", number(msg.total_gravity_g)},
           {"dip_deg", number(msg.dip_deg)},
           {"qc", msg.qc},
-          {"model", msg.model}};
+          {"model", msg.model},
+          {"reference_source", msg.reference_source}};
 }
 
 json to_json(const transport::MagCalibrationMsg& msg) {

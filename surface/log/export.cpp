@@ -53,6 +53,7 @@ class CsvAttitudeWriter final : public AttitudeWriter {
                 std::to_string(a.qc),
                 core::qc_to_string(a.qc),
                 a.model,
+                a.reference_source,
             })
          << '\n';
   }
@@ -87,6 +88,7 @@ class JsonAttitudeWriter final : public AttitudeWriter {
     object["qc"] = a.qc;
     object["qc_flags"] = core::qc_to_string(a.qc);
     object["model"] = a.model;
+    object["reference_source"] = a.reference_source;
     // Text from the file may not be UTF-8: replace bad bytes rather than fail the export.
     out_ << (first_ ? "\n" : ",\n")
          << object.dump(-1, ' ', false, ordered_json::error_handler_t::replace);
@@ -130,7 +132,8 @@ const std::vector<std::string>& attitude_columns() {
                                                  "dip_deg",
                                                  "qc",
                                                  "qc_flags",
-                                                 "model"};
+                                                 "model",
+                                                 "reference_source"};
   return kColumns;
 }
 

@@ -119,6 +119,7 @@ void expect_same_attitude(const json& decoded, const transport::AttitudeMsg& sol
   EXPECT_EQ(decoded["toolface_kind"].get<int>(), solver.toolface_kind);
   EXPECT_EQ(decoded["qc"].get<std::uint32_t>(), solver.qc);
   EXPECT_EQ(decoded["model"], solver.model);
+  EXPECT_EQ(decoded["reference_source"], solver.reference_source);
 }
 
 TEST_F(DashboardRigTest,

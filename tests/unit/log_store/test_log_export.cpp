@@ -71,6 +71,7 @@ log_store::StoredAttitude sample_row() {
   row.attitude.toolface_kind = 1;
   row.attitude.qc = 0x100;
   row.attitude.model = "exact";
+  row.attitude.reference_source = "wmm2025";
   return row;
 }
 
@@ -82,8 +83,9 @@ TEST_F(LogExportTest, csv_has_header_and_empty_cells_for_undefined) {
   const std::string expected =
       "row_id,tool_id,sequence,t_sample_ns,t_logged_ns,inclination_deg,azimuth_magnetic_deg,"
       "azimuth_true_deg,azimuth_grid_deg,toolface_deg,toolface_kind,gravity_toolface_deg,"
-      "magnetic_toolface_deg,total_field_nT,total_gravity_g,dip_deg,qc,qc_flags,model\n"
-      "7,\"T,1\",42,-5,123,0.1,,,,359.99,magnetic,,,,,,256,azimuth_undefined,exact\n";
+      "magnetic_toolface_deg,total_field_nT,total_gravity_g,dip_deg,qc,qc_flags,model,"
+      "reference_source\n"
+      "7,\"T,1\",42,-5,123,0.1,,,,359.99,magnetic,,,,,,256,azimuth_undefined,exact,wmm2025\n";
   EXPECT_EQ(out.str(), expected);
 }
 
@@ -106,6 +108,7 @@ TEST_F(LogExportTest, json_is_an_array_of_objects_with_null_for_undefined) {
   EXPECT_EQ(object["toolface_kind"], "magnetic");
   EXPECT_EQ(object["qc"], 256);
   EXPECT_EQ(object["qc_flags"], "azimuth_undefined");
+  EXPECT_EQ(object["reference_source"], "wmm2025");
 }
 
 TEST_F(LogExportTest, empty_json_export_is_an_empty_array) {

@@ -73,6 +73,84 @@ TEST_F(LogStoreTest, migrates_hand_made_version_1_database_keeping_its_rows) {
   EXPECT_EQ(raw.scalar("PRAGMA journal_mode"), "wal");
 }
 
+TEST_F(LogStoreTest, rows_older_than_the_reference_source_column_say_typed) {
+  // GIVEN a version 1 file (no reference_source column), read read-only as it is
+  {
+    RawDb raw(path_);
+    raw.exec(kVersion1Schema);
+  }
+  {
+    LogStoreConfig config;
+    config.path = path_;
+    config.read_only = true;
+    auto old = LogStore::open(config);
+    ASSERT_TRUE(old.ok()) << old.status().message();
+    auto rows = (*old)->query({});
+    ASSERT_TRUE(rows.ok()) << rows.status().message();
+    ASSERT_EQ(rows->size(), 3u);
+    // THEN its rows used the typed reference, the only one the solver had then
+    EXPECT_EQ((*rows)[0].attitude.reference_source, "typed");
+    EXPECT_EQ((*old)->schema_version().value(), 1);
+  }
+  // WHEN it is opened for writing: migrated, the column added with that default
+  auto store = open_or_fail(path_);
+  ASSERT_NE(store, nullptr);
+  RawDb raw(path_);
+  EXPECT_EQ(raw.scalar("SELECT group_concat(reference_source) FROM attitude"), "typed,typed,typed");
+  // AND new rows, attitudes and stations, keep the reference each used
+  transport::AttitudeMsg model = make_attitude("T1", 9, 3000);
+  model.reference_source = "wmm2025";
+  ASSERT_TRUE(store->append({model}).ok());
+  transport::SurveyStationMsg station;
+  station.tool_id = "T1";
+  station.attitude = model;
+  ASSERT_TRUE(store->append_survey_station(station).ok());
+  auto rows = store->query({});
+  ASSERT_TRUE(rows.ok());
+  ASSERT_EQ(rows->size(), 4u);
+  EXPECT_EQ((*rows)[2].attitude.reference_source, "wmm2025");  // T1 at 3000, before T2
+  auto stations = store->query_survey_stations({});
+  ASSERT_TRUE(stations.ok()) << stations.status().message();
+  ASSERT_EQ(stations->size(), 1u);
+  EXPECT_EQ((*stations)[0].station.attitude.reference_source, "wmm2025");
+  EXPECT_EQ(raw.scalar("SELECT reference_source FROM survey_station"), "wmm2025");
+}
+
+TEST_F(LogStoreTest, a_version_4_store_gains_the_reference_source_column_keeping_its_rows) {
+  // GIVEN a version 4 file (the release before the column) with an attitude and a station
+  {
+    auto fresh = open_or_fail(path_);
+    ASSERT_NE(fresh, nullptr);
+  }
+  {
+    RawDb raw(path_);
+    raw.exec(
+        "ALTER TABLE attitude DROP COLUMN reference_source; "
+        "ALTER TABLE survey_station DROP COLUMN reference_source; PRAGMA user_version = 4;");
+    raw.exec(
+        "INSERT INTO attitude (tool_id, sequence, t_sample_ns, t_logged_ns, toolface_kind, qc, "
+        "model, azimuth_true_deg) VALUES ('T1', 1, 10, 11, 0, 0, 'exact', 12.5);"
+        "INSERT INTO survey_station (tool_id, t_first_ns, t_last_ns, t_logged_ns, sample_count, "
+        "sequence, t_sample_ns, toolface_kind, qc, model) VALUES ('T1', 1, 2, 3, 50, 7, 2, 0, 0, "
+        "'exact');");
+  }
+  // WHEN it is opened for writing
+  auto store = open_or_fail(path_);
+  ASSERT_NE(store, nullptr);
+  // THEN it is at version 5, its rows whole and saying typed
+  EXPECT_EQ(store->schema_version().value(), kLatestSchemaVersion);
+  auto rows = store->query({});
+  ASSERT_TRUE(rows.ok()) << rows.status().message();
+  ASSERT_EQ(rows->size(), 1u);
+  EXPECT_EQ((*rows)[0].attitude.azimuth_true_deg, 12.5);
+  EXPECT_EQ((*rows)[0].attitude.reference_source, "typed");
+  auto stations = store->query_survey_stations({});
+  ASSERT_TRUE(stations.ok()) << stations.status().message();
+  ASSERT_EQ(stations->size(), 1u);
+  EXPECT_EQ((*stations)[0].station.attitude.reference_source, "typed");
+  EXPECT_EQ((*stations)[0].station.sample_count, 50u);
+}
+
 TEST_F(LogStoreTest, failed_migration_leaves_previous_version_and_rows_intact) {
   // GIVEN a version 1 file that already has an object in the way of migration 2
   {

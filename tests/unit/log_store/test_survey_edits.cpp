@@ -130,6 +130,8 @@ TEST_F(SurveyEditsTest, migration_to_version_4_keeps_earlier_stations_without_de
     RawDb raw(path);
     raw.exec(
         "DROP TABLE survey_station_edit; DROP INDEX survey_station_once; "
+        "ALTER TABLE attitude DROP COLUMN reference_source; "
+        "ALTER TABLE survey_station DROP COLUMN reference_source; "
         "ALTER TABLE survey_station DROP COLUMN measured_depth_m; "
         "ALTER TABLE survey_station DROP COLUMN depth_source; "
         "ALTER TABLE survey_station DROP COLUMN excluded; "
@@ -144,7 +146,7 @@ TEST_F(SurveyEditsTest, migration_to_version_4_keeps_earlier_stations_without_de
   config.path = path;
   auto store = LogStore::open(config);
   ASSERT_TRUE(store.ok()) << store.status().message();
-  EXPECT_EQ(store.value()->schema_version().value(), 4);
+  EXPECT_EQ(store.value()->schema_version().value(), kLatestSchemaVersion);
   auto rows = store.value()->query_survey_stations({});
   ASSERT_TRUE(rows.ok());
   ASSERT_EQ(rows->size(), 1u);

@@ -52,6 +52,7 @@ inline void expect_same(const AttitudeMsg& a, const AttitudeMsg& b) {
   MWD_SAME_DOUBLE(dip_deg);
   MWD_SAME(qc);
   MWD_SAME(model);
+  MWD_SAME(reference_source);
 }
 
 inline void expect_same(const MagCalibrationMsg& a, const MagCalibrationMsg& b) {
@@ -123,6 +124,7 @@ inline AttitudeMsg make_attitude(const std::string& tool, std::uint64_t n) {
   m.dip_deg = 62.25;
   m.qc = 0x105;
   m.model = "paper-corrected";
+  m.reference_source = "wmm2020";
   return m;
 }
 

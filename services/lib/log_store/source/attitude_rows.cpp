@@ -28,6 +28,7 @@ int bind_attitude_values(sqlite3_stmt* s, int first, const transport::AttitudeMs
       detail::bind_real(s, first + 10, a.dip_deg),
       sqlite3_bind_int64(s, first + 11, static_cast<sqlite3_int64>(a.qc)),
       detail::bind_text(s, first + 12, a.model),
+      detail::bind_text(s, first + 13, a.reference_source),
   };
   for (const int rc : rcs) {
     if (rc != SQLITE_OK) return rc;
@@ -49,6 +50,14 @@ void read_attitude_values(sqlite3_stmt* s, int first, transport::AttitudeMsg& a)
   a.dip_deg = detail::column_real(s, first + 10);
   a.qc = static_cast<std::uint32_t>(sqlite3_column_int64(s, first + 11));
   a.model = detail::column_text(s, first + 12);
+  a.reference_source = detail::column_text(s, first + 13);
+}
+
+std::string attitude_value_columns(int version) {
+  if (version >= 5) return kAttitudeValueColumns;
+  return "inclination_deg, azimuth_magnetic_deg, azimuth_true_deg, azimuth_grid_deg, "
+         "toolface_deg, toolface_kind, gravity_toolface_deg, magnetic_toolface_deg, "
+         "total_field_nT, total_gravity_g, dip_deg, qc, model, 'typed'";
 }
 
 void rollback_if_open(sqlite3* db) {

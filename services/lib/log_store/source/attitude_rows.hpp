@@ -17,8 +17,11 @@ namespace mwd::log_store::detail {
 inline constexpr const char* kAttitudeValueColumns =
     "inclination_deg, azimuth_magnetic_deg, azimuth_true_deg, azimuth_grid_deg, toolface_deg, "
     "toolface_kind, gravity_toolface_deg, magnetic_toolface_deg, total_field_nT, "
-    "total_gravity_g, dip_deg, qc, model";
-inline constexpr int kAttitudeValueCount = 13;
+    "total_gravity_g, dip_deg, qc, model, reference_source";
+inline constexpr int kAttitudeValueCount = 14;
+// The same columns to read from a file of schema `version`: one opened read-only may be older,
+// its missing columns are read as their migration's default.
+std::string attitude_value_columns(int version);
 
 std::int64_t wall_clock_ns();
 

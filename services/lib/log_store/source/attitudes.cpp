@@ -52,8 +52,10 @@ core::Status LogStore::append(const std::vector<transport::AttitudeMsg>& batch) 
 
 core::Status LogStore::for_each(const Query& query,
                                 const std::function<bool(const StoredAttitude&)>& visit) const {
+  auto version = schema_version();
+  if (!version.ok()) return version.status();
   std::string sql = std::string("SELECT id, tool_id, sequence, t_sample_ns, t_logged_ns, ") +
-                    kAttitudeValueColumns + " FROM attitude" +
+                    detail::attitude_value_columns(*version) + " FROM attitude" +
                     attitude_where(query, "t_sample_ns") +
                     " ORDER BY tool_id, t_sample_ns, sequence, id";
   if (query.limit) sql += " LIMIT :limit";

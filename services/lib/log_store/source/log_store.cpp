@@ -102,7 +102,7 @@ core::Result<std::unique_ptr<LogStore>> LogStore::open(const LogStoreConfig& con
                                 "t_logged_ns, ") +
                             kAttitudeValueColumns +
                             ") VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, "
-                            "?14, ?15, ?16, ?17)";
+                            "?14, ?15, ?16, ?17, ?18)";
     auto statement = detail::prepare(store->db_, sql);
     if (!statement.ok()) return statement.status();
     store->insert_attitude_ = std::move(statement).value().release();

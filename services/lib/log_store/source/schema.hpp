@@ -15,7 +15,7 @@ struct Migration {
   const char* sql;
 };
 
-inline constexpr std::array<Migration, 4> kMigrations{{
+inline constexpr std::array<Migration, 5> kMigrations{{
     {1, "attitude table",
      R"sql(
 CREATE TABLE attitude (
@@ -100,6 +100,13 @@ CREATE TABLE survey_station_edit (
   reason TEXT NOT NULL
 );
 CREATE INDEX survey_station_edit_station ON survey_station_edit (station_id);
+)sql"},
+    // Which reference field each solution used (typed values, or a geomagnetic model). Rows
+    // logged before the solver had a model used the typed values.
+    {5, "reference source",
+     R"sql(
+ALTER TABLE attitude ADD COLUMN reference_source TEXT NOT NULL DEFAULT 'typed';
+ALTER TABLE survey_station ADD COLUMN reference_source TEXT NOT NULL DEFAULT 'typed';
 )sql"},
 }};
 

@@ -29,7 +29,7 @@ core::Status LogStore::append_survey_station(const transport::SurveyStationMsg& 
       kAttitudeValueColumns +
       ", inclination_spread_deg, azimuth_spread_deg, toolface_spread_deg, measured_depth_m, "
       "depth_source) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, "
-      "?16, ?17, ?18, ?19, ?20, ?21, ?22, ?23, ?24, ?25)";
+      "?16, ?17, ?18, ?19, ?20, ?21, ?22, ?23, ?24, ?25, ?26)";
   auto statement = detail::prepare(db_, sql);
   if (!statement.ok()) return statement.status();
   sqlite3_stmt* s = statement->get();
@@ -42,12 +42,12 @@ core::Status LogStore::append_survey_station(const transport::SurveyStationMsg& 
   if (rc == SQLITE_OK) rc = sqlite3_bind_int64(s, 6, static_cast<sqlite3_int64>(a.sequence));
   if (rc == SQLITE_OK) rc = sqlite3_bind_int64(s, 7, a.t_sample_ns);
   if (rc == SQLITE_OK) rc = bind_attitude_values(s, 8, a);
-  if (rc == SQLITE_OK) rc = detail::bind_real(s, 21, station.inclination_spread_deg);
-  if (rc == SQLITE_OK) rc = detail::bind_real(s, 22, station.azimuth_spread_deg);
-  if (rc == SQLITE_OK) rc = detail::bind_real(s, 23, station.toolface_spread_deg);
-  if (rc == SQLITE_OK) rc = detail::bind_real(s, 24, station.measured_depth_m);
+  if (rc == SQLITE_OK) rc = detail::bind_real(s, 22, station.inclination_spread_deg);
+  if (rc == SQLITE_OK) rc = detail::bind_real(s, 23, station.azimuth_spread_deg);
+  if (rc == SQLITE_OK) rc = detail::bind_real(s, 24, station.toolface_spread_deg);
+  if (rc == SQLITE_OK) rc = detail::bind_real(s, 25, station.measured_depth_m);
   if (rc == SQLITE_OK) {
-    rc = detail::bind_text(s, 25, std::isfinite(station.measured_depth_m) ? "rig" : "none");
+    rc = detail::bind_text(s, 26, std::isfinite(station.measured_depth_m) ? "rig" : "none");
   }
   if (rc == SQLITE_OK) rc = sqlite3_step(s);
   if (rc != SQLITE_DONE) return detail::sqlite_error(db_, rc, what);
@@ -67,7 +67,7 @@ core::Result<std::vector<StoredSurveyStation>> LogStore::query_survey_stations(
   std::string sql = std::string(
                         "SELECT id, tool_id, t_first_ns, t_last_ns, t_logged_ns, sample_count, "
                         "sequence, t_sample_ns, ") +
-                    kAttitudeValueColumns +
+                    detail::attitude_value_columns(*version) +
                     ", inclination_spread_deg, azimuth_spread_deg, toolface_spread_deg" +
                     depth_columns + " FROM survey_station" + attitude_where(query, "t_last_ns") +
                     " ORDER BY tool_id, t_last_ns, id";
@@ -93,13 +93,13 @@ core::Result<std::vector<StoredSurveyStation>> LogStore::query_survey_stations(
     row.station.attitude.sequence = static_cast<std::uint64_t>(sqlite3_column_int64(s, 6));
     row.station.attitude.t_sample_ns = sqlite3_column_int64(s, 7);
     read_attitude_values(s, 8, row.station.attitude);
-    row.station.inclination_spread_deg = detail::column_real(s, 21);
-    row.station.azimuth_spread_deg = detail::column_real(s, 22);
-    row.station.toolface_spread_deg = detail::column_real(s, 23);
-    row.station.measured_depth_m = detail::column_real(s, 24);
-    row.depth_source = detail::column_text(s, 25);
-    row.excluded = sqlite3_column_int64(s, 26) != 0;
-    row.exclude_reason = detail::column_text(s, 27);
+    row.station.inclination_spread_deg = detail::column_real(s, 22);
+    row.station.azimuth_spread_deg = detail::column_real(s, 23);
+    row.station.toolface_spread_deg = detail::column_real(s, 24);
+    row.station.measured_depth_m = detail::column_real(s, 25);
+    row.depth_source = detail::column_text(s, 26);
+    row.excluded = sqlite3_column_int64(s, 27) != 0;
+    row.exclude_reason = detail::column_text(s, 28);
     rows.push_back(std::move(row));
   }
 }

@@ -90,6 +90,7 @@ core::Status to_idl(const AttitudeMsg& in, idl::Attitude& out) {
   out.dip_deg(in.dip_deg);
   out.qc(in.qc);
   out.model(in.model);
+  out.reference_source(in.reference_source);
   return {};
 }
 
@@ -110,6 +111,7 @@ core::Status from_idl(const idl::Attitude& in, AttitudeMsg& out) {
   out.dip_deg = in.dip_deg();
   out.qc = in.qc();
   out.model = in.model();
+  out.reference_source = in.reference_source();
   return {};
 }
 

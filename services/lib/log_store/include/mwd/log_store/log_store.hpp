@@ -31,8 +31,8 @@ namespace mwd::log_store {
 
 // The schema this build writes. Version 1: the attitude table and its (tool_id, t_sample_ns)
 // index. Version 2: the survey_station table. Version 3: one row per solution. Version 4:
-// survey depth, exclusion and the edit trail.
-inline constexpr int kLatestSchemaVersion = 4;
+// survey depth, exclusion and the edit trail. Version 5: each row's reference_source.
+inline constexpr int kLatestSchemaVersion = 5;
 
 struct LogStoreConfig {
   std::string path;

@@ -50,6 +50,10 @@ struct AttitudeMsg {
   double dip_deg = kUndefined;
   std::uint32_t qc = 0;  // core::QcFlag bits
   std::string model;     // "exact", "paper", ...
+  // Where the reference field (total field, dip, declination) came from: "typed" (the config's
+  // values), a geomagnetic model's name ("wmm2025", "wmm2020") when it gave at least one of
+  // them, "none" when the model had no value at the sample's date (qc reference_unavailable).
+  std::string reference_source = "typed";
 };
 
 // A magnetometer calibration for one tool (topic "mwd/mag_calibration", durable).
