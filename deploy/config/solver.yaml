@@ -11,11 +11,17 @@ solver:
   toolface_hysteresis_deg: 0.25
   tools: []                   # empty: serve every tool on the bus
   health_interval_ms: 1000
-reference:                    # the site's geomagnetic reference (e.g. from a field model)
+reference:                    # the site's geomagnetic reference (docs/FIELD.md)
+  # A geomagnetic model at the site gives total field, dip and declination at each sample's
+  # date; a value typed below overrides the model's (remove those the model is to give):
+  # model: wmm2025            # wmm2025 | wmm2020
+  # latitude_deg: 60.4        # geodetic, WGS-84
+  # longitude_deg: 5.3        # east positive
+  # height_m: 0               # above the ellipsoid
   total_field_nT: 50000
   dip_deg: 60
   declination_deg: 0          # true = magnetic + declination (east positive)
-  grid_convergence_deg: 0     # grid = true - convergence
+  grid_convergence_deg: 0     # grid = true - convergence (always typed)
 qc:
   total_field_tolerance_nT: 300
   dip_tolerance_deg: 0.45

@@ -7,8 +7,8 @@ add_library(mwd_solver
 add_library(mwd::solver ALIAS mwd_solver)
 target_include_directories(mwd_solver PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(mwd_solver
-  PUBLIC mwd::core mwd::transport spdlog::spdlog yaml-cpp
-  PRIVATE mwd::common mwd::runtime mwd_warnings)
+  PUBLIC mwd::core mwd::common mwd::transport spdlog::spdlog yaml-cpp
+  PRIVATE mwd::runtime mwd_warnings)
 
 if(MWD_WITH_FASTDDS)
   add_executable(mwd-solver main.cpp)

@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "mwd/common/site_reference.hpp"
+#include "mwd/runtime/clock.hpp"
 #include "mwd/runtime/yaml_config.hpp"
 #include "mwd/service/bus_options.hpp"
 #include "mwd/service/service_app.hpp"
@@ -25,6 +27,8 @@ int main(int argc, char** argv) {
   service::BusOptions bus_options{app};
   std::optional<std::string> model, hemisphere;
   std::optional<double> ref_field_nT, ref_dip_deg, declination_deg, convergence_deg;
+  std::optional<std::string> ref_model;
+  std::optional<double> ref_latitude_deg, ref_longitude_deg, ref_height_m;
   std::vector<std::string> tools;
   std::optional<int> health_interval_ms;
   CLI::App& cli = app.cli();
@@ -34,6 +38,13 @@ int main(int argc, char** argv) {
   cli.add_option("--ref-dip-deg", ref_dip_deg, "reference dip, deg");
   cli.add_option("--declination-deg", declination_deg, "east positive");
   cli.add_option("--convergence-deg", convergence_deg, "grid convergence");
+  cli.add_option("--ref-model", ref_model,
+                 "wmm2025 | wmm2020: field, dip and declination at each sample's date (a value "
+                 "typed by --ref-field-nt, --ref-dip-deg, --declination-deg or the file overrides "
+                 "the model's)");
+  cli.add_option("--ref-latitude-deg", ref_latitude_deg, "the site's geodetic latitude");
+  cli.add_option("--ref-longitude-deg", ref_longitude_deg, "the site's longitude, east positive");
+  cli.add_option("--ref-height-m", ref_height_m, "the site's height above the WGS-84 ellipsoid");
   cli.add_option("--tool", tools, "serve only these tools (repeatable; default: every tool)");
   cli.add_option("--health-interval-ms", health_interval_ms, "health topic period")
       ->check(CLI::PositiveNumber);
@@ -64,12 +75,31 @@ int main(int argc, char** argv) {
   }
   if (ref_field_nT) config.solver.reference.total_field_nT = ref_field_nT;
   if (ref_dip_deg) config.solver.reference.dip_deg = ref_dip_deg;
-  if (declination_deg) config.solver.reference.declination_deg = *declination_deg;
+  if (declination_deg) {
+    config.solver.reference.declination_deg = *declination_deg;
+    config.declination_typed = true;
+  }
+  if (ref_model || ref_latitude_deg || ref_longitude_deg || ref_height_m) {
+    common::ReferenceSite site = config.reference_site.value_or(common::ReferenceSite{});
+    if (ref_model) site.model = *ref_model;
+    if (ref_latitude_deg) site.latitude_deg = ref_latitude_deg;
+    if (ref_longitude_deg) site.longitude_deg = ref_longitude_deg;
+    if (ref_height_m) site.height_m = *ref_height_m;
+    config.reference_site = site;
+  }
   if (convergence_deg) config.solver.reference.grid_convergence_deg = *convergence_deg;
   if (health_interval_ms) config.health_interval = std::chrono::milliseconds(*health_interval_ms);
   if (!tools.empty()) config.tools = std::set<std::string>(tools.begin(), tools.end());
   if (auto s = solver::validate_solver_config(config); !s.ok()) {
     return app.fail(service::kExitUsage, s);
+  }
+  // A model that is not valid today would flag every sample: refuse to start with it.
+  if (config.reference_site) {
+    auto site =
+        common::SiteReference::create(solver::typed_reference(config), config.reference_site);
+    const core::Status valid =
+        site.ok() ? site->check_valid_at(runtime::wall_clock_ns()) : site.status();
+    if (!valid.ok()) return app.fail(service::kExitUsage, valid);
   }
 
   auto logger = app.make_logger(level);

@@ -147,7 +147,13 @@ int solve_csv(std::istream& in, std::ostream& out, std::ostream& err,
 
   std::vector<std::string> out_header = header;
   out_header.insert(out_header.end(), kOutputColumns.begin(), kOutputColumns.end());
+  const bool with_model = options.reference.has_model();
+  if (with_model) out_header.emplace_back("ref_source");
   out << common::format_csv_row(out_header) << '\n';
+  // One date for every row: the model is evaluated once.
+  const common::DayReference day = options.reference.at_year(options.reference_year);
+  const core::SolverConfig solver =
+      with_model ? common::with_reference(options.solver, day) : options.solver;
 
   std::size_t bad_rows = 0;
   while (std::optional<common::CsvRecord> record = reader.next()) {
@@ -165,7 +171,9 @@ int solve_csv(std::istream& in, std::ostream& out, std::ostream& err,
     if (problem.empty()) {
       const auto reading = reading_from_row(record->fields, header, *map, options);
       if (reading.ok()) {
-        solved = solution_cells(core::solve_attitude(*reading, options.solver));
+        core::AttitudeSolution solution = core::solve_attitude(*reading, solver);
+        common::apply_site_reference(solution, day);
+        solved = solution_cells(solution);
       } else {
         problem = reading.status().message();
       }
@@ -177,6 +185,7 @@ int solve_csv(std::istream& in, std::ostream& out, std::ostream& err,
       solved.back() = "malformed_row: " + problem;
     }
     cells.insert(cells.end(), solved.begin(), solved.end());
+    if (with_model) cells.push_back(problem.empty() ? day.source : std::string());
     out << common::format_csv_row(cells) << '\n';
   }
   if (bad_rows > 0) err << "mwd-solve: " << bad_rows << " malformed row(s)\n";

@@ -5,6 +5,7 @@
 #include <iosfwd>
 #include <optional>
 
+#include "mwd/common/site_reference.hpp"
 #include "mwd/core/attitude_solver.hpp"
 #include "mwd/core/axis_mounting.hpp"
 #include "mwd/core/mag_calibration.hpp"
@@ -17,6 +18,10 @@ struct SolveCsvOptions {
   core::AxisMounting magnetometer_mounting;
   // When set, hx, hy, hz are raw counts mapped to nT by it; otherwise they are nT.
   std::optional<core::MagCalibration> calibration;
+  // With a model (SiteReference::has_model), the reference at `reference_year` (a decimal
+  // year) for every row, and a last column ref_source; otherwise solver.reference as it is.
+  common::SiteReference reference;
+  double reference_year = 0.0;
 };
 
 // Exit status: 0 when the input was usable (bad rows are reported on err and flagged in

@@ -174,6 +174,54 @@ TEST_F(MwdSolveTest, applies_model_reference_and_azimuth_corrections) {
   EXPECT_NE(corrected.cell(0, "qc").find("total_field_out_of_tolerance"), std::string::npos);
 }
 
+TEST_F(MwdSolveTest, takes_the_reference_from_wmm_at_the_site_and_date) {
+  // GIVEN NOAA's first WMM2025 test point (2025.0, surface, 80 N 0 E) and a tool in its field
+  std::ifstream table(std::string(MWD_REFS_DIR) + "/wmm/wmm2025_report_table.csv");
+  ASSERT_TRUE(table);
+  std::string header, first;
+  std::getline(table, header);
+  std::getline(table, first);
+  const Table noaa = parse_csv(header + "\n" + first + "\n");
+  ASSERT_EQ(noaa.cell(0, "lat_deg"), "80.0");
+  ASSERT_EQ(noaa.cell(0, "decimal_year"), "2025.0");
+  const auto v = core::forward_model({30.0, 70.0, 10.0},
+                                     {noaa.number(0, "F_nT"), noaa.number(0, "I_deg"), 1.0});
+  const std::string input = "gx,gy,gz,hx,hy,hz\n" + fixed(v.gravity_g.x()) + "," +
+                            fixed(v.gravity_g.y()) + "," + fixed(v.gravity_g.z()) + "," +
+                            fixed(v.field_nT.x()) + "," + fixed(v.field_nT.y()) + "," +
+                            fixed(v.field_nT.z()) + "\n";
+  const std::vector<std::string> site{
+      "--ref-model",         "wmm2025", "--ref-latitude-deg", "80",
+      "--ref-longitude-deg", "0",       "--ref-date",         "2025-01-01"};
+  // WHEN solved with the model's reference there
+  auto result = solve(site, input);
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const Table out = parse_csv(result.out);
+  // THEN true = magnetic + NOAA's declination, field and dip pass QC, and the row says wmm2025
+  EXPECT_NEAR(out.number(0, "azi_mag_deg"), 70.0, 1e-3);
+  EXPECT_NEAR(core::angle_difference_deg(out.number(0, "azi_true_deg"), 70.0),
+              noaa.number(0, "D_deg"), 0.01);
+  EXPECT_EQ(out.cell(0, "qc"), "ok");
+  EXPECT_EQ(out.header.back(), "ref_source");
+  EXPECT_EQ(out.cell(0, "ref_source"), "wmm2025");
+  // AND a typed declination overrides the model's
+  std::vector<std::string> typed = site;
+  typed.insert(typed.end(), {"--declination-deg", "2"});
+  result = solve(typed, input);
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  EXPECT_NEAR(core::angle_difference_deg(parse_csv(result.out).number(0, "azi_true_deg"), 72.0), 0,
+              1e-3);
+  // AND a date outside the model's window, or a site without longitude, is refused
+  std::vector<std::string> late = site;
+  late.back() = "2031-01-01";
+  result = solve(late, input);
+  EXPECT_EQ(result.exit_code, 2);
+  EXPECT_NE(result.err.find("2025.00 to 2030.00"), std::string::npos) << result.err;
+  result = solve({"--ref-model", "wmm2025", "--ref-latitude-deg", "80"}, input);
+  EXPECT_EQ(result.exit_code, 2);
+  EXPECT_NE(result.err.find("longitude_deg"), std::string::npos) << result.err;
+}
+
 TEST_F(MwdSolveTest, maps_raw_counts_with_a_calibration_file) {
   // GIVEN a calibration for an HMC5843 at 1300 counts/gauss with a hard-iron offset
   core::MagCalibration calibration = core::MagCalibration::from_gain(1300.0);

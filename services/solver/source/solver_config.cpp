@@ -65,19 +65,35 @@ Status read_solver_section(const YAML::Node& node, SolverServiceConfig& config,
   return {};
 }
 
-Status read_reference_section(const YAML::Node& node, core::ReferenceField& reference,
+Status read_reference_section(const YAML::Node& node, SolverServiceConfig& config,
                               const std::string& where) {
   if (Status s = runtime::reject_unknown_keys(
-          node, {"total_field_nT", "dip_deg", "declination_deg", "grid_convergence_deg"}, where);
+          node,
+          {"total_field_nT", "dip_deg", "declination_deg", "grid_convergence_deg", "model",
+           "latitude_deg", "longitude_deg", "height_m"},
+          where);
       !s.ok()) {
     return s;
   }
+  core::ReferenceField& reference = config.solver.reference;
   for (Status s :
        {read_optional_number(node, "total_field_nT", reference.total_field_nT, where),
         read_optional_number(node, "dip_deg", reference.dip_deg, where),
         read_optional(node, "declination_deg", reference.declination_deg, where),
         read_optional(node, "grid_convergence_deg", reference.grid_convergence_deg, where)}) {
     if (!s.ok()) return s;
+  }
+  if (node["declination_deg"]) config.declination_typed = true;
+  // Any of the site's keys makes a model reference; validation says what is missing.
+  if (node["model"] || node["latitude_deg"] || node["longitude_deg"] || node["height_m"]) {
+    common::ReferenceSite site = config.reference_site.value_or(common::ReferenceSite{});
+    for (Status s : {read_optional(node, "model", site.model, where),
+                     read_optional_number(node, "latitude_deg", site.latitude_deg, where),
+                     read_optional_number(node, "longitude_deg", site.longitude_deg, where),
+                     read_optional(node, "height_m", site.height_m, where)}) {
+      if (!s.ok()) return s;
+    }
+    config.reference_site = site;
   }
   return {};
 }
@@ -180,8 +196,7 @@ Status read_solver_config(const YAML::Node& root, SolverServiceConfig& config,
     }
   }
   if (root["reference"]) {
-    if (Status s = read_reference_section(root["reference"], config.solver.reference,
-                                          where + ": reference");
+    if (Status s = read_reference_section(root["reference"], config, where + ": reference");
         !s.ok()) {
       return s;
     }
@@ -210,6 +225,10 @@ Status read_solver_config(const YAML::Node& root, SolverServiceConfig& config,
     }
   }
   return validate_solver_config(config);
+}
+
+common::TypedReference typed_reference(const SolverServiceConfig& config) {
+  return {config.solver.reference, config.declination_typed};
 }
 
 Status validate_solver_config(const SolverServiceConfig& config) {
@@ -241,8 +260,13 @@ Status validate_solver_config(const SolverServiceConfig& config) {
       !std::isfinite(solver.reference.grid_convergence_deg)) {
     return invalid("reference.declination_deg and grid_convergence_deg must be finite");
   }
-  if (solver.hemisphere == core::Hemisphere::kFromDip && !solver.reference.dip_deg) {
-    return invalid("solver.hemisphere from-dip needs reference.dip_deg");
+  if (solver.hemisphere == core::Hemisphere::kFromDip && !solver.reference.dip_deg &&
+      !config.reference_site) {
+    return invalid("solver.hemisphere from-dip needs reference.dip_deg or reference.model");
+  }
+  if (auto site = common::SiteReference::create(typed_reference(config), config.reference_site);
+      !site.ok()) {
+    return site.status();
   }
   if (!positive(solver.limits.total_field_tolerance_nT) ||
       !positive(solver.limits.dip_tolerance_deg) ||

@@ -26,13 +26,18 @@ bool usable_gain(double counts_per_gauss) {
 
 SolverService::SolverService(transport::MessageBus& bus, SolverServiceConfig config,
                              std::shared_ptr<spdlog::logger> logger)
-    : bus_(bus), config_(std::move(config)), logger_(std::move(logger)) {}
+    : bus_(bus),
+      config_(std::move(config)),
+      logger_(std::move(logger)),
+      reference_(common::SiteReference::create(
+          {config_.solver.reference, config_.declination_typed}, config_.reference_site)) {}
 
 SolverService::~SolverService() {
   stop();
 }
 
 core::Status SolverService::start() {
+  if (!reference_.ok()) return reference_.status();
   auto attitude = bus_.writer<transport::AttitudeMsg>();
   if (!attitude.ok()) return attitude.status();
   attitude_writer_ = std::move(attitude).value();
@@ -67,9 +72,9 @@ core::Status SolverService::start() {
   sample_subscription_ = std::move(samples).value();
 
   health_thread_ = std::thread([this] { health_loop(); });
-  logger_->info("serving {} with model {}",
+  logger_->info("serving {} with model {}, reference {}",
                 config_.tools.empty() ? "every tool" : "the configured tools",
-                core::to_string(config_.solver.model));
+                core::to_string(config_.solver.model), reference_->describe());
   return {};
 }
 
@@ -112,7 +117,10 @@ std::string SolverService::health_detail() const {
       << " survey_stations=" << c.survey_stations
       << " calibrations_applied=" << c.calibrations_applied
       << " calibrations_refused=" << c.calibrations_refused
-      << " publish_errors=" << c.publish_errors << " invalid_tool_ids=" << c.invalid_tool_ids;
+      << " publish_errors=" << c.publish_errors << " invalid_tool_ids=" << c.invalid_tool_ids
+      << " reference=" << (reference_.ok() ? reference_->describe() : "invalid")
+      << " reference_unavailable=" << c.reference_unavailable
+      << " reference_evaluations=" << c.reference_evaluations;
   return out.str();
 }
 
@@ -192,7 +200,21 @@ void SolverService::on_raw_sample(const transport::RawSampleMsg& sample) {
             ? core::MagCalibration::from_gain(sample.mag_counts_per_gauss)
             : core::MagCalibration::from_gain(std::numeric_limits<double>::quiet_NaN());
     const core::SensorReading reading = to_sensor_reading(sample, calibration, config_.mounting);
-    core::AttitudeSolution solution = core::solve_attitude(reading, config_.solver);
+    // The reference of the sample's UTC day, evaluated once per tool and day.
+    const std::uint64_t evaluations = tool.reference.evaluations();
+    const common::DayReference& day = tool.reference.at(*reference_, sample.t_sample_ns);
+    counters_.reference_evaluations += tool.reference.evaluations() - evaluations;
+    const core::SolverConfig solver = common::with_reference(config_.solver, day);
+    core::AttitudeSolution solution = core::solve_attitude(reading, solver);
+    common::apply_site_reference(solution, day);
+    if (day.unavailable) {
+      if (counters_.reference_unavailable++ == 0) {
+        logger_->warn(
+            "tool '{}': sample dated outside the reference model's validity: "
+            "flagged reference_unavailable",
+            sample.tool_id);
+      }
+    }
     if (solution.inclination_deg) tool.selector.apply(solution);
 
     const bool invalid =
@@ -204,6 +226,7 @@ void SolverService::on_raw_sample(const transport::RawSampleMsg& sample) {
     }
     if ((solution.qc & kSuspectMask) != 0) ++counters_.qc_flagged;
     attitude = to_attitude_msg(solution, sample);
+    attitude->reference_source = day.source;
 
     if (config_.survey_enabled) {
       const auto gravity = gravity_vector(reading, solution);
@@ -212,8 +235,11 @@ void SolverService::on_raw_sample(const transport::RawSampleMsg& sample) {
       const auto window = tool.detector.push(sample.t_sample_ns, usable ? *gravity : nan3,
                                              usable ? reading.field_nT : nan3);
       if (window) {
-        station = to_survey_station_msg(core::make_survey_station(*window, config_.solver),
-                                        sample.tool_id);
+        // The window ends on this sample: the day's reference is the station's.
+        core::SurveyStation averaged = core::make_survey_station(*window, solver);
+        common::apply_site_reference(averaged.attitude, day);
+        station = to_survey_station_msg(averaged, sample.tool_id);
+        station->attitude.reference_source = day.source;
         // The bit does not move while the tool is still: the newest depth is the station's.
         if (depth_ && std::isfinite(depth_->bit_depth_m)) {
           station->measured_depth_m = depth_->bit_depth_m - config_.sensor_offset_m;

@@ -3,7 +3,10 @@
 //
 //   solver:      {model, hemisphere, toolface_switch_deg, toolface_hysteresis_deg, tools,
 //                 health_interval_ms, instance_name}
-//   reference:   {total_field_nT, dip_deg, declination_deg, grid_convergence_deg}
+//   reference:   {total_field_nT, dip_deg, declination_deg, grid_convergence_deg,
+//                 model, latitude_deg, longitude_deg, height_m}
+//                (with a model, total field, dip and declination come from it at each sample's
+//                date unless typed: a typed value overrides the model's)
 //   qc:          {total_field_tolerance_nT, dip_tolerance_deg, inclinometer_excess_tolerance,
 //                 gravity_tolerance_g}
 //   mounting:    {inclinometer: "+x,+y,+z", magnetometer: "+x,+y,+z"}
@@ -24,6 +27,9 @@ namespace mwd::solver {
 // `base_dir` resolves relative calibration paths; `where` names the file in messages.
 core::Status read_solver_config(const YAML::Node& root, SolverServiceConfig& config,
                                 const std::string& base_dir, const std::string& where);
+
+// The typed-in part of the reference (what overrides a model's values).
+common::TypedReference typed_reference(const SolverServiceConfig& config);
 
 // Checks what no single key can: ranges and combinations. Also for values set by flags.
 core::Status validate_solver_config(const SolverServiceConfig& config);

@@ -23,6 +23,7 @@
 
 #include <spdlog/logger.h>
 
+#include "mwd/common/site_reference.hpp"
 #include "mwd/core/attitude_solver.hpp"
 #include "mwd/core/mag_calibration.hpp"
 #include "mwd/core/survey_detector.hpp"
@@ -32,7 +33,12 @@
 namespace mwd::solver {
 
 struct SolverServiceConfig {
+  // solver.reference holds the typed-in reference values; declination_typed says whether its
+  // declination was given. With a site, a geomagnetic model gives the values not typed, at each
+  // sample's UTC date (common::SiteReference).
   core::SolverConfig solver;
+  bool declination_typed = false;
+  std::optional<common::ReferenceSite> reference_site;
   double toolface_hysteresis_deg = 0.25;
   SensorMounting mounting;
   // The tools served; empty: every tool that appears.
@@ -63,6 +69,10 @@ struct SolverCounters {
   std::uint64_t publish_errors = 0;
   // Samples and calibrations refused for their tool id (empty, too long, not printable ASCII).
   std::uint64_t invalid_tool_ids = 0;
+  // Samples dated where the reference model has no value (flagged reference_unavailable).
+  std::uint64_t reference_unavailable = 0;
+  // Evaluations of the reference model (one per tool and UTC day, not per sample).
+  std::uint64_t reference_evaluations = 0;
 };
 
 class SolverService {
@@ -74,7 +84,7 @@ class SolverService {
   SolverService& operator=(const SolverService&) = delete;
 
   // Creates the writers and subscriptions and starts the health reports. Fails when the bus
-  // cannot create an endpoint.
+  // cannot create an endpoint, or (kInvalidArgument) on a reference the config cannot give.
   core::Status start();
   // Stops deliveries, publishes a last health report. Idempotent; the destructor calls it.
   void stop();
@@ -95,6 +105,7 @@ class SolverService {
     core::StaticSurveyDetector detector;
     std::optional<core::MagCalibration> calibration;
     std::optional<std::uint64_t> last_sequence;
+    common::DailyReference reference;
   };
 
   ToolState& tool_state(const std::string& tool_id);
@@ -108,6 +119,8 @@ class SolverService {
   transport::MessageBus& bus_;
   const SolverServiceConfig config_;
   std::shared_ptr<spdlog::logger> logger_;
+  // From the config; a config validate_solver_config refuses makes start() fail.
+  core::Result<common::SiteReference> reference_;
 
   std::unique_ptr<transport::Writer<transport::AttitudeMsg>> attitude_writer_;
   std::unique_ptr<transport::Writer<transport::SurveyStationMsg>> survey_writer_;
