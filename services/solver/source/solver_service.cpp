@@ -16,7 +16,6 @@ namespace {
 
 constexpr std::uint32_t kSuspectMask =
     core::kQcTotalFieldOutOfTolerance | core::kQcDipOutOfTolerance | core::kQcHemisphereAmbiguous;
-constexpr double kNanoteslaPerGauss = 100000.0;
 
 bool usable_gain(double counts_per_gauss) {
   return std::isfinite(counts_per_gauss) && counts_per_gauss > 0.0;

@@ -17,7 +17,7 @@ namespace mwd::common {
 namespace {
 
 constexpr std::int64_t kNsPerDay = 86'400'000'000'000LL;
-constexpr std::int64_t kDay2025_01_01 = 20089;  // days since 1970-01-01
+constexpr std::int64_t kDay20250101 = 20089;  // days since 1970-01-01
 
 ReferenceSite site_at(double lat, double lon, double height_m = 0.0) {
   ReferenceSite site;
@@ -74,13 +74,13 @@ TEST(SiteReferenceTest, gives_noaa_field_dip_and_declination_at_every_published_
 TEST(SiteReferenceTest, a_utc_day_is_evaluated_at_its_start_as_noaa_reckons_the_date) {
   // GIVEN the first published point's site (80 N, 0 E, surface) and 2025-01-01 = 2025.0
   const SiteReference reference = make({}, site_at(80.0, 0.0));
-  const DayReference day = reference.for_day(kDay2025_01_01);
+  const DayReference day = reference.for_day(kDay20250101);
   // THEN the day's reference is the point's: F 55178.5 nT, I 83.21, D 1.28 (NOAA)
   EXPECT_NEAR(*day.field.total_field_nT, 55178.5, 0.3);
   EXPECT_NEAR(*day.field.dip_deg, 83.21, 0.01);
   EXPECT_NEAR(day.field.declination_deg, 1.28, 0.01);
   // AND any later day is the evaluator's at that day's decimal year, exactly
-  const std::int64_t later = kDay2025_01_01 + 700;
+  const std::int64_t later = kDay20250101 + 700;
   auto model = builtin_geomagnetic_model("wmm2025");
   ASSERT_TRUE(model.ok());
   auto field = core::evaluate_geomagnetic_field(*model, {80.0, 0.0, 0.0},
@@ -98,7 +98,7 @@ TEST(SiteReferenceTest, a_typed_value_overrides_the_models_value_by_value) {
   typed.field.grid_convergence_deg = -0.7;
   typed.declination_typed = true;
   const SiteReference reference = make(typed, site_at(80.0, 0.0));
-  const DayReference day = reference.for_day(kDay2025_01_01);
+  const DayReference day = reference.for_day(kDay20250101);
   // THEN the declination is the typed one, field and dip the model's, convergence typed
   EXPECT_EQ(day.field.declination_deg, 3.5);
   EXPECT_FALSE(day.declination_from_model);
@@ -111,7 +111,7 @@ TEST(SiteReferenceTest, a_typed_value_overrides_the_models_value_by_value) {
   TypedReference field_typed;
   field_typed.field.total_field_nT = 50000.0;
   field_typed.field.dip_deg = 60.0;
-  const DayReference other = make(field_typed, site_at(80.0, 0.0)).for_day(kDay2025_01_01);
+  const DayReference other = make(field_typed, site_at(80.0, 0.0)).for_day(kDay20250101);
   EXPECT_EQ(*other.field.total_field_nT, 50000.0);
   EXPECT_EQ(*other.field.dip_deg, 60.0);
   EXPECT_NEAR(other.field.declination_deg, 1.28, 0.01);
@@ -146,7 +146,7 @@ TEST(SiteReferenceTest, refuses_a_site_it_cannot_evaluate_naming_the_key) {
 TEST(SiteReferenceTest, outside_the_validity_window_the_models_values_are_absent_and_flagged) {
   // GIVEN WMM2025 (2025.0 to 2030.0) and a day in 2024, and one in 2030 after its end
   const SiteReference reference = make({}, site_at(80.0, 0.0));
-  for (const std::int64_t day : {kDay2025_01_01 - 200, kDay2025_01_01 + 365 * 5 + 10}) {
+  for (const std::int64_t day : {kDay20250101 - 200, kDay20250101 + 365 * 5 + 10}) {
     const DayReference dated = reference.for_day(day);
     // THEN nothing from the model: no field, no dip, the source "none"
     EXPECT_TRUE(dated.unavailable);
@@ -168,12 +168,12 @@ TEST(SiteReferenceTest, outside_the_validity_window_the_models_values_are_absent
     ASSERT_FALSE(valid.ok());
     EXPECT_NE(valid.message().find("2025.00 to 2030.00"), std::string::npos) << valid.message();
   }
-  EXPECT_TRUE(reference.check_valid_at(kDay2025_01_01 * kNsPerDay).ok());
+  EXPECT_TRUE(reference.check_valid_at(kDay20250101 * kNsPerDay).ok());
   // AND a typed declination still gives the true azimuth, flagged for the missing field check
   TypedReference typed;
   typed.field.declination_deg = 2.0;
   typed.declination_typed = true;
-  const DayReference dated = make(typed, site_at(80.0, 0.0)).for_day(kDay2025_01_01 - 1);
+  const DayReference dated = make(typed, site_at(80.0, 0.0)).for_day(kDay20250101 - 1);
   core::AttitudeSolution solution;
   solution.azimuth_true_deg = 12.0;
   apply_site_reference(solution, dated);
@@ -186,18 +186,17 @@ TEST(SiteReferenceTest, the_daily_cache_evaluates_once_per_utc_day) {
   const SiteReference reference = make({}, site_at(80.0, 0.0));
   DailyReference cache;
   // GIVEN 100 Hz samples for ten minutes of one day
-  const std::int64_t start = kDay2025_01_01 * kNsPerDay + 12 * 3'600'000'000'000LL;
+  const std::int64_t start = kDay20250101 * kNsPerDay + 12 * 3'600'000'000'000LL;
   for (std::int64_t i = 0; i < 60'000; ++i) cache.at(reference, start + i * 10'000'000);
   // THEN the model was evaluated once
   EXPECT_EQ(cache.evaluations(), 1u);
   // WHEN the samples cross midnight, and one comes late from the day before
-  const std::int64_t midnight = (kDay2025_01_01 + 1) * kNsPerDay;
+  const std::int64_t midnight = (kDay20250101 + 1) * kNsPerDay;
   const DayReference before = cache.at(reference, midnight - 1);
   const DayReference after = cache.at(reference, midnight);
   EXPECT_EQ(cache.evaluations(), 2u);
   EXPECT_NE(*before.field.total_field_nT, *after.field.total_field_nT);  // secular variation
-  EXPECT_EQ(*after.field.total_field_nT,
-            *reference.for_day(kDay2025_01_01 + 1).field.total_field_nT);
+  EXPECT_EQ(*after.field.total_field_nT, *reference.for_day(kDay20250101 + 1).field.total_field_nT);
   cache.at(reference, midnight - 1);
   EXPECT_EQ(cache.evaluations(), 3u);
   // AND a time before 1970 is on the day before (floor, not truncation)

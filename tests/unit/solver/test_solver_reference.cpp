@@ -24,7 +24,7 @@ using mwd::transport::AttitudeMsg;
 using mwd::transport::RawSampleMsg;
 
 constexpr std::int64_t kNsPerDay = 86'400'000'000'000LL;
-constexpr std::int64_t kDay2026_06_01 = 20605;  // days since 1970-01-01
+constexpr std::int64_t kDay20260601 = 20605;  // days since 1970-01-01
 
 mwd::core::Status parse(const std::string& text, SolverServiceConfig& config) {
   auto root = mwd::runtime::parse_yaml_text(text, "test.yaml");
@@ -153,10 +153,10 @@ class SolverReferenceTest : public ::testing::Test {
 
 TEST_F(SolverReferenceTest, true_azimuth_is_magnetic_plus_the_models_declination_of_the_day) {
   // GIVEN a solver with WMM2025 at 80 N 0 E, and a tool in that very field on 2026-06-01
-  const auto field = wmm2025_at(kDay2026_06_01);
+  const auto field = wmm2025_at(kDay20260601);
   auto service = start_service();
   // WHEN it sends 20 still samples at 100 Hz
-  publish_still("tool-1", kDay2026_06_01 * kNsPerDay + 3'600'000'000'000LL, 20,
+  publish_still("tool-1", kDay20260601 * kNsPerDay + 3'600'000'000'000LL, 20,
                 {field.total_nT, field.inclination_deg, 1.0});
   // THEN every attitude's true azimuth is magnetic + the model's declination, its field and dip
   // pass QC against the model's, and it says which reference it used
@@ -185,9 +185,9 @@ TEST_F(SolverReferenceTest, a_typed_declination_overrides_the_models) {
   // GIVEN a typed declination, field and dip from the model
   config_.solver.reference.declination_deg = -4.25;
   config_.declination_typed = true;
-  const auto field = wmm2025_at(kDay2026_06_01);
+  const auto field = wmm2025_at(kDay20260601);
   auto service = start_service();
-  publish_still("tool-1", kDay2026_06_01 * kNsPerDay, 3,
+  publish_still("tool-1", kDay20260601 * kNsPerDay, 3,
                 {field.total_nT, field.inclination_deg, 1.0});
   // THEN the true azimuth uses the typed declination; the field is still checked
   ASSERT_EQ(attitudes_.messages.size(), 3u);
@@ -201,12 +201,12 @@ TEST_F(SolverReferenceTest, a_typed_declination_overrides_the_models) {
 
 TEST_F(SolverReferenceTest, samples_dated_outside_the_model_are_flagged_and_counted) {
   // GIVEN one tool's samples on two days in the model's window, and one's in 2031
-  const auto field = wmm2025_at(kDay2026_06_01);
+  const auto field = wmm2025_at(kDay20260601);
   const mwd::core::EarthField earth{field.total_nT, field.inclination_deg, 1.0};
   auto service = start_service();
-  publish_still("tool-1", kDay2026_06_01 * kNsPerDay, 3, earth);
-  publish_still("tool-1", (kDay2026_06_01 + 1) * kNsPerDay, 3, earth);
-  const std::int64_t day_2031 = kDay2026_06_01 + 5 * 365;
+  publish_still("tool-1", kDay20260601 * kNsPerDay, 3, earth);
+  publish_still("tool-1", (kDay20260601 + 1) * kNsPerDay, 3, earth);
+  const std::int64_t day_2031 = kDay20260601 + 5 * 365;
   publish_still("tool-2", day_2031 * kNsPerDay, 4, earth);
   // THEN tool-2's attitudes have no true or grid azimuth, are flagged and say "none"; their
   // magnetic angles stand
