@@ -61,13 +61,13 @@ class DashboardRigTest : public RigTest {
   }
 
   int dashboard_port(ChildProcess& dashboard) {
-    static const std::regex serving(R"(mwd-dashboard: http://127\.0\.0\.1:(\d+)/)");
+    static const std::regex kServing(R"(mwd-dashboard: http://127\.0\.0\.1:(\d+)/)");
     int port = -1;
     eventually(
         [&] {
           std::smatch match;
           const std::string out = dashboard.out();
-          if (!std::regex_search(out, match, serving)) return false;
+          if (!std::regex_search(out, match, kServing)) return false;
           port = std::stoi(match[1].str());
           return true;
         },
