@@ -61,13 +61,13 @@ class DashboardRigTest : public RigTest {
   }
 
   int dashboard_port(ChildProcess& dashboard) {
-    static const std::regex serving(R"(mwd-dashboard: http://127\.0\.0\.1:(\d+)/)");
+    static const std::regex kServing(R"(mwd-dashboard: http://127\.0\.0\.1:(\d+)/)");
     int port = -1;
     eventually(
         [&] {
           std::smatch match;
           const std::string out = dashboard.out();
-          if (!std::regex_search(out, match, serving)) return false;
+          if (!std::regex_search(out, match, kServing)) return false;
           port = std::stoi(match[1].str());
           return true;
         },
@@ -119,6 +119,7 @@ void expect_same_attitude(const json& decoded, const transport::AttitudeMsg& sol
   EXPECT_EQ(decoded["toolface_kind"].get<int>(), solver.toolface_kind);
   EXPECT_EQ(decoded["qc"].get<std::uint32_t>(), solver.qc);
   EXPECT_EQ(decoded["model"], solver.model);
+  EXPECT_EQ(decoded["reference_source"], solver.reference_source);
 }
 
 TEST_F(DashboardRigTest,
