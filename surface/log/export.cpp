@@ -8,6 +8,7 @@
 #include "iso_time.hpp"
 #include "mwd/common/csv.hpp"
 #include "mwd/core/qc_flags.hpp"
+#include "mwd/messages/messages.hpp"
 
 namespace mwd::log_export {
 namespace {
@@ -32,7 +33,7 @@ class CsvAttitudeWriter final : public AttitudeWriter {
     out_ << common::format_csv_row(attitude_columns()) << '\n';
   }
   void write(const log_store::StoredAttitude& row) override {
-    const transport::AttitudeMsg& a = row.attitude;
+    const messages::AttitudeMsg& a = row.attitude;
     out_ << common::format_csv_row({
                 std::to_string(row.row_id),
                 a.tool_id,
@@ -67,7 +68,7 @@ class JsonAttitudeWriter final : public AttitudeWriter {
  public:
   explicit JsonAttitudeWriter(std::ostream& out) : out_(out) { out_ << '['; }
   void write(const log_store::StoredAttitude& row) override {
-    const transport::AttitudeMsg& a = row.attitude;
+    const messages::AttitudeMsg& a = row.attitude;
     ordered_json object;
     object["row_id"] = row.row_id;
     object["tool_id"] = a.tool_id;

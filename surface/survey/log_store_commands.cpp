@@ -5,6 +5,7 @@
 
 #include "mwd/common/csv.hpp"
 #include "mwd/log_store/log_store.hpp"
+#include "mwd/messages/messages.hpp"
 #include "survey_table.hpp"
 
 namespace mwd::survey {
@@ -23,7 +24,7 @@ std::string number(double value) {
 }
 
 // Grid, else true, else magnetic: the most corrected azimuth the solver gave.
-std::pair<double, const char*> corrected_azimuth(const transport::AttitudeMsg& a) {
+std::pair<double, const char*> corrected_azimuth(const messages::AttitudeMsg& a) {
   if (std::isfinite(a.azimuth_grid_deg)) return {a.azimuth_grid_deg, "grid"};
   if (std::isfinite(a.azimuth_true_deg)) return {a.azimuth_true_deg, "true"};
   return {a.azimuth_magnetic_deg, "magnetic"};

@@ -94,7 +94,7 @@ class DashboardRigTest : public RigTest {
   }
 };
 
-void expect_same_attitude(const json& decoded, const transport::AttitudeMsg& solver,
+void expect_same_attitude(const json& decoded, const messages::AttitudeMsg& solver,
                           const std::string& encoding) {
   SCOPED_TRACE(encoding + " seq " + std::to_string(solver.sequence));
   const auto same = [&](const char* field, double expected) {
@@ -167,7 +167,7 @@ TEST_F(DashboardRigTest,
                          "mwd/rig_depth cdr", "mwd/rig_depth json", "mwd/service_health cdr",
                          "mwd/service_health json", "mwd/survey_station cdr",
                          "mwd/survey_station json"}));
-  std::map<std::uint64_t, transport::AttitudeMsg> by_seq;
+  std::map<std::uint64_t, messages::AttitudeMsg> by_seq;
   ASSERT_TRUE(eventually(
       [&] {
         by_seq.clear();
@@ -194,7 +194,7 @@ TEST_F(DashboardRigTest,
   // THEN it shows the solver's newest inclination, azimuth (true) and toolface to 0.1 deg
   const auto attitudes = logged_attitudes();
   ASSERT_FALSE(attitudes.empty());
-  const transport::AttitudeMsg& newest = attitudes.back().attitude;
+  const messages::AttitudeMsg& newest = attitudes.back().attitude;
   EXPECT_EQ(page["inc"], one_decimal(newest.inclination_deg));
   EXPECT_EQ(page["azi"], one_decimal(newest.azimuth_true_deg));
   EXPECT_EQ(page["tf"], one_decimal(newest.toolface_deg));

@@ -12,5 +12,5 @@ add_library(mwd_log_store
 add_library(mwd::log_store ALIAS mwd_log_store)
 target_include_directories(mwd_log_store PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(mwd_log_store
-  PUBLIC mwd::core mwd::transport spdlog::spdlog Threads::Threads
+  PUBLIC mwd::core mwd::messages spdlog::spdlog Threads::Threads
   PRIVATE SQLite::SQLite3 mwd_warnings)

@@ -8,5 +8,6 @@ target_link_libraries(mwd_transport PUBLIC mwd::base mwd::messages Threads::Thre
   PRIVATE mwd_warnings)
 
 if(MWD_WITH_FASTDDS)
+  add_subdirectory(idl_convert)
   add_subdirectory(fastdds)
 endif()

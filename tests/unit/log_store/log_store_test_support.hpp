@@ -13,8 +13,8 @@
 #include <vector>
 
 #include "mwd/log_store/log_store.hpp"
+#include "mwd/messages/messages.hpp"
 #include "mwd/test/temp_dir.hpp"
-#include "mwd/transport/messages.hpp"
 
 namespace mwd::log_store::test {
 
@@ -87,9 +87,9 @@ class RawDb {
 };
 
 // An attitude with every field defined and distinct, derived from (tool, sequence).
-inline transport::AttitudeMsg make_attitude(const std::string& tool_id, std::uint64_t sequence,
-                                            std::int64_t t_sample_ns) {
-  transport::AttitudeMsg a;
+inline messages::AttitudeMsg make_attitude(const std::string& tool_id, std::uint64_t sequence,
+                                           std::int64_t t_sample_ns) {
+  messages::AttitudeMsg a;
   a.tool_id = tool_id;
   a.sequence = sequence;
   a.t_sample_ns = t_sample_ns;

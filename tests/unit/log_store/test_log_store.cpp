@@ -27,7 +27,7 @@ void expect_same_double(double expected, double actual, const char* field) {
   }
 }
 
-void expect_same_attitude(const transport::AttitudeMsg& e, const transport::AttitudeMsg& a) {
+void expect_same_attitude(const messages::AttitudeMsg& e, const messages::AttitudeMsg& a) {
   EXPECT_EQ(e.tool_id, a.tool_id);
   EXPECT_EQ(e.sequence, a.sequence);
   EXPECT_EQ(e.t_sample_ns, a.t_sample_ns);
@@ -88,18 +88,18 @@ TEST_F(LogStoreTest, round_trips_every_field_and_keeps_undefined_as_null) {
   // GIVEN attitudes with defined and undefined (NaN) values
   auto store = open_or_fail(path_);
   ASSERT_NE(store, nullptr);
-  transport::AttitudeMsg defined = make_attitude("T1", 41, 1'000'000'000);
+  messages::AttitudeMsg defined = make_attitude("T1", 41, 1'000'000'000);
   defined.toolface_kind = 1;
   defined.qc = 0x101;
   defined.model = "paper-corrected";
   defined.sequence = std::numeric_limits<std::uint64_t>::max();  // all 64 bits survive
-  transport::AttitudeMsg vertical = make_attitude("T1", 42, 2'000'000'000);
+  messages::AttitudeMsg vertical = make_attitude("T1", 42, 2'000'000'000);
   vertical.azimuth_magnetic_deg = kNaN;
   vertical.azimuth_true_deg = kNaN;
   vertical.azimuth_grid_deg = kNaN;
   vertical.gravity_toolface_deg = kNaN;
   vertical.toolface_deg = kNaN;
-  transport::AttitudeMsg nothing;  // every angle undefined
+  messages::AttitudeMsg nothing;  // every angle undefined
   nothing.tool_id = "T1";
   nothing.sequence = 43;
   nothing.t_sample_ns = 3'000'000'000;
@@ -130,7 +130,7 @@ TEST_F(LogStoreTest, queries_by_tool_and_half_open_time_range) {
   // GIVEN two tools sampled every second from t = 0 to 9 s
   auto store = open_or_fail(path_);
   ASSERT_NE(store, nullptr);
-  std::vector<transport::AttitudeMsg> batch;
+  std::vector<messages::AttitudeMsg> batch;
   for (std::uint64_t i = 0; i < 10; ++i) {
     const auto t = static_cast<std::int64_t>(i) * 1'000'000'000;
     batch.push_back(make_attitude("A", i, t));
@@ -315,7 +315,7 @@ TEST_F(LogStoreTest, append_fails_with_busy_and_writes_nothing_while_another_con
 TEST_F(LogStoreTest, survey_stations_round_trip_with_undefined_spreads) {
   auto store = open_or_fail(path_);
   ASSERT_NE(store, nullptr);
-  transport::SurveyStationMsg station;
+  messages::SurveyStationMsg station;
   station.tool_id = "T1";
   station.t_first_ns = 100;
   station.t_last_ns = 900;
@@ -329,7 +329,7 @@ TEST_F(LogStoreTest, survey_stations_round_trip_with_undefined_spreads) {
   auto stations = store->query_survey_stations({});
   ASSERT_TRUE(stations.ok()) << stations.status().message();
   ASSERT_EQ(stations->size(), 1u);
-  const transport::SurveyStationMsg& back = (*stations)[0].station;
+  const messages::SurveyStationMsg& back = (*stations)[0].station;
   EXPECT_EQ(back.tool_id, "T1");
   EXPECT_EQ(back.t_first_ns, 100);
   EXPECT_EQ(back.t_last_ns, 900);

@@ -63,7 +63,7 @@ TEST_F(LogStoreTest, migrates_hand_made_version_1_database_keeping_its_rows) {
   EXPECT_TRUE(std::isnan((*rows)[1].attitude.azimuth_magnetic_deg));
   EXPECT_EQ((*rows)[2].attitude.tool_id, "T2");
   // AND the new table of version 2 works, and new rows go after the old ones
-  transport::SurveyStationMsg station;
+  messages::SurveyStationMsg station;
   station.tool_id = "T1";
   station.attitude = make_attitude("T1", 9, 3000);
   EXPECT_TRUE(store->append_survey_station(station).ok());
@@ -98,10 +98,10 @@ TEST_F(LogStoreTest, rows_older_than_the_reference_source_column_say_typed) {
   RawDb raw(path_);
   EXPECT_EQ(raw.scalar("SELECT group_concat(reference_source) FROM attitude"), "typed,typed,typed");
   // AND new rows, attitudes and stations, keep the reference each used
-  transport::AttitudeMsg model = make_attitude("T1", 9, 3000);
+  messages::AttitudeMsg model = make_attitude("T1", 9, 3000);
   model.reference_source = "wmm2025";
   ASSERT_TRUE(store->append({model}).ok());
-  transport::SurveyStationMsg station;
+  messages::SurveyStationMsg station;
   station.tool_id = "T1";
   station.attitude = model;
   ASSERT_TRUE(store->append_survey_station(station).ok());

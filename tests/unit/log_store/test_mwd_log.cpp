@@ -41,7 +41,7 @@ class MwdLogTest : public ::testing::Test {
     config.path = path_;
     auto store = LogStore::open(config);
     ASSERT_TRUE(store.ok()) << store.status().message();
-    std::vector<transport::AttitudeMsg> batch;
+    std::vector<messages::AttitudeMsg> batch;
     for (std::uint64_t i = 0; i < 10; ++i) {
       auto a = make_attitude("T1", i, kT0 + static_cast<std::int64_t>(i) * 60'000'000'000);
       if (i == 3) {

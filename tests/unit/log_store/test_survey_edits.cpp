@@ -13,8 +13,8 @@ namespace {
 using test::RawDb;
 using test::TempDir;
 
-transport::SurveyStationMsg station(const std::string& tool, std::int64_t t_last_ns, double md) {
-  transport::SurveyStationMsg s;
+messages::SurveyStationMsg station(const std::string& tool, std::int64_t t_last_ns, double md) {
+  messages::SurveyStationMsg s;
   s.tool_id = tool;
   s.t_first_ns = t_last_ns - 1000;
   s.t_last_ns = t_last_ns;

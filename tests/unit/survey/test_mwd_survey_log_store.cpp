@@ -54,7 +54,7 @@ class SurveyLogStoreTest : public ::testing::Test {
     const double md[] = {100.0, 130.0, 160.0, std::nan("")};
     const double inc[] = {0.0, 10.0, 55.0, 11.0};
     for (int i = 0; i < 4; ++i) {
-      transport::SurveyStationMsg s;
+      messages::SurveyStationMsg s;
       s.tool_id = "tool-1";
       s.t_first_ns = 1000 * (i + 1);
       s.t_last_ns = 1000 * (i + 1) + 500;
@@ -180,7 +180,7 @@ TEST_F(SurveyLogStoreTest, msa_reads_the_stations_attitudes_and_measured_field) 
     reading.gravity_g = sample.gravity_g;
     reading.field_nT = sample.field_nT;
     const auto solved = core::solve_attitude(reading, core::SolverConfig{});
-    transport::SurveyStationMsg s;
+    messages::SurveyStationMsg s;
     s.tool_id = s.attitude.tool_id = "tool-2";
     s.t_first_ns = 1000 * (i + 1);
     s.t_last_ns = 1000 * (i + 1) + 500;

@@ -1,12 +1,11 @@
 # The Fast DDS backend: conversion, config, profiles (unit) and real participants on a private
 # domain with the loopback profile (integration).
 set(_mwd_qos_test_file ${PROJECT_SOURCE_DIR}/deploy/fastdds/mwd_test_loopback.xml)
-set(_mwd_fastdds_private ${PROJECT_SOURCE_DIR}/services/lib/transport/fastdds/source)
 
 mwd_add_unit_test(test_transport_fastdds
   SOURCES test_convert.cpp test_fastdds_topics.cpp
           test_fastdds_bus_errors.cpp test_fastdds_profiles.cpp
-  LIBS mwd::transport_fastdds mwd::idl CLI11::CLI11)
+  LIBS mwd::transport_fastdds mwd::idl_convert CLI11::CLI11)
 # Fast DDS keeps one set of profile names per process: the built-in profiles get their own.
 mwd_add_unit_test(test_transport_fastdds_builtin_profiles
   SOURCES test_fastdds_profiles.cpp
@@ -29,7 +28,6 @@ mwd_add_unit_test(test_fastdds_bus_builtin
 
 foreach(_test test_transport_fastdds test_transport_fastdds_builtin_profiles test_fastdds_bus
               test_fastdds_bus_builtin test_message_bus_contract)
-  target_include_directories(${_test} PRIVATE ${_mwd_fastdds_private})
   target_compile_definitions(${_test} PRIVATE
     MWD_QOS_TEST_FILE="${_mwd_qos_test_file}" MWD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()

@@ -6,7 +6,7 @@
 #include <fastdds/rtps/common/SerializedPayload.h>
 #include <gtest/gtest.h>
 
-#include "convert.hpp"
+#include "mwd/transport/idl_convert.hpp"
 #include "test_messages.hpp"
 
 namespace mwd::transport {
@@ -82,9 +82,9 @@ TEST_F(ConvertTest, rejects_unknown_gravity_sensor_from_the_wire) {
   wire.gravity_sensor(static_cast<idl::GravitySensor>(7));
   // WHEN converted to the message
   RawSampleMsg out;
-  const core::Status status = fastdds::from_idl(wire, out);
+  const base::Status status = fastdds::from_idl(wire, out);
   // THEN it is refused, saying why
-  EXPECT_EQ(status.code(), core::StatusCode::kInvalidArgument);
+  EXPECT_EQ(status.code(), base::StatusCode::kInvalidArgument);
   EXPECT_NE(status.message().find("gravity_sensor 7"), std::string::npos) << status.message();
 }
 
@@ -92,7 +92,7 @@ TEST_F(ConvertTest, rejects_unknown_gravity_sensor_on_write) {
   RawSampleMsg sent = test::make_raw_sample("t", 1);
   sent.gravity_sensor = static_cast<GravitySensor>(9);
   idl::RawSample wire;
-  EXPECT_EQ(fastdds::to_idl(sent, wire).code(), core::StatusCode::kInvalidArgument);
+  EXPECT_EQ(fastdds::to_idl(sent, wire).code(), base::StatusCode::kInvalidArgument);
 }
 
 TEST_F(ConvertTest, maps_gravity_sensor_values_one_to_one) {

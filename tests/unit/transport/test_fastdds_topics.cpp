@@ -7,9 +7,9 @@
 
 #include <gtest/gtest.h>
 
-#include "convert.hpp"
 #include "mwd/test/process.hpp"
 #include "mwd/transport/fastdds_topics.hpp"
+#include "mwd/transport/idl_convert.hpp"
 
 namespace mwd::transport {
 namespace {

@@ -13,7 +13,7 @@ std::int64_t wall_clock_ns() {
       .count();
 }
 
-int bind_attitude_values(sqlite3_stmt* s, int first, const transport::AttitudeMsg& a) {
+int bind_attitude_values(sqlite3_stmt* s, int first, const messages::AttitudeMsg& a) {
   const int rcs[kAttitudeValueCount] = {
       detail::bind_real(s, first + 0, a.inclination_deg),
       detail::bind_real(s, first + 1, a.azimuth_magnetic_deg),
@@ -36,7 +36,7 @@ int bind_attitude_values(sqlite3_stmt* s, int first, const transport::AttitudeMs
   return SQLITE_OK;
 }
 
-void read_attitude_values(sqlite3_stmt* s, int first, transport::AttitudeMsg& a) {
+void read_attitude_values(sqlite3_stmt* s, int first, messages::AttitudeMsg& a) {
   a.inclination_deg = detail::column_real(s, first + 0);
   a.azimuth_magnetic_deg = detail::column_real(s, first + 1);
   a.azimuth_true_deg = detail::column_real(s, first + 2);

@@ -9,7 +9,7 @@
 #include <string>
 
 #include "mwd/log_store/log_store.hpp"
-#include "mwd/transport/messages.hpp"
+#include "mwd/messages/messages.hpp"
 
 namespace mwd::log_store::detail {
 
@@ -26,9 +26,9 @@ std::string attitude_value_columns(int version);
 std::int64_t wall_clock_ns();
 
 // Binds the attitude values from parameter `first` on; the first failing rc, or SQLITE_OK.
-int bind_attitude_values(sqlite3_stmt* s, int first, const transport::AttitudeMsg& a);
+int bind_attitude_values(sqlite3_stmt* s, int first, const messages::AttitudeMsg& a);
 // Reads them from column `first` on.
-void read_attitude_values(sqlite3_stmt* s, int first, transport::AttitudeMsg& a);
+void read_attitude_values(sqlite3_stmt* s, int first, messages::AttitudeMsg& a);
 
 void rollback_if_open(sqlite3* db);
 

@@ -18,7 +18,7 @@ using detail::read_attitude_values;
 using detail::rollback_if_open;
 using detail::wall_clock_ns;
 
-core::Status LogStore::append(const std::vector<transport::AttitudeMsg>& batch) {
+core::Status LogStore::append(const std::vector<messages::AttitudeMsg>& batch) {
   if (read_only_) {
     return core::Status{core::StatusCode::kInvalidArgument, path_ + " is open read-only"};
   }
@@ -27,7 +27,7 @@ core::Status LogStore::append(const std::vector<transport::AttitudeMsg>& batch) 
   if (auto s = detail::exec(db_, "BEGIN IMMEDIATE", what); !s.ok()) return s;
   const std::int64_t t_logged_ns = wall_clock_ns();
   sqlite3_stmt* s = insert_attitude_;
-  for (const transport::AttitudeMsg& a : batch) {
+  for (const messages::AttitudeMsg& a : batch) {
     sqlite3_reset(s);
     int rc = detail::bind_text(s, 1, a.tool_id);
     if (rc == SQLITE_OK) rc = sqlite3_bind_int64(s, 2, static_cast<sqlite3_int64>(a.sequence));

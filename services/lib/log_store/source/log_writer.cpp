@@ -27,7 +27,7 @@ LogWriter::~LogWriter() {
   thread_.join();
 }
 
-void LogWriter::enqueue(const transport::AttitudeMsg& attitude) {
+void LogWriter::enqueue(const messages::AttitudeMsg& attitude) {
   bool wake = false;
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -39,7 +39,7 @@ void LogWriter::enqueue(const transport::AttitudeMsg& attitude) {
   if (wake) work_cv_.notify_one();
 }
 
-void LogWriter::enqueue(const transport::SurveyStationMsg& station) {
+void LogWriter::enqueue(const messages::SurveyStationMsg& station) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     stations_.push_back(station);

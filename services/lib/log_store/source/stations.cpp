@@ -17,7 +17,7 @@ using detail::kAttitudeValueColumns;
 using detail::read_attitude_values;
 using detail::wall_clock_ns;
 
-core::Status LogStore::append_survey_station(const transport::SurveyStationMsg& station) {
+core::Status LogStore::append_survey_station(const messages::SurveyStationMsg& station) {
   if (read_only_) {
     return core::Status{core::StatusCode::kInvalidArgument, path_ + " is open read-only"};
   }
@@ -33,7 +33,7 @@ core::Status LogStore::append_survey_station(const transport::SurveyStationMsg& 
   auto statement = detail::prepare(db_, sql);
   if (!statement.ok()) return statement.status();
   sqlite3_stmt* s = statement->get();
-  const transport::AttitudeMsg& a = station.attitude;
+  const messages::AttitudeMsg& a = station.attitude;
   int rc = detail::bind_text(s, 1, station.tool_id);
   if (rc == SQLITE_OK) rc = sqlite3_bind_int64(s, 2, station.t_first_ns);
   if (rc == SQLITE_OK) rc = sqlite3_bind_int64(s, 3, station.t_last_ns);

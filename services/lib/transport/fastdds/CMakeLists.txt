@@ -27,7 +27,6 @@ target_include_directories(mwd_transport_topics
 target_link_libraries(mwd_transport_topics PUBLIC mwd::messages PRIVATE mwd::idl_text mwd_warnings)
 
 add_library(mwd_transport_fastdds
-  source/convert.cpp
   source/fastdds_bus.cpp
   source/fastdds_security.cpp
   source/security_check.cpp
@@ -38,4 +37,4 @@ target_include_directories(mwd_transport_fastdds
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/source)
 target_link_libraries(mwd_transport_fastdds
   PUBLIC mwd::transport mwd::transport_topics mwd::runtime yaml-cpp spdlog::spdlog CLI11::CLI11
-  PRIVATE mwd::idl fastrtps fastcdr OpenSSL::Crypto mwd_warnings)
+  PRIVATE mwd::idl mwd::idl_convert fastrtps fastcdr OpenSSL::Crypto mwd_warnings)

@@ -20,9 +20,9 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
-#include "convert.hpp"
 #include "mwd/transport/fastdds_security.hpp"
 #include "mwd/transport/fastdds_topics.hpp"
+#include "mwd/transport/idl_convert.hpp"
 
 namespace mwd::transport {
 namespace {

@@ -22,7 +22,7 @@
 #include <vector>
 
 #include "mwd/core/status.hpp"
-#include "mwd/transport/messages.hpp"
+#include "mwd/messages/messages.hpp"
 
 struct sqlite3;
 struct sqlite3_stmt;
@@ -46,7 +46,7 @@ struct LogStoreConfig {
 struct StoredAttitude {
   std::int64_t row_id = 0;
   std::int64_t t_logged_ns = 0;  // wall clock (ns since the Unix epoch) of the write
-  transport::AttitudeMsg attitude;
+  messages::AttitudeMsg attitude;
 };
 
 // One logged survey station. station.measured_depth_m is its depth (NaN: none yet);
@@ -55,7 +55,7 @@ struct StoredAttitude {
 struct StoredSurveyStation {
   std::int64_t row_id = 0;
   std::int64_t t_logged_ns = 0;
-  transport::SurveyStationMsg station;
+  messages::SurveyStationMsg station;
   std::string depth_source = "none";
   bool excluded = false;
   std::string exclude_reason;
@@ -93,9 +93,9 @@ class LogStore {
   // on failure nothing of it is written. Undefined (NaN) values are stored as NULL. Sequence
   // numbers are stored as their 64-bit pattern (values above 2^63 read back exactly but sort
   // as negative).
-  core::Status append(const std::vector<transport::AttitudeMsg>& batch);
+  core::Status append(const std::vector<messages::AttitudeMsg>& batch);
   // A station already stored (same tool, t_first_ns and t_last_ns) is not stored again.
-  core::Status append_survey_station(const transport::SurveyStationMsg& station);
+  core::Status append_survey_station(const messages::SurveyStationMsg& station);
 
   // Survey edits: a bad survey is excluded (it stays, marked, with the reason), included again,
   // or given its measured depth by hand. Each is recorded in the edit trail. Fail with

@@ -24,7 +24,7 @@
 #include <spdlog/logger.h>
 
 #include "mwd/log_store/log_store.hpp"
-#include "mwd/transport/messages.hpp"
+#include "mwd/messages/messages.hpp"
 
 namespace mwd::log_store {
 
@@ -55,10 +55,10 @@ class LogWriter {
   LogWriter& operator=(const LogWriter&) = delete;
 
   // O(1): copies the message into the queue. Never blocks on SQLite, never drops. Thread-safe.
-  void enqueue(const transport::AttitudeMsg& attitude);
+  void enqueue(const messages::AttitudeMsg& attitude);
   // The same for a survey station (written after the attitudes queued before it; a station
   // delivered twice is kept once by the store).
-  void enqueue(const transport::SurveyStationMsg& station);
+  void enqueue(const messages::SurveyStationMsg& station);
 
   LogWriterStats stats() const;
 
@@ -70,8 +70,8 @@ class LogWriter {
  private:
   void run();
   struct Batch {
-    std::vector<transport::AttitudeMsg> attitudes;
-    std::deque<transport::SurveyStationMsg> stations;
+    std::vector<messages::AttitudeMsg> attitudes;
+    std::deque<messages::SurveyStationMsg> stations;
     bool empty() const { return attitudes.empty() && stations.empty(); }
   };
   void take_batch(std::unique_lock<std::mutex>& lock, Batch& batch);
@@ -87,8 +87,8 @@ class LogWriter {
   mutable std::mutex mutex_;
   std::condition_variable work_cv_;     // the writer waits for work, or for a stop
   std::condition_variable written_cv_;  // flush() waits for progress
-  std::deque<transport::AttitudeMsg> queue_;
-  std::deque<transport::SurveyStationMsg> stations_;
+  std::deque<messages::AttitudeMsg> queue_;
+  std::deque<messages::SurveyStationMsg> stations_;
   std::uint64_t enqueued_ = 0;
   std::uint64_t written_ = 0;
   std::uint64_t write_errors_ = 0;

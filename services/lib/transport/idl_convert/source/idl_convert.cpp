@@ -1,13 +1,13 @@
 // The one place where message structs meet the generated IDL types. A field added to
 // messages.hpp or idl/mwd/*.idl must be added here, and to the round-trip test.
-#include "convert.hpp"
+#include "mwd/transport/idl_convert.hpp"
 
 #include <string>
 
 namespace mwd::transport::fastdds {
 namespace {
 
-core::Status to_idl_enum(GravitySensor in, idl::GravitySensor& out) {
+base::Status to_idl_enum(GravitySensor in, idl::GravitySensor& out) {
   switch (in) {
     case GravitySensor::kInclinometer:
       out = idl::GRAVITY_SENSOR_INCLINOMETER;
@@ -16,11 +16,11 @@ core::Status to_idl_enum(GravitySensor in, idl::GravitySensor& out) {
       out = idl::GRAVITY_SENSOR_ACCELEROMETER;
       return {};
   }
-  return {core::StatusCode::kInvalidArgument,
+  return {base::StatusCode::kInvalidArgument,
           "gravity_sensor " + std::to_string(static_cast<int>(in)) + " is not a GravitySensor"};
 }
 
-core::Status from_idl_enum(idl::GravitySensor in, GravitySensor& out) {
+base::Status from_idl_enum(idl::GravitySensor in, GravitySensor& out) {
   switch (in) {
     case idl::GRAVITY_SENSOR_INCLINOMETER:
       out = GravitySensor::kInclinometer;
@@ -31,13 +31,13 @@ core::Status from_idl_enum(idl::GravitySensor in, GravitySensor& out) {
   }
   // A foreign writer may send any 32-bit value here.
   return {
-      core::StatusCode::kInvalidArgument,
+      base::StatusCode::kInvalidArgument,
       "gravity_sensor " + std::to_string(static_cast<long long>(in)) + " is not a GravitySensor"};
 }
 
 }  // namespace
 
-core::Status to_idl(const RawSampleMsg& in, idl::RawSample& out) {
+base::Status to_idl(const RawSampleMsg& in, idl::RawSample& out) {
   idl::GravitySensor sensor{};
   if (auto status = to_idl_enum(in.gravity_sensor, sensor); !status.ok()) return status;
   out.tool_id(in.tool_id);
@@ -55,7 +55,7 @@ core::Status to_idl(const RawSampleMsg& in, idl::RawSample& out) {
   return {};
 }
 
-core::Status from_idl(const idl::RawSample& in, RawSampleMsg& out) {
+base::Status from_idl(const idl::RawSample& in, RawSampleMsg& out) {
   if (auto status = from_idl_enum(in.gravity_sensor(), out.gravity_sensor); !status.ok()) {
     return status;
   }
@@ -73,7 +73,7 @@ core::Status from_idl(const idl::RawSample& in, RawSampleMsg& out) {
   return {};
 }
 
-core::Status to_idl(const AttitudeMsg& in, idl::Attitude& out) {
+base::Status to_idl(const AttitudeMsg& in, idl::Attitude& out) {
   out.tool_id(in.tool_id);
   out.seq(in.sequence);
   out.t_sample_ns(in.t_sample_ns);
@@ -94,7 +94,7 @@ core::Status to_idl(const AttitudeMsg& in, idl::Attitude& out) {
   return {};
 }
 
-core::Status from_idl(const idl::Attitude& in, AttitudeMsg& out) {
+base::Status from_idl(const idl::Attitude& in, AttitudeMsg& out) {
   out.tool_id = in.tool_id();
   out.sequence = in.seq();
   out.t_sample_ns = in.t_sample_ns();
@@ -115,7 +115,7 @@ core::Status from_idl(const idl::Attitude& in, AttitudeMsg& out) {
   return {};
 }
 
-core::Status to_idl(const MagCalibrationMsg& in, idl::MagCalibration& out) {
+base::Status to_idl(const MagCalibrationMsg& in, idl::MagCalibration& out) {
   out.tool_id(in.tool_id);
   out.offset_counts(in.offset_counts);
   out.matrix(in.matrix);
@@ -124,7 +124,7 @@ core::Status to_idl(const MagCalibrationMsg& in, idl::MagCalibration& out) {
   return {};
 }
 
-core::Status from_idl(const idl::MagCalibration& in, MagCalibrationMsg& out) {
+base::Status from_idl(const idl::MagCalibration& in, MagCalibrationMsg& out) {
   out.tool_id = in.tool_id();
   out.offset_counts = in.offset_counts();
   out.matrix = in.matrix();
@@ -133,7 +133,7 @@ core::Status from_idl(const idl::MagCalibration& in, MagCalibrationMsg& out) {
   return {};
 }
 
-core::Status to_idl(const SurveyStationMsg& in, idl::SurveyStation& out) {
+base::Status to_idl(const SurveyStationMsg& in, idl::SurveyStation& out) {
   out.tool_id(in.tool_id);
   out.t_first_ns(in.t_first_ns);
   out.t_last_ns(in.t_last_ns);
@@ -146,7 +146,7 @@ core::Status to_idl(const SurveyStationMsg& in, idl::SurveyStation& out) {
   return {};
 }
 
-core::Status from_idl(const idl::SurveyStation& in, SurveyStationMsg& out) {
+base::Status from_idl(const idl::SurveyStation& in, SurveyStationMsg& out) {
   out.tool_id = in.tool_id();
   out.t_first_ns = in.t_first_ns();
   out.t_last_ns = in.t_last_ns();
@@ -159,7 +159,7 @@ core::Status from_idl(const idl::SurveyStation& in, SurveyStationMsg& out) {
   return {};
 }
 
-core::Status to_idl(const RigDepthMsg& in, idl::RigDepth& out) {
+base::Status to_idl(const RigDepthMsg& in, idl::RigDepth& out) {
   out.well_id(in.well_id);
   out.t_ns(in.t_ns);
   out.bit_depth_m(in.bit_depth_m);
@@ -168,7 +168,7 @@ core::Status to_idl(const RigDepthMsg& in, idl::RigDepth& out) {
   return {};
 }
 
-core::Status from_idl(const idl::RigDepth& in, RigDepthMsg& out) {
+base::Status from_idl(const idl::RigDepth& in, RigDepthMsg& out) {
   out.well_id = in.well_id();
   out.t_ns = in.t_ns();
   out.bit_depth_m = in.bit_depth_m();
@@ -177,7 +177,7 @@ core::Status from_idl(const idl::RigDepth& in, RigDepthMsg& out) {
   return {};
 }
 
-core::Status to_idl(const ServiceHealthMsg& in, idl::ServiceHealth& out) {
+base::Status to_idl(const ServiceHealthMsg& in, idl::ServiceHealth& out) {
   out.service(in.service);
   out.t_report_ns(in.t_report_ns);
   out.samples_received(in.samples_received);
@@ -189,7 +189,7 @@ core::Status to_idl(const ServiceHealthMsg& in, idl::ServiceHealth& out) {
   return {};
 }
 
-core::Status from_idl(const idl::ServiceHealth& in, ServiceHealthMsg& out) {
+base::Status from_idl(const idl::ServiceHealth& in, ServiceHealthMsg& out) {
   out.service = in.service();
   out.t_report_ns = in.t_report_ns();
   out.samples_received = in.samples_received();

@@ -1,11 +1,12 @@
 #pragma once
 // Conversion between the message structs (messages.hpp) and the types fastddsgen generates
-// from idl/mwd/*.idl. Private to the Fast DDS backend: the generated types go nowhere else.
+// from idl/mwd/*.idl: a library of its own (mwd::idl_convert), linked privately by the Fast DDS
+// backend and by its tests; the generated types go nowhere else.
 //
 // Failures: a GravitySensor outside the enum (on either side) is kInvalidArgument; nothing else
 // can fail. Values are copied bit for bit (NaN stays NaN).
 
-#include "mwd/core/status.hpp"
+#include "mwd/base/status.hpp"
 #include "mwd/idl/attitude.h"
 #include "mwd/idl/attitudePubSubTypes.h"
 #include "mwd/idl/mag_calibration.h"
@@ -23,23 +24,23 @@
 
 namespace mwd::transport::fastdds {
 
-core::Status to_idl(const RawSampleMsg& in, idl::RawSample& out);
-core::Status from_idl(const idl::RawSample& in, RawSampleMsg& out);
+base::Status to_idl(const RawSampleMsg& in, idl::RawSample& out);
+base::Status from_idl(const idl::RawSample& in, RawSampleMsg& out);
 
-core::Status to_idl(const AttitudeMsg& in, idl::Attitude& out);
-core::Status from_idl(const idl::Attitude& in, AttitudeMsg& out);
+base::Status to_idl(const AttitudeMsg& in, idl::Attitude& out);
+base::Status from_idl(const idl::Attitude& in, AttitudeMsg& out);
 
-core::Status to_idl(const MagCalibrationMsg& in, idl::MagCalibration& out);
-core::Status from_idl(const idl::MagCalibration& in, MagCalibrationMsg& out);
+base::Status to_idl(const MagCalibrationMsg& in, idl::MagCalibration& out);
+base::Status from_idl(const idl::MagCalibration& in, MagCalibrationMsg& out);
 
-core::Status to_idl(const SurveyStationMsg& in, idl::SurveyStation& out);
-core::Status from_idl(const idl::SurveyStation& in, SurveyStationMsg& out);
+base::Status to_idl(const SurveyStationMsg& in, idl::SurveyStation& out);
+base::Status from_idl(const idl::SurveyStation& in, SurveyStationMsg& out);
 
-core::Status to_idl(const RigDepthMsg& in, idl::RigDepth& out);
-core::Status from_idl(const idl::RigDepth& in, RigDepthMsg& out);
+base::Status to_idl(const RigDepthMsg& in, idl::RigDepth& out);
+base::Status from_idl(const idl::RigDepth& in, RigDepthMsg& out);
 
-core::Status to_idl(const ServiceHealthMsg& in, idl::ServiceHealth& out);
-core::Status from_idl(const idl::ServiceHealth& in, ServiceHealthMsg& out);
+base::Status to_idl(const ServiceHealthMsg& in, idl::ServiceHealth& out);
+base::Status from_idl(const idl::ServiceHealth& in, ServiceHealthMsg& out);
 
 // Which generated type and topic go with which message.
 template <typename Msg>
