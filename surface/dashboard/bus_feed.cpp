@@ -63,10 +63,13 @@ std::vector<foxglove::Channel> rig_channels() {
   return channels;
 }
 
-// What is read only while a Foxglove client asks for it: the raw samples are the rig's busiest
-// topic (a tool's full rate) and nothing on the page needs them, and the verbatim (cdr)
-// readers copy every sample of their topics. A thread polls the subscriber counts, so the
-// server's threads never create or delete DDS entities.
+// The raw samples are read only while a Foxglove client asks for them: they are the rig's busiest
+// topic (a tool's full rate), nothing on the page needs them, and they are volatile, so a reader
+// that joins late costs the writer nothing. The other topics' verbatim (cdr) readers are made
+// at start: they keep history (TRANSIENT_LOCAL), and a reader joining a running rig would have
+// the solver send each tool's whole kept history at once, which stalls its live output. A
+// thread polls the subscriber counts, so the server's threads never create or delete DDS
+// entities.
 struct BusFeed::Impl {
   Impl(transport::MessageBus& typed_bus, transport::FastDdsBusConfig raw_config,
        DashboardServer& dashboard, std::shared_ptr<spdlog::logger> log)
@@ -83,9 +86,10 @@ struct BusFeed::Impl {
   std::vector<std::unique_ptr<transport::Subscription>> subscriptions;
 
   std::unique_ptr<transport::Subscription> raw_samples;  // while the raw json channel is wanted
-  std::vector<std::size_t> verbatim_topics;              // the rig topics read verbatim now
-  std::unique_ptr<CdrSink> sink;
-  std::unique_ptr<recorder::DdsRecorder> verbatim;
+  std::unique_ptr<CdrSink> raw_sink;                     // while the raw cdr channel is wanted
+  std::unique_ptr<recorder::DdsRecorder> raw_verbatim;
+  std::unique_ptr<CdrSink> steady_sink;  // every other topic, verbatim, from the start
+  std::unique_ptr<recorder::DdsRecorder> steady_verbatim;
 
   std::mutex mutex;
   std::condition_variable wake;
@@ -127,37 +131,29 @@ void BusFeed::Impl::update_raw_samples() {
 }
 
 void BusFeed::Impl::update_verbatim() {
-  const auto& topics = transport::fastdds_topics();
-  std::vector<std::size_t> wanted;
-  for (std::size_t i = 0; i < topics.size(); ++i) {
-    if (server.wants(cdr_channel(i))) wanted.push_back(i);
-  }
-  if (wanted == verbatim_topics) return;
-  // One participant reads the wanted set; a change replaces it (a second or so of discovery).
-  verbatim.reset();
-  sink.reset();
-  verbatim_topics.clear();
-  if (wanted.empty()) {
-    logger->info("no verbatim (cdr) reader: no Foxglove client wants one");
+  const std::size_t raw = topic_index(transport::kRawSampleTopic);
+  const bool wanted = server.wants(cdr_channel(raw));
+  if (!wanted && raw_verbatim) {
+    raw_verbatim.reset();
+    raw_sink.reset();
+    logger->info("no verbatim raw-sample reader: no Foxglove client wants one");
     return;
   }
-  std::vector<std::string> names;
-  for (std::size_t i : wanted) names.push_back(topics[i].topic);
-  auto created = recorder::DdsRecorder::create(raw_bus, names);
+  if (!wanted || raw_verbatim) return;
+  auto created = recorder::DdsRecorder::create(raw_bus, {transport::kRawSampleTopic});
   if (!created.ok()) {
-    logger->error("verbatim readers for a Foxglove client: {}", created.status().message());
+    logger->error("verbatim raw samples for a Foxglove client: {}", created.status().message());
     return;
   }
   auto reader = std::move(created).value();
-  auto new_sink = std::make_unique<CdrSink>(server, wanted);
-  if (auto st = reader->start(*new_sink); !st.ok()) {
-    logger->error("verbatim readers for a Foxglove client: {}", st.message());
+  auto sink = std::make_unique<CdrSink>(server, std::vector<std::size_t>{raw});
+  if (auto st = reader->start(*sink); !st.ok()) {
+    logger->error("verbatim raw samples for a Foxglove client: {}", st.message());
     return;
   }
-  verbatim = std::move(reader);
-  sink = std::move(new_sink);
-  verbatim_topics = std::move(wanted);
-  logger->info("reading {} topic(s) verbatim for Foxglove clients", verbatim_topics.size());
+  raw_verbatim = std::move(reader);
+  raw_sink = std::move(sink);
+  logger->info("reading raw samples verbatim: a Foxglove client subscribed");
 }
 
 BusFeed::BusFeed(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -168,7 +164,8 @@ BusFeed::~BusFeed() {
   }
   impl_->wake.notify_all();
   if (impl_->demand.joinable()) impl_->demand.join();
-  impl_->verbatim.reset();
+  impl_->raw_verbatim.reset();
+  impl_->steady_verbatim.reset();
   impl_->raw_samples.reset();
   impl_->subscriptions.clear();
 }
@@ -228,11 +225,24 @@ core::Result<std::unique_ptr<BusFeed>> BusFeed::start(transport::MessageBus& bus
     impl->subscriptions.push_back(std::move(r).value());
   }
 
-  // The verbatim readers' config (participant and every topic's profiles) is checked now, so a
-  // bad one stops the start, not the first Foxglove subscription.
-  std::vector<std::string> all_topics;
-  for (const auto& t : transport::fastdds_topics()) all_topics.push_back(t.topic);
-  if (auto probe = recorder::DdsRecorder::create(raw_bus, all_topics); !probe.ok()) {
+  // Every topic but the raw samples, verbatim, from the start.
+  std::vector<std::string> steady_topics;
+  std::vector<std::size_t> steady_index;
+  const auto& topics = transport::fastdds_topics();
+  for (std::size_t i = 0; i < topics.size(); ++i) {
+    if (topics[i].topic == transport::kRawSampleTopic) continue;
+    steady_topics.push_back(topics[i].topic);
+    steady_index.push_back(i);
+  }
+  auto steady = recorder::DdsRecorder::create(raw_bus, steady_topics);
+  if (!steady.ok()) return steady.status();
+  impl->steady_verbatim = std::move(steady).value();
+  impl->steady_sink = std::make_unique<CdrSink>(server, steady_index);
+  if (auto st = impl->steady_verbatim->start(*impl->steady_sink); !st.ok()) return st;
+  // The raw-sample reader's profiles are checked now, so a bad one stops the start, not the
+  // first Foxglove subscription.
+  if (auto probe = recorder::DdsRecorder::create(raw_bus, {transport::kRawSampleTopic});
+      !probe.ok()) {
     return probe.status();
   }
   Impl* state = impl.get();

@@ -2,8 +2,8 @@
 // The dashboard's side of the bus, in one place: typed subscriptions (MessageBus) feed the
 // page's model and the `json` Foxglove channels; the recorder's verbatim readers
 // (mwd::recorder::DdsRecorder) feed the `cdr` channels with the bytes as they were on the bus.
-// The raw samples (json) and the verbatim readers exist only while a Foxglove client has
-// subscribed to them: with no such client the dashboard reads the page's topics only.
+// The raw samples (json and cdr) are read only while a Foxglove client has subscribed to them;
+// every other topic is read verbatim from the start (bus_feed.cpp says why).
 // Channel ids: for the i-th rig topic (transport::fastdds_topics()), 2i+1 is cdr, 2i+2 json.
 //
 // What can fail: start (a subscription or reader the bus refused, with its Status).
