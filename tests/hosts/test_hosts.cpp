@@ -13,13 +13,6 @@ namespace {
 
 using namespace std::chrono_literals;
 
-constexpr const char* kOneTool = R"(  - id: tool-1
-    at_end: loop
-    program:
-      - {inclination_deg: 30, azimuth_deg: 89.4, toolface_deg: 132.1, hold_s: 1}
-      - {inclination_deg: 45, azimuth_deg: 200, toolface_deg: 10, ramp_s: 1, hold_s: 1}
-      - {inclination_deg: 1.0, azimuth_deg: 300, toolface_deg: 50, ramp_s: 1, hold_s: 1}
-)";
 constexpr std::uint64_t kSamples = 200;  // 4 s at 50 Hz
 
 // Seconds of the day of a log line's timestamp ("2026-12-17T07:23:32.318 info ..."), or -1.

@@ -12,6 +12,16 @@
 
 namespace mwd::test {
 
+// One tool through a hold, a ramp, and a ramp below the 2 deg toolface switch, looping: the
+// scenario of the rig tests on one host and over several.
+inline constexpr const char* kOneTool = R"(  - id: tool-1
+    at_end: loop
+    program:
+      - {inclination_deg: 30, azimuth_deg: 89.4, toolface_deg: 132.1, hold_s: 1}
+      - {inclination_deg: 45, azimuth_deg: 200, toolface_deg: 10, ramp_s: 1, hold_s: 1}
+      - {inclination_deg: 1.0, azimuth_deg: 300, toolface_deg: 50, ramp_s: 1, hold_s: 1}
+)";
+
 inline double angle_error_deg(double a, double b) {
   return std::abs(std::remainder(a - b, 360.0));
 }

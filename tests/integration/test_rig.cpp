@@ -14,14 +14,6 @@ namespace {
 
 using namespace std::chrono_literals;
 
-constexpr const char* kOneTool = R"(  - id: tool-1
-    at_end: loop
-    program:
-      - {inclination_deg: 30, azimuth_deg: 89.4, toolface_deg: 132.1, hold_s: 1}
-      - {inclination_deg: 45, azimuth_deg: 200, toolface_deg: 10, ramp_s: 1, hold_s: 1}
-      - {inclination_deg: 1.0, azimuth_deg: 300, toolface_deg: 50, ramp_s: 1, hold_s: 1}
-)";
-
 class RigEndToEndTest : public RigTest {
  protected:
   // Waits until the log store holds `expected` rows (of `tool`, or all).
