@@ -1,0 +1,305 @@
+// The chaos driver: the whole rig as separate processes (mwd-acquisition with several
+// simulated tools at 100 Hz, mwd-solver, mwd-gateway on a real pty with its SQLite log store,
+// mwd-record writing MCAP, mwd-rig-depth) on the test's own domain over UDP loopback. One
+// service at a time is killed with SIGKILL at a seeded random moment and restarted after an
+// outage of 0 to 3 s; the next kill comes once the rig has recovered (one fault at a time).
+// At the end the log store, the survey stations, the recordings, the serial line and
+// /dev/shm are checked against an observer that is never killed (chaos_observer.hpp).
+//
+// MWD_CHAOS_KILLS (default 12), MWD_CHAOS_SEED (default 13), MWD_CHAOS_TOOLS (default 3):
+// tests/chaos/run_chaos.sh sets them for a long run.
+#include <csignal>
+#include <cstdlib>
+#include <iostream>
+#include <random>
+
+#include "../integration/rig_fixture.hpp"
+#include "chaos_checks.hpp"
+#include "chaos_observer.hpp"
+
+namespace mwd::test {
+namespace {
+
+using namespace std::chrono_literals;
+
+enum Service { kAcquisition, kSolver, kGateway, kRecorder, kRigDepth, kServices };
+constexpr const char* kNames[kServices] = {"acquisition", "solver", "gateway", "recorder",
+                                           "rig-depth"};
+
+unsigned env_or(const char* name, unsigned fallback) {
+  const char* value = std::getenv(name);
+  return value != nullptr && *value != '\0' ? static_cast<unsigned>(std::stoul(value)) : fallback;
+}
+
+// Tools holding still for 1 s between moves (the solver's 50-sample window makes stations).
+std::string scenario(unsigned tools) {
+  std::ostringstream out;
+  for (unsigned i = 1; i <= tools; ++i) {
+    out << "  - id: tool-" << i << R"(
+    at_end: loop
+    program:
+      - {inclination_deg: )"
+        << 20 + 5 * i << ", azimuth_deg: " << 40 * i << R"(, toolface_deg: 132.1, hold_s: 1}
+      - {inclination_deg: 45, azimuth_deg: 200, toolface_deg: 10, ramp_s: 1, hold_s: 1}
+      - {inclination_deg: 10, azimuth_deg: 300, toolface_deg: 50, ramp_s: 1, hold_s: 1}
+)";
+  }
+  return noise_free_scenario(out.str(), 100.0);
+}
+
+class ChaosTest : public RigTest {
+ protected:
+  ChildProcess& start_service(Service s) {
+    const std::string label = std::string(kNames[s]) + "-" + std::to_string(generation_[s]);
+    switch (s) {
+      case kAcquisition:
+        return start(label, "mwd-acquisition",
+                     {"--scenario", path("scenario.yaml"), "--count", "0"});
+      case kSolver:
+        return start(label, "mwd-solver", {"--ref-field-nt", "50000", "--ref-dip-deg", "60"});
+      case kGateway:
+        return start(label, "mwd-gateway",
+                     {"--device", line_->device(), "--tool-id", "tool-1", "--log-store",
+                      path("log.sqlite")});
+      case kRecorder:
+        return start(label, "mwd-record",
+                     {"--output", recording(generation_[s]), "--topic", "mwd/attitude", "--topic",
+                      "mwd/survey_station"});
+      case kRigDepth:
+      default:
+        return start(label, "mwd-rig-depth",
+                     {"--scenario", path("scenario.yaml"), "--tool", "tool-1"});
+    }
+  }
+  std::string recording(int generation) const {
+    return path("rec-" + std::to_string(generation) + ".mcap");
+  }
+
+  // The shared-memory files the service maps now (none expected over UDP).
+  void note_shm(Service s) {
+    for (const auto& file : mapped_shm_files(services_[s]->pid())) shm_seen_.insert(file);
+  }
+
+  std::optional<LegacyLine> line_;
+  ChaosObserver observer_;
+  ChildProcess* services_[kServices] = {};
+  int generation_[kServices] = {};
+  std::set<std::string> shm_seen_;
+};
+
+TEST_F(ChaosTest, sigkill_of_any_service_loses_and_duplicates_nothing) {
+  const unsigned seed = env_or("MWD_CHAOS_SEED", 13), kills = env_or("MWD_CHAOS_KILLS", 12),
+                 tools = env_or("MWD_CHAOS_TOOLS", 3);
+  std::cout << "chaos: seed " << seed << ", " << kills << " kills, " << tools << " tools, domain "
+            << domain_id_ << std::endl;
+  RecordProperty("seed", static_cast<int>(seed));
+  const auto started = std::chrono::steady_clock::now();
+
+  // GIVEN the observer, then the whole rig; the acquisition last, once discovery had time
+  line_.emplace();
+  ASSERT_TRUE(line_->ok());
+  write_file("scenario.yaml", scenario(tools));
+  const std::string started_observer = observer_.start(domain_id_, loopback_qos());
+  ASSERT_EQ(started_observer, "");
+  for (Service s : {kRigDepth, kGateway, kRecorder, kSolver}) services_[s] = &start_service(s);
+  std::this_thread::sleep_for(1500ms);
+  services_[kAcquisition] = &start_service(kAcquisition);
+  ASSERT_TRUE(eventually([&] { return log_count("log.sqlite") >= 100; }, 60s, 200ms))
+      << services_[kGateway]->err() << services_[kSolver]->err();
+
+  // WHEN services are killed one at a time at seeded moments, each restarted after 0-3 s:
+  // rounds of the five services in a seeded order, never the same service twice in a row
+  std::mt19937 random(seed);
+  std::vector<Service> order;
+  while (order.size() < kills) {
+    std::vector<Service> round{kAcquisition, kSolver, kGateway, kRecorder, kRigDepth};
+    for (std::size_t i = round.size() - 1; i > 0; --i)
+      std::swap(round[i], round[random() % (i + 1)]);
+    if (!order.empty() && round[0] == order.back()) std::swap(round[0], round[1]);
+    order.insert(order.end(), round.begin(), round.end());
+  }
+  order.resize(kills);
+  int killed[kServices] = {};
+  std::vector<int> outages_ms;
+  std::uint64_t lines_not_resumed = 0, not_recovered = 0;
+  for (unsigned k = 0; k < kills; ++k) {
+    const Service s = order[k];
+    std::this_thread::sleep_for(std::chrono::milliseconds(200 + random() % 1800));
+    const int outage_ms = static_cast<int>(random() % 3001);
+    note_shm(s);
+    services_[s]->send(SIGKILL);
+    ASSERT_EQ(services_[s]->wait_for_exit(10s), 128 + SIGKILL) << kNames[s];
+    std::this_thread::sleep_for(std::chrono::milliseconds(outage_ms));
+    // What the rig had delivered when the service came back must all reach the log.
+    const std::set<AttitudeKey> seen = observer_.attitude_keys();
+    const std::uint64_t receipts = observer_.attitude_receipts();
+    const std::uint64_t depths = observer_.depth_receipts();
+    const std::size_t frames = line_->frames().size();
+    ++generation_[s];
+    services_[s] = &start_service(s);
+    ++killed[s];
+    outages_ms.push_back(outage_ms);
+    std::cout << "chaos: kill " << k + 1 << " " << kNames[s] << ", outage " << outage_ms << " ms"
+              << std::endl;
+    // Recovered: the restarted service is back at work and the log holds all of `seen`.
+    const auto back = [&] {
+      switch (s) {
+        case kGateway:
+          return line_->frames().size() > frames;
+        case kRecorder:
+          return std::filesystem::exists(recording(generation_[s]));
+        case kRigDepth:
+          return observer_.depth_receipts() > depths;
+        default:
+          return observer_.attitude_receipts() > receipts + 100;
+      }
+    };
+    if (!eventually(back, 60s, 100ms)) {
+      ADD_FAILURE() << "kill " << k + 1 << ": " << kNames[s] << " not back within 60 s\n"
+                    << services_[s]->err();
+      if (s == kGateway) ++lines_not_resumed;
+    }
+    if (!eventually([&] { return log_covers(path("log.sqlite"), seen); }, 60s, 500ms)) {
+      ++not_recovered;  // the final check names what is missing
+    }
+  }
+  for (int s = 0; s < kServices; ++s) note_shm(static_cast<Service>(s));
+
+  // AND the rig is stopped politely once everything the observer saw is logged
+  std::this_thread::sleep_for(1s);
+  EXPECT_EQ(services_[kAcquisition]->stop(), 0) << services_[kAcquisition]->err();
+  std::this_thread::sleep_for(1s);  // the last solutions reach every reader
+  const std::set<AttitudeKey> all_seen = observer_.attitude_keys();
+  eventually([&] { return log_covers(path("log.sqlite"), all_seen); }, 60s, 500ms);
+  EXPECT_EQ(services_[kGateway]->stop(), 0) << services_[kGateway]->err();
+  EXPECT_EQ(services_[kRecorder]->stop(), 0) << services_[kRecorder]->err();
+  EXPECT_EQ(services_[kSolver]->stop(), 0) << services_[kSolver]->err();
+  EXPECT_EQ(services_[kRigDepth]->stop(), 0) << services_[kRigDepth]->err();
+  observer_.stop();
+  const auto observed = observer_.attitudes();
+  const auto observed_stations = observer_.stations();
+  const auto source_times = observer_.source_times();
+
+  // THEN every attitude the observer received is in the log store exactly once, as received
+  const LoggedAttitudes logged = read_logged(path("log.sqlite"));
+  ASSERT_EQ(logged.error, "");
+  std::vector<AttitudeKey> lost, twice, differing, unobserved;
+  for (const auto& [key, a] : observed) {
+    const auto row = logged.first.find(key);
+    if (row == logged.first.end()) {
+      lost.push_back(key);
+    } else if (!same_value(row->second.inclination_deg, a.inclination_deg) ||
+               !same_value(row->second.azimuth_magnetic_deg, a.azimuth_magnetic_deg) ||
+               row->second.qc != a.qc) {
+      differing.push_back(key);
+    }
+  }
+  std::uint64_t rows = 0;
+  for (const auto& [key, n] : logged.count) {
+    rows += static_cast<std::uint64_t>(n);
+    if (n > 1) twice.push_back(key);
+    if (observed.count(key) == 0) unobserved.push_back(key);
+  }
+  EXPECT_GT(observed.size(), 1000u);
+  EXPECT_TRUE(lost.empty()) << lost.size()
+                            << " observed attitudes not logged:" << describe_keys(lost);
+  EXPECT_TRUE(twice.empty()) << twice.size() << " logged twice:" << describe_keys(twice);
+  EXPECT_TRUE(differing.empty()) << differing.size()
+                                 << " logged with other values:" << describe_keys(differing);
+  EXPECT_EQ(not_recovered, 0u) << "kills after which the log did not catch up within 60 s";
+
+  // AND every survey station the observer received is logged once, with its depth
+  log_store::LogStoreConfig config;
+  config.path = path("log.sqlite");
+  config.read_only = true;
+  auto store = log_store::LogStore::open(config);
+  ASSERT_TRUE(store.ok());
+  auto station_rows = store.value()->query_survey_stations({});
+  ASSERT_TRUE(station_rows.ok());
+  std::map<StationKey, std::vector<messages::SurveyStationMsg>> logged_stations;
+  for (const auto& row : *station_rows) logged_stations[key_of(row.station)].push_back(row.station);
+  std::size_t stations_lost = 0, stations_twice = 0, depth_differs = 0, with_depth = 0;
+  for (const auto& [key, station] : observed_stations) {
+    const auto it = logged_stations.find(key);
+    if (it == logged_stations.end()) {
+      ++stations_lost;
+      continue;
+    }
+    if (it->second.size() > 1) ++stations_twice;
+    if (!same_value(it->second[0].measured_depth_m, station.measured_depth_m)) ++depth_differs;
+    if (std::isfinite(station.measured_depth_m)) ++with_depth;
+  }
+  EXPECT_GT(observed_stations.size(), 0u);
+  EXPECT_GT(with_depth, 0u);
+  EXPECT_EQ(stations_lost, 0u);
+  EXPECT_EQ(stations_twice, 0u);
+  EXPECT_EQ(depth_differs, 0u);
+
+  // AND each recorder run's file, recovered when it was killed, is valid and holds every
+  // message it received up to its last flushed chunk, each one the observer saw too
+  std::uint64_t recorded = 0;
+  for (int g = 0; g <= generation_[kRecorder]; ++g) {
+    std::string file = recording(g);
+    const bool killed_run = g < generation_[kRecorder];
+    if (killed_run) {
+      const std::string out = path("rec-" + std::to_string(g) + ".recovered.mcap");
+      const std::string label = "recover-" + std::to_string(g);
+      auto& recover = start(label, "mwd-mcap", {"recover", file, out}, false);
+      ASSERT_EQ(recover.wait_for_exit(60s), 0) << recover.err();
+      file = out;
+    }
+    const RecordedFile r = read_recording(file);
+    ASSERT_TRUE(r.opened) << file << ": " << r.error;
+    EXPECT_EQ(r.error, "") << file;
+    EXPECT_TRUE(r.has_summary) << file;
+    EXPECT_EQ(r.problems, 0u) << file;
+    EXPECT_EQ(sequence_gaps(r), "") << file;
+    std::size_t foreign = 0;
+    for (std::int64_t t : r.publish_times) foreign += source_times.count(t) == 0 ? 1 : 0;
+    EXPECT_EQ(foreign, 0u) << file << ": messages the observer never received";
+    recorded += r.publish_times.size();
+  }
+
+  // AND the serial line resumed after every gateway restart with frames of true attitudes
+  std::vector<messages::AttitudeMsg> line_attitudes;
+  for (const auto& [key, a] : observed) {
+    if (std::get<0>(key) == "tool-1") line_attitudes.push_back(a);
+  }
+  const auto frames = line_->frames();
+  std::size_t foreign_frames = 0;
+  for (const auto& frame : frames)
+    foreign_frames += frame_is_an_attitude(frame, line_attitudes) ? 0 : 1;
+  const auto line_stats = line_->stats();
+  EXPECT_EQ(lines_not_resumed, 0u);
+  EXPECT_EQ(foreign_frames, 0u);
+  // A kill can cut at most the one frame being written.
+  EXPECT_LE(line_stats.rejected_frames, static_cast<std::uint64_t>(killed[kGateway]));
+  EXPECT_LE(line_stats.bad_bytes, 7u * static_cast<std::uint64_t>(killed[kGateway]));
+
+  // AND no shared-memory file of the rig is left (over UDP none is ever made)
+  std::vector<std::string> stale = shm_port_files_of_domain(domain_id_);
+  for (const auto& file : shm_seen_) {
+    if (std::filesystem::exists(file)) stale.push_back(file);
+  }
+  EXPECT_TRUE(stale.empty()) << stale.size() << " stale, first " << stale.front();
+
+  const auto seconds =
+      std::chrono::duration_cast<std::chrono::seconds>(std::chrono::steady_clock::now() - started)
+          .count();
+  int outage_total = 0, outage_max = 0;
+  for (int o : outages_ms) outage_total += o, outage_max = std::max(outage_max, o);
+  std::cout << "chaos: seed " << seed << ", " << kills << " kills (";
+  for (int s = 0; s < kServices; ++s) std::cout << (s ? ", " : "") << kNames[s] << " " << killed[s];
+  std::cout << "), outages total " << outage_total << " ms, max " << outage_max << " ms; "
+            << observed.size() << " attitudes observed, " << rows << " rows logged, " << lost.size()
+            << " lost, " << twice.size() << " duplicated, " << unobserved.size()
+            << " logged but not observed; " << observed_stations.size() << " stations ("
+            << with_depth << " with depth), " << stations_lost << " lost; " << recorded
+            << " messages in " << generation_[kRecorder] + 1 << " recordings; " << frames.size()
+            << " frames, " << line_stats.rejected_frames << " rejected, " << line_stats.bad_bytes
+            << " bad bytes; " << stale.size() << " stale shm files; " << seconds << " s"
+            << std::endl;
+}
+
+}  // namespace
+}  // namespace mwd::test
