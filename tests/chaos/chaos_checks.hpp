@@ -69,14 +69,17 @@ inline LoggedAttitudes read_logged(const std::string& path) {
   return out;
 }
 
-// Every key of `wanted` the log holds (the log read once).
-inline bool log_covers(const std::string& path, const std::set<AttitudeKey>& wanted) {
+// The keys of `wanted` that the log does not hold (the log read once); all of them when the
+// log cannot be read.
+inline std::set<AttitudeKey> missing_from_log(const std::string& path,
+                                              const std::set<AttitudeKey>& wanted) {
   const LoggedAttitudes logged = read_logged(path);
-  if (!logged.error.empty()) return false;
+  if (!logged.error.empty()) return wanted;
+  std::set<AttitudeKey> missing;
   for (const auto& key : wanted) {
-    if (logged.count.count(key) == 0) return false;
+    if (logged.count.count(key) == 0) missing.insert(key);
   }
-  return true;
+  return missing;
 }
 
 // One recorder file, as read back: its messages' topic, sequence and publish time.

@@ -5,6 +5,7 @@
 // restarted solver's kept history reaches it too), and mwd/rig_depth to see the depth service
 // come back. What it received is the truth the log store is checked against.
 
+#include <chrono>
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -55,7 +56,9 @@ class ChaosObserver {
     auto stations = bus_->subscribe<transport::SurveyStationMsg>(
         [this](const transport::SurveyStationMsg& msg, const transport::ReceiveInfo& info) {
           const std::lock_guard<std::mutex> lock(mutex_);
-          stations_.emplace(key_of(msg), msg);
+          if (stations_.emplace(key_of(msg), msg).second) {
+            station_arrivals_.emplace(key_of(msg), std::chrono::steady_clock::now());
+          }
           source_times_.insert(info.source_timestamp_ns);
         });
     if (!stations.ok()) return stations.status().message();
@@ -97,6 +100,10 @@ class ChaosObserver {
     const std::lock_guard<std::mutex> lock(mutex_);
     return stations_;
   }
+  std::map<StationKey, std::chrono::steady_clock::time_point> station_arrivals() const {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    return station_arrivals_;
+  }
   // The writers' source timestamps of everything received: a recorded message's publish time
   // must be one of them.
   std::set<std::int64_t> source_times() const {
@@ -112,6 +119,7 @@ class ChaosObserver {
   std::uint64_t depth_receipts_ = 0;
   std::map<AttitudeKey, messages::AttitudeMsg> attitudes_;
   std::map<StationKey, messages::SurveyStationMsg> stations_;
+  std::map<StationKey, std::chrono::steady_clock::time_point> station_arrivals_;
   std::set<std::int64_t> source_times_;
 };
 

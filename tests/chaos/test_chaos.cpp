@@ -6,8 +6,10 @@
 // At the end the log store, the survey stations, the recordings, the serial line and
 // /dev/shm are checked against an observer that is never killed (chaos_observer.hpp).
 //
-// MWD_CHAOS_KILLS (default 12), MWD_CHAOS_SEED (default 13), MWD_CHAOS_TOOLS (default 3):
-// tests/chaos/run_chaos.sh sets them for a long run.
+// MWD_CHAOS_KILLS (default 12), MWD_CHAOS_SEED (default 13), MWD_CHAOS_TOOLS (default 3),
+// MWD_CHAOS_SERVICES (default all five), MWD_CHAOS_MAX_OUTAGE_MS (default 3000):
+// tests/chaos/run_chaos.sh sets them.
+#include <algorithm>
 #include <csignal>
 #include <cstdlib>
 #include <iostream>
@@ -29,6 +31,23 @@ constexpr const char* kNames[kServices] = {"acquisition", "solver", "gateway", "
 unsigned env_or(const char* name, unsigned fallback) {
   const char* value = std::getenv(name);
   return value != nullptr && *value != '\0' ? static_cast<unsigned>(std::stoul(value)) : fallback;
+}
+
+// MWD_CHAOS_SERVICES: the services to kill, comma-separated names (default all five).
+std::vector<Service> services_to_kill(std::string& error) {
+  const char* value = std::getenv("MWD_CHAOS_SERVICES");
+  std::vector<Service> out;
+  std::stringstream list(
+      value != nullptr && *value != '\0' ? value : "acquisition,solver,gateway,recorder,rig-depth");
+  for (std::string name; std::getline(list, name, ',');) {
+    const auto* found = std::find(std::begin(kNames), std::end(kNames), name);
+    if (found == std::end(kNames)) {
+      error = "MWD_CHAOS_SERVICES: unknown service '" + name + "'";
+      return {};
+    }
+    out.push_back(static_cast<Service>(found - std::begin(kNames)));
+  }
+  return out;
 }
 
 // Tools holding still for 1 s between moves (the solver's 50-sample window makes stations).
@@ -89,9 +108,13 @@ class ChaosTest : public RigTest {
 
 TEST_F(ChaosTest, sigkill_of_any_service_loses_and_duplicates_nothing) {
   const unsigned seed = env_or("MWD_CHAOS_SEED", 13), kills = env_or("MWD_CHAOS_KILLS", 12),
-                 tools = env_or("MWD_CHAOS_TOOLS", 3);
-  std::cout << "chaos: seed " << seed << ", " << kills << " kills, " << tools << " tools, domain "
-            << domain_id_ << std::endl;
+                 tools = env_or("MWD_CHAOS_TOOLS", 3),
+                 max_outage_ms = env_or("MWD_CHAOS_MAX_OUTAGE_MS", 3000);
+  std::string error;
+  const std::vector<Service> victims = services_to_kill(error);
+  ASSERT_FALSE(victims.empty()) << error;
+  std::cout << "chaos: seed " << seed << ", " << kills << " kills, " << tools
+            << " tools, outages 0-" << max_outage_ms << " ms, domain " << domain_id_ << std::endl;
   RecordProperty("seed", static_cast<int>(seed));
   const auto started = std::chrono::steady_clock::now();
 
@@ -108,24 +131,28 @@ TEST_F(ChaosTest, sigkill_of_any_service_loses_and_duplicates_nothing) {
       << services_[kGateway]->err() << services_[kSolver]->err();
 
   // WHEN services are killed one at a time at seeded moments, each restarted after 0-3 s:
-  // rounds of the five services in a seeded order, never the same service twice in a row
+  // rounds of the services in a seeded order, never the same service twice in a row
   std::mt19937 random(seed);
   std::vector<Service> order;
   while (order.size() < kills) {
-    std::vector<Service> round{kAcquisition, kSolver, kGateway, kRecorder, kRigDepth};
+    std::vector<Service> round = victims;
     for (std::size_t i = round.size() - 1; i > 0; --i)
       std::swap(round[i], round[random() % (i + 1)]);
-    if (!order.empty() && round[0] == order.back()) std::swap(round[0], round[1]);
+    if (round.size() > 1 && !order.empty() && round[0] == order.back()) {
+      std::swap(round[0], round[1]);
+    }
     order.insert(order.end(), round.begin(), round.end());
   }
   order.resize(kills);
   int killed[kServices] = {};
   std::vector<int> outages_ms;
   std::uint64_t lines_not_resumed = 0, not_recovered = 0;
+  std::set<AttitudeKey> lost_for_good;
+  std::vector<std::chrono::steady_clock::time_point> solver_restarts;
   for (unsigned k = 0; k < kills; ++k) {
     const Service s = order[k];
     std::this_thread::sleep_for(std::chrono::milliseconds(200 + random() % 1800));
-    const int outage_ms = static_cast<int>(random() % 3001);
+    const int outage_ms = static_cast<int>(random() % (max_outage_ms + 1));
     note_shm(s);
     services_[s]->send(SIGKILL);
     ASSERT_EQ(services_[s]->wait_for_exit(10s), 128 + SIGKILL) << kNames[s];
@@ -139,8 +166,13 @@ TEST_F(ChaosTest, sigkill_of_any_service_loses_and_duplicates_nothing) {
     services_[s] = &start_service(s);
     ++killed[s];
     outages_ms.push_back(outage_ms);
-    std::cout << "chaos: kill " << k + 1 << " " << kNames[s] << ", outage " << outage_ms << " ms"
-              << std::endl;
+    const auto restarted = std::chrono::steady_clock::now();
+    if (s == kSolver) solver_restarts.push_back(restarted);
+    const auto since_restart_ms = [&] {
+      return std::chrono::duration_cast<std::chrono::milliseconds>(
+                 std::chrono::steady_clock::now() - restarted)
+          .count();
+    };
     // Recovered: the restarted service is back at work and the log holds all of `seen`.
     const auto back = [&] {
       switch (s) {
@@ -154,14 +186,28 @@ TEST_F(ChaosTest, sigkill_of_any_service_loses_and_duplicates_nothing) {
           return observer_.attitude_receipts() > receipts + 100;
       }
     };
-    if (!eventually(back, 60s, 100ms)) {
+    const bool is_back = eventually(back, 60s, 100ms);
+    const auto back_ms = since_restart_ms();
+    if (!is_back) {
       ADD_FAILURE() << "kill " << k + 1 << ": " << kNames[s] << " not back within 60 s\n"
                     << services_[s]->err();
       if (s == kGateway) ++lines_not_resumed;
     }
-    if (!eventually([&] { return log_covers(path("log.sqlite"), seen); }, 60s, 500ms)) {
-      ++not_recovered;  // the final check names what is missing
+    std::set<AttitudeKey> missing;
+    const auto caught_up = [&] {
+      missing = missing_from_log(path("log.sqlite"), seen);
+      for (const auto& key : lost_for_good) missing.erase(key);
+      return missing.empty();
+    };
+    if (!eventually(caught_up, 60s, 500ms)) {
+      // Lost: the final check names them; later kills do not wait for them again.
+      ++not_recovered;
+      lost_for_good.insert(missing.begin(), missing.end());
     }
+    // Figures only (nothing waits on them): when it was back, when the log had caught up.
+    std::cout << "chaos: kill " << k + 1 << " " << kNames[s] << ", outage " << outage_ms
+              << " ms, back after " << back_ms << " ms, log complete after " << since_restart_ms()
+              << " ms" << std::endl;
   }
   for (int s = 0; s < kServices; ++s) note_shm(static_cast<Service>(s));
 
@@ -170,7 +216,13 @@ TEST_F(ChaosTest, sigkill_of_any_service_loses_and_duplicates_nothing) {
   EXPECT_EQ(services_[kAcquisition]->stop(), 0) << services_[kAcquisition]->err();
   std::this_thread::sleep_for(1s);  // the last solutions reach every reader
   const std::set<AttitudeKey> all_seen = observer_.attitude_keys();
-  eventually([&] { return log_covers(path("log.sqlite"), all_seen); }, 60s, 500ms);
+  eventually(
+      [&] {
+        std::set<AttitudeKey> missing = missing_from_log(path("log.sqlite"), all_seen);
+        for (const auto& key : lost_for_good) missing.erase(key);
+        return missing.empty();
+      },
+      60s, 500ms);
   EXPECT_EQ(services_[kGateway]->stop(), 0) << services_[kGateway]->err();
   EXPECT_EQ(services_[kRecorder]->stop(), 0) << services_[kRecorder]->err();
   EXPECT_EQ(services_[kSolver]->stop(), 0) << services_[kSolver]->err();
@@ -179,6 +231,7 @@ TEST_F(ChaosTest, sigkill_of_any_service_loses_and_duplicates_nothing) {
   const auto observed = observer_.attitudes();
   const auto observed_stations = observer_.stations();
   const auto source_times = observer_.source_times();
+  const auto station_arrivals = observer_.station_arrivals();
 
   // THEN every attitude the observer received is in the log store exactly once, as received
   const LoggedAttitudes logged = read_logged(path("log.sqlite"));
@@ -218,7 +271,8 @@ TEST_F(ChaosTest, sigkill_of_any_service_loses_and_duplicates_nothing) {
   ASSERT_TRUE(station_rows.ok());
   std::map<StationKey, std::vector<messages::SurveyStationMsg>> logged_stations;
   for (const auto& row : *station_rows) logged_stations[key_of(row.station)].push_back(row.station);
-  std::size_t stations_lost = 0, stations_twice = 0, depth_differs = 0, with_depth = 0;
+  std::size_t stations_lost = 0, stations_twice = 0, depth_differs = 0, with_depth = 0,
+              without_depth_after_solver_restart = 0;
   for (const auto& [key, station] : observed_stations) {
     const auto it = logged_stations.find(key);
     if (it == logged_stations.end()) {
@@ -227,7 +281,18 @@ TEST_F(ChaosTest, sigkill_of_any_service_loses_and_duplicates_nothing) {
     }
     if (it->second.size() > 1) ++stations_twice;
     if (!same_value(it->second[0].measured_depth_m, station.measured_depth_m)) ++depth_differs;
-    if (std::isfinite(station.measured_depth_m)) ++with_depth;
+    if (std::isfinite(station.measured_depth_m)) {
+      ++with_depth;
+    } else {
+      // Figures only: whether it came from a solver just restarted (no depth received yet).
+      const auto arrived = station_arrivals.at(key);
+      for (const auto& restart : solver_restarts) {
+        if (arrived >= restart && arrived - restart < 5s) {
+          ++without_depth_after_solver_restart;
+          break;
+        }
+      }
+    }
   }
   EXPECT_GT(observed_stations.size(), 0u);
   EXPECT_GT(with_depth, 0u);
@@ -294,7 +359,8 @@ TEST_F(ChaosTest, sigkill_of_any_service_loses_and_duplicates_nothing) {
             << observed.size() << " attitudes observed, " << rows << " rows logged, " << lost.size()
             << " lost, " << twice.size() << " duplicated, " << unobserved.size()
             << " logged but not observed; " << observed_stations.size() << " stations ("
-            << with_depth << " with depth), " << stations_lost << " lost; " << recorded
+            << with_depth << " with depth; of those without, " << without_depth_after_solver_restart
+            << " within 5 s of a solver restart), " << stations_lost << " lost; " << recorded
             << " messages in " << generation_[kRecorder] + 1 << " recordings; " << frames.size()
             << " frames, " << line_stats.rejected_frames << " rejected, " << line_stats.bad_bytes
             << " bad bytes; " << stale.size() << " stale shm files; " << seconds << " s"

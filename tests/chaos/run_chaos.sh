@@ -1,0 +1,52 @@
+#!/usr/bin/env bash
+# The chaos run as a command: the whole rig at 100 Hz, one service at a time killed with
+# SIGKILL at seeded random moments and restarted after 0-3 s, then the invariants checked
+# (tests/chaos/test_chaos.cpp; docs/RIG.md, "A process killed without warning").
+#
+# Usage: tests/chaos/run_chaos.sh [--kills N] [--seed N] [--tools N] [--services LIST]
+#                                  [--max-outage-ms MS] [--build-dir DIR]
+#   --kills N           kills in the run (default 60; the ctest case runs 12)
+#   --seed N            the random schedule's seed (default 13); the same seed, the same schedule
+#   --tools N           simulated tools (default 3)
+#   --services LIST     the services killed, comma-separated (default
+#                       acquisition,solver,gateway,recorder,rig-depth)
+#   --max-outage-ms MS  outages drawn from 0 to MS (default 3000; beyond the guarantee of
+#                       docs/RIG.md the run fails and names the lost ranges)
+#   --build-dir D       the configured build directory (default build); builds test_chaos in it
+#
+# The last line printed is the run's figures; exit status 0 when every invariant held. A failed
+# run keeps the services' output in a mwd-rig-* directory under the temporary directory.
+set -euo pipefail
+
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
+kills=60
+seed=13
+tools=3
+services=acquisition,solver,gateway,recorder,rig-depth
+max_outage_ms=3000
+build_dir=build
+
+die() { printf 'run_chaos.sh: %s\n' "$*" >&2; exit 2; }
+number() { [[ "$2" =~ ^[0-9]+$ ]] || die "$1 needs a whole number, not '$2'"; }
+
+while [[ $# -gt 0 ]]; do
+  case "$1" in
+    --kills) number "$1" "${2-}"; kills="$2"; shift 2 ;;
+    --seed) number "$1" "${2-}"; seed="$2"; shift 2 ;;
+    --tools) number "$1" "${2-}"; tools="$2"; shift 2 ;;
+    --services) [[ -n "${2-}" ]] || die "--services needs a list"; services="$2"; shift 2 ;;
+    --max-outage-ms) number "$1" "${2-}"; max_outage_ms="$2"; shift 2 ;;
+    --build-dir) [[ -n "${2-}" ]] || die "--build-dir needs a directory"; build_dir="$2"; shift 2 ;;
+    -h|--help) sed -n '2,19p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    *) die "unknown argument '$1' (see --help)" ;;
+  esac
+done
+[[ $kills -ge 1 ]] || die "--kills must be at least 1"
+[[ $tools -ge 1 ]] || die "--tools must be at least 1"
+cd "$ROOT"
+[[ -f "$build_dir/CMakeCache.txt" ]] || die "$build_dir is not a configured build directory"
+
+cmake --build "$build_dir" --target test_chaos
+MWD_CHAOS_KILLS="$kills" MWD_CHAOS_SEED="$seed" MWD_CHAOS_TOOLS="$tools" \
+  MWD_CHAOS_SERVICES="$services" MWD_CHAOS_MAX_OUTAGE_MS="$max_outage_ms" \
+  "$build_dir/tests/test_chaos" --gtest_color=no
