@@ -4,6 +4,7 @@
 
 #include <dirent.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -116,7 +117,8 @@ inline RecordedFile read_recording(const std::string& path) {
 // a sequence missing before the last one is a message received and not written.
 inline std::string sequence_gaps(const RecordedFile& file) {
   std::ostringstream out;
-  for (auto [topic, seqs] : file.sequences) {
+  for (const auto& [topic, in_file_order] : file.sequences) {
+    std::vector<std::uint32_t> seqs = in_file_order;
     std::sort(seqs.begin(), seqs.end());
     for (std::size_t i = 0; i < seqs.size(); ++i) {
       if (seqs[i] != i) {

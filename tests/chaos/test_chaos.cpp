@@ -367,5 +367,64 @@ TEST_F(ChaosTest, sigkill_of_any_service_loses_and_duplicates_nothing) {
             << std::endl;
 }
 
+TEST_F(ChaosTest, gateway_down_longer_than_the_kept_history_leaves_one_gap_per_tool) {
+  // GIVEN the rig at 100 Hz (the solver keeps 500 solutions per tool: 5 s) and the observer
+  line_.emplace();
+  ASSERT_TRUE(line_->ok());
+  write_file("scenario.yaml", scenario(3));
+  ASSERT_EQ(observer_.start(domain_id_, loopback_qos()), "");
+  for (Service s : {kGateway, kSolver}) services_[s] = &start_service(s);
+  std::this_thread::sleep_for(1500ms);
+  services_[kAcquisition] = &start_service(kAcquisition);
+  ASSERT_TRUE(eventually([&] { return log_count("log.sqlite") >= 300; }, 60s, 200ms))
+      << services_[kGateway]->err() << services_[kSolver]->err();
+  // WHEN the gateway is killed and comes back 8 s later
+  services_[kGateway]->send(SIGKILL);
+  ASSERT_EQ(services_[kGateway]->wait_for_exit(10s), 128 + SIGKILL);
+  std::map<std::string, std::uint64_t> committed_at_kill;  // the newest sequence logged
+  for (const auto& [key, n] : read_logged(path("log.sqlite")).count) {
+    committed_at_kill[std::get<0>(key)] =
+        std::max(committed_at_kill[std::get<0>(key)], std::get<1>(key));
+  }
+  std::this_thread::sleep_for(8s);
+  const std::size_t frames = line_->frames().size();
+  ++generation_[kGateway];
+  services_[kGateway] = &start_service(kGateway);
+  ASSERT_TRUE(eventually([&] { return line_->frames().size() > frames; }, 60s, 100ms))
+      << services_[kGateway]->err();
+  std::this_thread::sleep_for(1s);
+  EXPECT_EQ(services_[kAcquisition]->stop(), 0);
+  std::this_thread::sleep_for(1s);
+  // THEN what it missed is one range per tool, the oldest part of the outage: everything
+  // before it and after it is logged once (waited for: the kept history arrives first)
+  const auto observed = observer_.attitude_keys();
+  std::map<std::string, std::vector<std::uint64_t>> missing;
+  const auto one_gap_each = [&] {
+    missing.clear();
+    for (const auto& [tool, seq, t] : missing_from_log(path("log.sqlite"), observed)) {
+      missing[tool].push_back(seq);
+    }
+    if (missing.size() != 3) return false;
+    for (const auto& [tool, seqs] : missing) {
+      if (seqs.back() - seqs.front() + 1 != seqs.size()) return false;
+    }
+    return true;
+  };
+  eventually(one_gap_each, 60s, 500ms);
+  EXPECT_EQ(services_[kGateway]->stop(), 0) << services_[kGateway]->err();
+  EXPECT_EQ(services_[kSolver]->stop(), 0);
+  const std::set<AttitudeKey> lost = missing_from_log(path("log.sqlite"), observed);
+  ASSERT_TRUE(one_gap_each()) << "the missing sequences:"
+                              << describe_keys(std::vector<AttitudeKey>(lost.begin(), lost.end()));
+  const LoggedAttitudes logged = read_logged(path("log.sqlite"));
+  for (const auto& [key, n] : logged.count) EXPECT_EQ(n, 1) << std::get<0>(key);
+  for (const auto& [tool, seqs] : missing) {
+    // The gap starts after what was committed before the kill.
+    EXPECT_GT(seqs.front(), committed_at_kill[tool]) << tool;
+    std::cout << "gap of " << tool << ": " << seqs.front() << "-" << seqs.back() << " ("
+              << seqs.size() << " solutions)" << std::endl;
+  }
+}
+
 }  // namespace
 }  // namespace mwd::test
