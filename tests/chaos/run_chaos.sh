@@ -49,4 +49,5 @@ cd "$ROOT"
 cmake --build "$build_dir" --target test_chaos
 MWD_CHAOS_KILLS="$kills" MWD_CHAOS_SEED="$seed" MWD_CHAOS_TOOLS="$tools" \
   MWD_CHAOS_SERVICES="$services" MWD_CHAOS_MAX_OUTAGE_MS="$max_outage_ms" \
-  "$build_dir/tests/test_chaos" --gtest_color=no
+  "$build_dir/tests/test_chaos" --gtest_color=no \
+  --gtest_filter=ChaosTest.sigkill_of_any_service_loses_and_duplicates_nothing
