@@ -1,0 +1,433 @@
+// The chaos driver: the whole rig as separate processes (mwd-acquisition with several
+// simulated tools at 100 Hz, mwd-solver, mwd-gateway on a real pty with its SQLite log store,
+// mwd-record writing MCAP, mwd-rig-depth) on the test's own domain over UDP loopback. One
+// service at a time is killed with SIGKILL at a seeded random moment and restarted after an
+// outage of 0 to 3 s; the next kill comes once the rig has recovered (one fault at a time).
+// At the end the log store, the survey stations, the recordings, the serial line and
+// /dev/shm are checked against an observer that is never killed (chaos_observer.hpp).
+//
+// MWD_CHAOS_KILLS (default 12), MWD_CHAOS_SEED (default 13), MWD_CHAOS_TOOLS (default 3),
+// MWD_CHAOS_SERVICES (default all five), MWD_CHAOS_MAX_OUTAGE_MS (default 3000):
+// tests/chaos/run_chaos.sh sets them.
+#include <algorithm>
+#include <csignal>
+#include <cstdlib>
+#include <iostream>
+#include <random>
+
+#include "../integration/rig_fixture.hpp"
+#include "chaos_checks.hpp"
+#include "chaos_observer.hpp"
+
+namespace mwd::test {
+namespace {
+
+using namespace std::chrono_literals;
+
+enum Service { kAcquisition, kSolver, kGateway, kRecorder, kRigDepth, kServices };
+constexpr const char* kNames[kServices] = {"acquisition", "solver", "gateway", "recorder",
+                                           "rig-depth"};
+
+unsigned env_or(const char* name, unsigned fallback) {
+  const char* value = std::getenv(name);
+  return value != nullptr && *value != '\0' ? static_cast<unsigned>(std::stoul(value)) : fallback;
+}
+
+// MWD_CHAOS_SERVICES: the services to kill, comma-separated names (default all five).
+std::vector<Service> services_to_kill(std::string& error) {
+  const char* value = std::getenv("MWD_CHAOS_SERVICES");
+  std::vector<Service> out;
+  std::stringstream list(
+      value != nullptr && *value != '\0' ? value : "acquisition,solver,gateway,recorder,rig-depth");
+  for (std::string name; std::getline(list, name, ',');) {
+    const auto* found = std::find(std::begin(kNames), std::end(kNames), name);
+    if (found == std::end(kNames)) {
+      error = "MWD_CHAOS_SERVICES: unknown service '" + name + "'";
+      return {};
+    }
+    out.push_back(static_cast<Service>(found - std::begin(kNames)));
+  }
+  return out;
+}
+
+// Tools holding still for 1 s between moves (the solver's 50-sample window makes stations).
+std::string scenario(unsigned tools) {
+  std::ostringstream out;
+  for (unsigned i = 1; i <= tools; ++i) {
+    out << "  - id: tool-" << i << R"(
+    at_end: loop
+    program:
+      - {inclination_deg: )"
+        << 20 + 5 * i << ", azimuth_deg: " << 40 * i << R"(, toolface_deg: 132.1, hold_s: 1}
+      - {inclination_deg: 45, azimuth_deg: 200, toolface_deg: 10, ramp_s: 1, hold_s: 1}
+      - {inclination_deg: 10, azimuth_deg: 300, toolface_deg: 50, ramp_s: 1, hold_s: 1}
+)";
+  }
+  return noise_free_scenario(out.str(), 100.0);
+}
+
+class ChaosTest : public RigTest {
+ protected:
+  ChildProcess& start_service(Service s) {
+    const std::string label = std::string(kNames[s]) + "-" + std::to_string(generation_[s]);
+    switch (s) {
+      case kAcquisition:
+        return start(label, "mwd-acquisition",
+                     {"--scenario", path("scenario.yaml"), "--count", "0"});
+      case kSolver:
+        return start(label, "mwd-solver", {"--ref-field-nt", "50000", "--ref-dip-deg", "60"});
+      case kGateway:
+        return start(label, "mwd-gateway",
+                     {"--device", line_->device(), "--tool-id", "tool-1", "--log-store",
+                      path("log.sqlite")});
+      case kRecorder:
+        return start(label, "mwd-record",
+                     {"--output", recording(generation_[s]), "--topic", "mwd/attitude", "--topic",
+                      "mwd/survey_station"});
+      case kRigDepth:
+      default:
+        return start(label, "mwd-rig-depth",
+                     {"--scenario", path("scenario.yaml"), "--tool", "tool-1"});
+    }
+  }
+  std::string recording(int generation) const {
+    return path("rec-" + std::to_string(generation) + ".mcap");
+  }
+
+  // The shared-memory files the service maps now (none expected over UDP).
+  void note_shm(Service s) {
+    for (const auto& file : mapped_shm_files(services_[s]->pid())) shm_seen_.insert(file);
+  }
+
+  std::optional<LegacyLine> line_;
+  ChaosObserver observer_;
+  ChildProcess* services_[kServices] = {};
+  int generation_[kServices] = {};
+  std::set<std::string> shm_seen_;
+};
+
+TEST_F(ChaosTest, sigkill_of_any_service_loses_and_duplicates_nothing) {
+  const unsigned seed = env_or("MWD_CHAOS_SEED", 13), kills = env_or("MWD_CHAOS_KILLS", 12),
+                 tools = env_or("MWD_CHAOS_TOOLS", 3),
+                 max_outage_ms = env_or("MWD_CHAOS_MAX_OUTAGE_MS", 3000);
+  std::string error;
+  const std::vector<Service> victims = services_to_kill(error);
+  ASSERT_FALSE(victims.empty()) << error;
+  std::cout << "chaos: seed " << seed << ", " << kills << " kills, " << tools
+            << " tools, outages 0-" << max_outage_ms << " ms, domain " << domain_id_ << std::endl;
+  RecordProperty("seed", static_cast<int>(seed));
+  const auto started = std::chrono::steady_clock::now();
+
+  // GIVEN the observer, then the whole rig; the acquisition last, once discovery had time
+  line_.emplace();
+  ASSERT_TRUE(line_->ok());
+  write_file("scenario.yaml", scenario(tools));
+  const std::string started_observer = observer_.start(domain_id_, loopback_qos());
+  ASSERT_EQ(started_observer, "");
+  for (Service s : {kRigDepth, kGateway, kRecorder, kSolver}) services_[s] = &start_service(s);
+  std::this_thread::sleep_for(1500ms);
+  services_[kAcquisition] = &start_service(kAcquisition);
+  ASSERT_TRUE(eventually([&] { return log_count("log.sqlite") >= 100; }, 60s, 200ms))
+      << services_[kGateway]->err() << services_[kSolver]->err();
+
+  // WHEN services are killed one at a time at seeded moments, each restarted after 0-3 s:
+  // rounds of the services in a seeded order, never the same service twice in a row
+  std::mt19937 random(seed);
+  std::vector<Service> order;
+  while (order.size() < kills) {
+    std::vector<Service> round = victims;
+    for (std::size_t i = round.size() - 1; i > 0; --i)
+      std::swap(round[i], round[random() % (i + 1)]);
+    if (round.size() > 1 && !order.empty() && round[0] == order.back()) {
+      std::swap(round[0], round[1]);
+    }
+    order.insert(order.end(), round.begin(), round.end());
+  }
+  order.resize(kills);
+  int killed[kServices] = {};
+  std::vector<int> outages_ms;
+  std::uint64_t lines_not_resumed = 0, not_recovered = 0;
+  std::set<AttitudeKey> lost_for_good;
+  std::vector<std::chrono::steady_clock::time_point> solver_restarts;
+  for (unsigned k = 0; k < kills; ++k) {
+    const Service s = order[k];
+    std::this_thread::sleep_for(std::chrono::milliseconds(200 + random() % 1800));
+    const int outage_ms = static_cast<int>(random() % (max_outage_ms + 1));
+    note_shm(s);
+    services_[s]->send(SIGKILL);
+    ASSERT_EQ(services_[s]->wait_for_exit(10s), 128 + SIGKILL) << kNames[s];
+    std::this_thread::sleep_for(std::chrono::milliseconds(outage_ms));
+    // What the rig had delivered when the service came back must all reach the log.
+    const std::set<AttitudeKey> seen = observer_.attitude_keys();
+    const std::uint64_t receipts = observer_.attitude_receipts();
+    const std::uint64_t depths = observer_.depth_receipts();
+    const std::size_t frames = line_->frames().size();
+    ++generation_[s];
+    services_[s] = &start_service(s);
+    ++killed[s];
+    outages_ms.push_back(outage_ms);
+    const auto restarted = std::chrono::steady_clock::now();
+    if (s == kSolver) solver_restarts.push_back(restarted);
+    const auto since_restart_ms = [&] {
+      return std::chrono::duration_cast<std::chrono::milliseconds>(
+                 std::chrono::steady_clock::now() - restarted)
+          .count();
+    };
+    // Recovered: the restarted service is back at work and the log holds all of `seen`.
+    const auto back = [&] {
+      switch (s) {
+        case kGateway:
+          return line_->frames().size() > frames;
+        case kRecorder:
+          return std::filesystem::exists(recording(generation_[s]));
+        case kRigDepth:
+          return observer_.depth_receipts() > depths;
+        default:
+          return observer_.attitude_receipts() > receipts + 100;
+      }
+    };
+    const bool is_back = eventually(back, 60s, 100ms);
+    const auto back_ms = since_restart_ms();
+    if (!is_back) {
+      ADD_FAILURE() << "kill " << k + 1 << ": " << kNames[s] << " not back within 60 s\n"
+                    << services_[s]->err();
+      if (s == kGateway) ++lines_not_resumed;
+    }
+    std::set<AttitudeKey> missing;
+    const auto caught_up = [&] {
+      missing = missing_from_log(path("log.sqlite"), seen);
+      for (const auto& key : lost_for_good) missing.erase(key);
+      return missing.empty();
+    };
+    if (!eventually(caught_up, 60s, 500ms)) {
+      // Lost: the final check names them; later kills do not wait for them again.
+      ++not_recovered;
+      lost_for_good.insert(missing.begin(), missing.end());
+    }
+    // Figures only (nothing waits on them): when it was back, when the log had caught up.
+    std::cout << "chaos: kill " << k + 1 << " " << kNames[s] << ", outage " << outage_ms
+              << " ms, back after " << back_ms << " ms, log complete after " << since_restart_ms()
+              << " ms" << std::endl;
+  }
+  for (int s = 0; s < kServices; ++s) note_shm(static_cast<Service>(s));
+
+  // AND the rig is stopped politely once everything the observer saw is logged
+  std::this_thread::sleep_for(1s);
+  EXPECT_EQ(services_[kAcquisition]->stop(), 0) << services_[kAcquisition]->err();
+  std::this_thread::sleep_for(1s);  // the last solutions reach every reader
+  const std::set<AttitudeKey> all_seen = observer_.attitude_keys();
+  eventually(
+      [&] {
+        std::set<AttitudeKey> missing = missing_from_log(path("log.sqlite"), all_seen);
+        for (const auto& key : lost_for_good) missing.erase(key);
+        return missing.empty();
+      },
+      60s, 500ms);
+  EXPECT_EQ(services_[kGateway]->stop(), 0) << services_[kGateway]->err();
+  EXPECT_EQ(services_[kRecorder]->stop(), 0) << services_[kRecorder]->err();
+  EXPECT_EQ(services_[kSolver]->stop(), 0) << services_[kSolver]->err();
+  EXPECT_EQ(services_[kRigDepth]->stop(), 0) << services_[kRigDepth]->err();
+  observer_.stop();
+  const auto observed = observer_.attitudes();
+  const auto observed_stations = observer_.stations();
+  const auto source_times = observer_.source_times();
+  const auto station_arrivals = observer_.station_arrivals();
+
+  // THEN every attitude the observer received is in the log store exactly once, as received
+  const LoggedAttitudes logged = read_logged(path("log.sqlite"));
+  ASSERT_EQ(logged.error, "");
+  std::vector<AttitudeKey> lost, twice, differing, unobserved;
+  for (const auto& [key, a] : observed) {
+    const auto row = logged.first.find(key);
+    if (row == logged.first.end()) {
+      lost.push_back(key);
+    } else if (!same_value(row->second.inclination_deg, a.inclination_deg) ||
+               !same_value(row->second.azimuth_magnetic_deg, a.azimuth_magnetic_deg) ||
+               row->second.qc != a.qc) {
+      differing.push_back(key);
+    }
+  }
+  std::uint64_t rows = 0;
+  for (const auto& [key, n] : logged.count) {
+    rows += static_cast<std::uint64_t>(n);
+    if (n > 1) twice.push_back(key);
+    if (observed.count(key) == 0) unobserved.push_back(key);
+  }
+  EXPECT_GT(observed.size(), 1000u);
+  EXPECT_TRUE(lost.empty()) << lost.size()
+                            << " observed attitudes not logged:" << describe_keys(lost);
+  EXPECT_TRUE(twice.empty()) << twice.size() << " logged twice:" << describe_keys(twice);
+  EXPECT_TRUE(differing.empty()) << differing.size()
+                                 << " logged with other values:" << describe_keys(differing);
+  EXPECT_EQ(not_recovered, 0u) << "kills after which the log did not catch up within 60 s";
+
+  // AND every survey station the observer received is logged once, with its depth
+  log_store::LogStoreConfig config;
+  config.path = path("log.sqlite");
+  config.read_only = true;
+  auto store = log_store::LogStore::open(config);
+  ASSERT_TRUE(store.ok());
+  auto station_rows = store.value()->query_survey_stations({});
+  ASSERT_TRUE(station_rows.ok());
+  std::map<StationKey, std::vector<messages::SurveyStationMsg>> logged_stations;
+  for (const auto& row : *station_rows) logged_stations[key_of(row.station)].push_back(row.station);
+  std::size_t stations_lost = 0, stations_twice = 0, depth_differs = 0, with_depth = 0,
+              without_depth_after_solver_restart = 0;
+  for (const auto& [key, station] : observed_stations) {
+    const auto it = logged_stations.find(key);
+    if (it == logged_stations.end()) {
+      ++stations_lost;
+      continue;
+    }
+    if (it->second.size() > 1) ++stations_twice;
+    if (!same_value(it->second[0].measured_depth_m, station.measured_depth_m)) ++depth_differs;
+    if (std::isfinite(station.measured_depth_m)) {
+      ++with_depth;
+    } else {
+      // Figures only: whether it came from a solver just restarted (no depth received yet).
+      const auto arrived = station_arrivals.at(key);
+      for (const auto& restart : solver_restarts) {
+        if (arrived >= restart && arrived - restart < 5s) {
+          ++without_depth_after_solver_restart;
+          break;
+        }
+      }
+    }
+  }
+  EXPECT_GT(observed_stations.size(), 0u);
+  EXPECT_GT(with_depth, 0u);
+  EXPECT_EQ(stations_lost, 0u);
+  EXPECT_EQ(stations_twice, 0u);
+  EXPECT_EQ(depth_differs, 0u);
+
+  // AND each recorder run's file, recovered when it was killed, is valid and holds every
+  // message it received up to its last flushed chunk, each one the observer saw too
+  std::uint64_t recorded = 0, recorded_unobserved = 0;
+  for (int g = 0; g <= generation_[kRecorder]; ++g) {
+    std::string file = recording(g);
+    const bool killed_run = g < generation_[kRecorder];
+    if (killed_run) {
+      const std::string out = path("rec-" + std::to_string(g) + ".recovered.mcap");
+      const std::string label = "recover-" + std::to_string(g);
+      auto& recover = start(label, "mwd-mcap", {"recover", file, out}, false);
+      ASSERT_EQ(recover.wait_for_exit(60s), 0) << recover.err();
+      file = out;
+    }
+    const RecordedFile r = read_recording(file);
+    ASSERT_TRUE(r.opened) << file << ": " << r.error;
+    EXPECT_EQ(r.error, "") << file;
+    EXPECT_TRUE(r.has_summary) << file;
+    EXPECT_EQ(r.problems, 0u) << file;
+    EXPECT_EQ(sequence_gaps(r), "") << file;
+    // Not asserted: the last solutions of a killed solver can reach the recorder and not the
+    // observer (as they can reach the gateway and not the observer); counted in the figures.
+    for (std::int64_t t : r.publish_times)
+      recorded_unobserved += source_times.count(t) == 0 ? 1 : 0;
+    recorded += r.publish_times.size();
+  }
+
+  // AND the serial line resumed after every gateway restart, every frame one of the line
+  // tool's attitudes that the gateway logged (what it frames is what it received)
+  std::vector<messages::AttitudeMsg> line_attitudes;
+  for (const auto& [key, a] : logged.first) {
+    if (std::get<0>(key) == "tool-1") line_attitudes.push_back(a);
+  }
+  const auto frames = line_->frames();
+  std::size_t foreign_frames = 0;
+  for (const auto& frame : frames)
+    foreign_frames += frame_is_an_attitude(frame, line_attitudes) ? 0 : 1;
+  const auto line_stats = line_->stats();
+  EXPECT_EQ(lines_not_resumed, 0u);
+  EXPECT_EQ(foreign_frames, 0u);
+  // A kill can cut at most the one frame being written.
+  EXPECT_LE(line_stats.rejected_frames, static_cast<std::uint64_t>(killed[kGateway]));
+  EXPECT_LE(line_stats.bad_bytes, 7u * static_cast<std::uint64_t>(killed[kGateway]));
+
+  // AND no shared-memory file of the rig is left (over UDP none is ever made)
+  std::vector<std::string> stale = shm_port_files_of_domain(domain_id_);
+  for (const auto& file : shm_seen_) {
+    if (std::filesystem::exists(file)) stale.push_back(file);
+  }
+  EXPECT_TRUE(stale.empty()) << stale.size() << " stale, first " << stale.front();
+
+  const auto seconds =
+      std::chrono::duration_cast<std::chrono::seconds>(std::chrono::steady_clock::now() - started)
+          .count();
+  int outage_total = 0, outage_max = 0;
+  for (int o : outages_ms) outage_total += o, outage_max = std::max(outage_max, o);
+  std::cout << "chaos: seed " << seed << ", " << kills << " kills (";
+  for (int s = 0; s < kServices; ++s) std::cout << (s ? ", " : "") << kNames[s] << " " << killed[s];
+  std::cout << "), outages total " << outage_total << " ms, max " << outage_max << " ms; "
+            << observed.size() << " attitudes observed, " << rows << " rows logged, " << lost.size()
+            << " lost, " << twice.size() << " duplicated, " << unobserved.size()
+            << " logged but not observed" << describe_keys(unobserved, 6) << "; "
+            << observed_stations.size() << " stations (" << with_depth
+            << " with depth; of those without, " << without_depth_after_solver_restart
+            << " within 5 s of a solver restart), " << stations_lost << " lost; " << recorded
+            << " messages in " << generation_[kRecorder] + 1 << " recordings ("
+            << recorded_unobserved << " not observed); " << frames.size() << " frames, "
+            << line_stats.rejected_frames << " rejected, " << line_stats.bad_bytes << " bad bytes; "
+            << stale.size() << " stale shm files; " << seconds << " s" << std::endl;
+}
+
+TEST_F(ChaosTest, gateway_down_longer_than_the_kept_history_leaves_one_gap_per_tool) {
+  // GIVEN the rig at 100 Hz (the solver keeps 500 solutions per tool: 5 s) and the observer
+  line_.emplace();
+  ASSERT_TRUE(line_->ok());
+  write_file("scenario.yaml", scenario(3));
+  ASSERT_EQ(observer_.start(domain_id_, loopback_qos()), "");
+  for (Service s : {kGateway, kSolver}) services_[s] = &start_service(s);
+  std::this_thread::sleep_for(1500ms);
+  services_[kAcquisition] = &start_service(kAcquisition);
+  ASSERT_TRUE(eventually([&] { return log_count("log.sqlite") >= 300; }, 60s, 200ms))
+      << services_[kGateway]->err() << services_[kSolver]->err();
+  // WHEN the gateway is killed and comes back 8 s later
+  services_[kGateway]->send(SIGKILL);
+  ASSERT_EQ(services_[kGateway]->wait_for_exit(10s), 128 + SIGKILL);
+  std::map<std::string, std::uint64_t> committed_at_kill;  // the newest sequence logged
+  for (const auto& [key, n] : read_logged(path("log.sqlite")).count) {
+    committed_at_kill[std::get<0>(key)] =
+        std::max(committed_at_kill[std::get<0>(key)], std::get<1>(key));
+  }
+  std::this_thread::sleep_for(8s);
+  const std::size_t frames = line_->frames().size();
+  ++generation_[kGateway];
+  services_[kGateway] = &start_service(kGateway);
+  ASSERT_TRUE(eventually([&] { return line_->frames().size() > frames; }, 60s, 100ms))
+      << services_[kGateway]->err();
+  std::this_thread::sleep_for(1s);
+  EXPECT_EQ(services_[kAcquisition]->stop(), 0);
+  std::this_thread::sleep_for(1s);
+  // THEN what it missed is one range per tool, the oldest part of the outage: everything
+  // before it and after it is logged once (waited for: the kept history arrives first)
+  const auto observed = observer_.attitude_keys();
+  std::map<std::string, std::vector<std::uint64_t>> missing;
+  const auto one_gap_each = [&] {
+    missing.clear();
+    for (const auto& [tool, seq, t] : missing_from_log(path("log.sqlite"), observed)) {
+      missing[tool].push_back(seq);
+    }
+    if (missing.size() != 3) return false;
+    for (const auto& [tool, seqs] : missing) {
+      if (seqs.back() - seqs.front() + 1 != seqs.size()) return false;
+    }
+    return true;
+  };
+  eventually(one_gap_each, 60s, 500ms);
+  EXPECT_EQ(services_[kGateway]->stop(), 0) << services_[kGateway]->err();
+  EXPECT_EQ(services_[kSolver]->stop(), 0);
+  const std::set<AttitudeKey> lost = missing_from_log(path("log.sqlite"), observed);
+  ASSERT_TRUE(one_gap_each()) << "the missing sequences:"
+                              << describe_keys(std::vector<AttitudeKey>(lost.begin(), lost.end()));
+  const LoggedAttitudes logged = read_logged(path("log.sqlite"));
+  for (const auto& [key, n] : logged.count) EXPECT_EQ(n, 1) << std::get<0>(key);
+  for (const auto& [tool, seqs] : missing) {
+    // The gap starts after what was committed before the kill.
+    EXPECT_GT(seqs.front(), committed_at_kill[tool]) << tool;
+    std::cout << "gap of " << tool << ": " << seqs.front() << "-" << seqs.back() << " ("
+              << seqs.size() << " solutions)" << std::endl;
+  }
+}
+
+}  // namespace
+}  // namespace mwd::test
