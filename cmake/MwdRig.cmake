@@ -100,9 +100,19 @@ install(TARGETS ${MWD_INSTALLED_EXECUTABLES} RUNTIME DESTINATION ${CMAKE_INSTALL
 foreach(_exe IN LISTS MWD_INSTALLED_EXECUTABLES)
   list(APPEND _mwd_manifest ${CMAKE_INSTALL_FULL_BINDIR}/${_exe})
 endforeach()
+# The PKI script (docs/SECURITY.md), with the package's version in its --version.
+set(MWD_VERSION ${PROJECT_VERSION})
+configure_file(${PROJECT_SOURCE_DIR}/deploy/security/mwd-pki ${PROJECT_BINARY_DIR}/package/mwd-pki
+               @ONLY)
+install(PROGRAMS ${PROJECT_BINARY_DIR}/package/mwd-pki DESTINATION ${CMAKE_INSTALL_BINDIR})
+list(APPEND _mwd_manifest ${CMAKE_INSTALL_FULL_BINDIR}/mwd-pki)
 list(TRANSFORM MWD_CONFIG_FILES PREPEND ${PROJECT_SOURCE_DIR}/deploy/config/
      OUTPUT_VARIABLE _mwd_paths)
 mwd_install_files(DESTINATION ${MWD_CONFIG_DIR} FILES ${_mwd_paths})
+# The options every unit adds to its command line (the security switch), a conffile too.
+install(FILES ${PROJECT_SOURCE_DIR}/deploy/config/mwd.default
+        DESTINATION ${CMAKE_INSTALL_FULL_SYSCONFDIR}/default RENAME mwd)
+list(APPEND _mwd_manifest ${CMAKE_INSTALL_FULL_SYSCONFDIR}/default/mwd)
 mwd_install_files(DESTINATION ${MWD_DATA_DIR}/fastdds
                   FILES ${PROJECT_SOURCE_DIR}/deploy/fastdds/mwd_single_host.xml
                         ${PROJECT_SOURCE_DIR}/deploy/fastdds/mwd_test_loopback.xml
@@ -117,7 +127,7 @@ list(TRANSFORM MWD_SYSTEMD_UNITS PREPEND ${PROJECT_SOURCE_DIR}/deploy/systemd/
 mwd_install_files(DESTINATION lib/systemd/system FILES ${_mwd_paths})
 mwd_install_files(DESTINATION ${CMAKE_INSTALL_DOCDIR}
                   FILES ${PROJECT_SOURCE_DIR}/README.md ${PROJECT_SOURCE_DIR}/docs/DEPLOY.md
-                        ${PROJECT_SOURCE_DIR}/docs/RIG.md)
+                        ${PROJECT_SOURCE_DIR}/docs/RIG.md ${PROJECT_SOURCE_DIR}/docs/SECURITY.md)
 
 list(JOIN _mwd_manifest "\n" _mwd_manifest_lines)
 file(GENERATE OUTPUT ${MWD_PACKAGE_MANIFEST} CONTENT "${_mwd_manifest_lines}\n")
@@ -126,6 +136,7 @@ file(GENERATE OUTPUT ${MWD_PACKAGE_MANIFEST} CONTENT "${_mwd_manifest_lines}\n")
 # The Debian package: cpack -G DEB (in build/) makes mwd_<version>_amd64.deb.
 set(_mwd_conffiles ${PROJECT_BINARY_DIR}/package/conffiles)
 list(TRANSFORM MWD_CONFIG_FILES PREPEND ${MWD_CONFIG_DIR}/ OUTPUT_VARIABLE _mwd_conffile_lines)
+list(APPEND _mwd_conffile_lines ${CMAKE_INSTALL_FULL_SYSCONFDIR}/default/mwd)
 list(JOIN _mwd_conffile_lines "\n" _mwd_conffile_lines)
 file(GENERATE OUTPUT ${_mwd_conffiles} CONTENT "${_mwd_conffile_lines}\n")
 
@@ -143,8 +154,10 @@ set(CPACK_STRIP_FILES ON)
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SECTION misc)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
-# adduser: the postinst creates the mwd system user.
+# adduser: the postinst creates the mwd system user. openssl: mwd-pki makes the rig's PKI with it
+# (a rig without DDS Security does not need it, hence Recommends).
 set(CPACK_DEBIAN_PACKAGE_DEPENDS "adduser")
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "openssl")
 set(CPACK_DEBIAN_PACKAGE_CONTROL_STRICT_PERMISSION ON)
 set(CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA
     ${_mwd_conffiles}

@@ -147,4 +147,28 @@ core::Result<ProcessMemory> read_process_memory(pid_t pid) {
   return memory;
 }
 
+core::Result<double> read_process_cpu_seconds(pid_t pid) {
+  const std::string path = "/proc/" + std::to_string(pid) + "/stat";
+  std::ifstream in(path);
+  std::string line;
+  if (!in || !std::getline(in, line)) {
+    return core::Status{core::StatusCode::kIoError, "cannot read " + path};
+  }
+  // The command name in parentheses may hold spaces: the fields after it start past the last ')'.
+  const auto close = line.rfind(')');
+  if (close == std::string::npos) {
+    return core::Status{core::StatusCode::kIoError, path + " has no command field"};
+  }
+  std::istringstream fields(line.substr(close + 1));
+  // Fields 3 (state) to 13 come before utime (14) and stime (15).
+  std::string skipped;
+  for (int field = 3; field <= 13; ++field) fields >> skipped;
+  std::uint64_t user_ticks = 0, system_ticks = 0;
+  if (!(fields >> user_ticks >> system_ticks)) {
+    return core::Status{core::StatusCode::kIoError, path + " has no utime/stime fields"};
+  }
+  static const long ticks_per_second = ::sysconf(_SC_CLK_TCK);
+  return static_cast<double>(user_ticks + system_ticks) / static_cast<double>(ticks_per_second);
+}
+
 }  // namespace mwd::bench

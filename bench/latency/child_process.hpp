@@ -1,7 +1,7 @@
 #pragma once
 // The services the latency tool runs, as child processes: started with their output in a log
 // file, asked to stop with SIGTERM, killed with SIGKILL when they do not stop in time, and
-// their resident memory read from /proc/<pid>/status.
+// their resident memory read from /proc/<pid>/status and their CPU time from /proc/<pid>/stat.
 //
 // A child gets SIGTERM when the tool dies (PR_SET_PDEATHSIG), so a killed tool leaves no
 // service running. Children start with every signal unblocked (the tool's ShutdownSignal
@@ -68,5 +68,8 @@ struct ProcessMemory {
 };
 
 core::Result<ProcessMemory> read_process_memory(pid_t pid);
+
+// CPU time the process has used so far (user + system, from /proc/<pid>/stat), in seconds.
+core::Result<double> read_process_cpu_seconds(pid_t pid);
 
 }  // namespace mwd::bench

@@ -24,7 +24,7 @@ Status read_config_file(const std::string& path, Options& o) {
           *root,
           {"log_level", "bus", "tools", "seconds", "rate_hz", "phase", "bin_dir", "baud",
            "drain_ms", "warmup_timeout_s", "acquisition_seconds", "service_log_level", "json",
-           "csv_dir", "work_dir", "keep_work_dir"},
+           "csv_dir", "work_dir", "keep_work_dir", "compare_plain"},
           path);
       !s.ok()) {
     return s;
@@ -43,7 +43,8 @@ Status read_config_file(const std::string& path, Options& o) {
         mwd::runtime::read_optional(*root, "service_log_level", o.service_log_level, path),
         mwd::runtime::read_optional(*root, "json", o.json_path, path),
         mwd::runtime::read_optional(*root, "work_dir", o.work_dir, path),
-        mwd::runtime::read_optional(*root, "keep_work_dir", o.keep_work_dir, path)}) {
+        mwd::runtime::read_optional(*root, "keep_work_dir", o.keep_work_dir, path),
+        mwd::runtime::read_optional(*root, "compare_plain", o.compare_plain, path)}) {
     if (!s.ok()) return s;
   }
   if ((*root)["bus"]) {
@@ -91,6 +92,10 @@ Status validate(Options& o, int runs) {
       return {StatusCode::kIoError, "cannot read Fast DDS profiles file '" + o.bus.qos_file + "'"};
     }
     o.bus.qos_file = std::filesystem::absolute(o.bus.qos_file).string();
+  }
+  if (o.compare_plain && o.bus.security_dir.empty()) {
+    return {StatusCode::kInvalidArgument,
+            "compare_plain: needs a security directory (--security-dir) to compare with"};
   }
   if (!o.bus.security_dir.empty()) {
     o.bus.security_dir = std::filesystem::absolute(o.bus.security_dir).string();

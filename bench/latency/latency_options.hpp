@@ -31,6 +31,7 @@ struct Options {
   std::string csv_dir;   // one CSV of every sample per run, when set
   std::string work_dir;  // empty: a fresh directory under $TMPDIR, removed at the end
   bool keep_work_dir = false;
+  bool compare_plain = false;  // with bus.security_dir: every run plain too, side by side
   std::string log_level = "info";
   mwd::transport::FastDdsBusConfig bus;
   bool domain_given = false;

@@ -87,7 +87,9 @@ core::Result<RunResult> run_path(const Context& ctx, PathKind path, int tools, i
   result.tools = tools;
   result.path = path;
   result.domain_id = domain_id;
+  result.secured = !o.bus.security_dir.empty();
   const std::string frame_tool = mwd::bench::tool_id_of(0);
+  const std::int64_t services_started_ns = monotonic_ns();
 
   // Declared in the order they must be torn down in reverse.
   std::optional<mwd::serial::test_support::PtyPair> pty;
@@ -172,6 +174,9 @@ core::Result<RunResult> run_path(const Context& ctx, PathKind path, int tools, i
       ++sequence;
       const bool answered =
           warmup_attitudes.load() > 0 && (path == PathKind::kRelay || timeline.frames_count() > 0);
+      if (extra < 0 && answered) {
+        result.first_answer_ms = static_cast<double>(monotonic_ns() - services_started_ns) / 1e6;
+      }
       if (extra >= 0 || answered) ++extra;
     }
   }
@@ -182,6 +187,9 @@ core::Result<RunResult> run_path(const Context& ctx, PathKind path, int tools, i
   ledger = std::make_unique<SampleLedger>(tool_ids, first, ticks);
   timeline.start_window(first);
   ledger_ptr.store(ledger.get(), std::memory_order_release);
+  const std::map<std::string, double> cpu_at_start = services.cpu_seconds();
+  const auto own_cpu_at_start = mwd::bench::read_process_cpu_seconds(::getpid());
+  const std::int64_t window_start_ns = monotonic_ns();
 
   const bool spread = o.phase == "spread";
   std::vector<mwd::transport::RawSampleMsg> batch(static_cast<std::size_t>(tools));
@@ -206,6 +214,20 @@ core::Result<RunResult> run_path(const Context& ctx, PathKind path, int tools, i
         ledger->withdraw(static_cast<std::size_t>(i), seq);
         ++result.publish_errors;
       }
+    }
+  }
+
+  // CPU over the publishing window (the drain that follows is mostly idle).
+  {
+    const double window_s = static_cast<double>(monotonic_ns() - window_start_ns) / 1e9;
+    for (const auto& [name, seconds] : services.cpu_seconds()) {
+      if (const auto it = cpu_at_start.find(name); it != cpu_at_start.end() && window_s > 0) {
+        result.cpu_percent[name] = 100.0 * (seconds - it->second) / window_s;
+      }
+    }
+    const auto own_cpu = mwd::bench::read_process_cpu_seconds(::getpid());
+    if (own_cpu.ok() && own_cpu_at_start.ok() && window_s > 0) {
+      result.cpu_percent[kTool] = 100.0 * (*own_cpu - *own_cpu_at_start) / window_s;
     }
   }
 

@@ -32,7 +32,11 @@ inline const char* path_name(PathKind path) {
 struct RunResult {
   int tools = 0;
   PathKind path = PathKind::kRig;
+  bool secured = false;  // DDS Security on (every participant with its own identity)
   int domain_id = 0;
+  // From starting the services to tool 0's first attitude back (and, on the rig, its first
+  // frame): discovery, and with security the handshakes, included.
+  double first_answer_ms = 0.0;
   SampleLedger::Totals totals;
   LatencySummary latency;
   std::uint64_t publish_errors = 0;
@@ -42,6 +46,8 @@ struct RunResult {
   std::optional<FrameTimeline::Totals> frames;
   LatencySummary frame_latency;
   std::map<std::string, ProcessMemory> memory;
+  // CPU used over the measured window, in % of one core, per process (this tool's own too).
+  std::map<std::string, double> cpu_percent;
   std::map<std::string, std::string> shutdown_lines;  // each service's last summary line
 };
 
@@ -63,7 +69,7 @@ struct Context {
   mwd::runtime::ShutdownSignal* shutdown = nullptr;
 };
 
-// One measured run of `tools` tools over `path`.
+// One measured run of `tools` tools over `path`, secured when ctx.options.bus.security_dir is set.
 core::Result<RunResult> run_path(const Context& ctx, PathKind path, int tools, int domain_id);
 
 // The real acquisition service with `tools` simulated tools, this tool subscribed to count.

@@ -69,6 +69,15 @@ std::map<std::string, ProcessMemory> Services::memory() const {
   return memory;
 }
 
+std::map<std::string, double> Services::cpu_seconds() const {
+  std::map<std::string, double> cpu;
+  for (const auto& child : children_) {
+    auto read = mwd::bench::read_process_cpu_seconds(child->pid());
+    if (read.ok()) cpu[child->name()] = *read;
+  }
+  return cpu;
+}
+
 Status Services::stop_all(std::map<std::string, std::string>* shutdown_lines) {
   for (auto& child : children_) {
     if (child->running()) ::kill(child->pid(), SIGTERM);

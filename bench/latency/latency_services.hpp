@@ -30,6 +30,9 @@ class Services {
 
   std::map<std::string, ProcessMemory> memory() const;
 
+  // CPU seconds each child has used so far.
+  std::map<std::string, double> cpu_seconds() const;
+
   // SIGTERM to every child, then waits for each. Each child's last summary line goes into
   // shutdown_lines (when given).
   core::Status stop_all(std::map<std::string, std::string>* shutdown_lines);

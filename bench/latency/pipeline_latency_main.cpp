@@ -111,6 +111,9 @@ int main(int argc, char** argv) {
                  "for the services' logs and log stores (default: a new directory under "
                  "$TMPDIR, removed at the end unless --keep-work-dir or a failure)");
   app.add_flag("--keep-work-dir", flags.keep_work_dir, "keep the work directory");
+  app.add_flag("--compare-plain", flags.compare_plain,
+               "with --security-dir: run every tool count and path plain too, each plain run "
+               "just before its secured one, and report them side by side");
   mwd::service::add_bus_options(app, flags.bus);
   if (auto code = service_app.parse(argc, argv)) return *code;
 
@@ -135,13 +138,15 @@ int main(int argc, char** argv) {
   if (given("--csv-dir")) o.csv_dir = flags.csv_dir;
   if (given("--work-dir")) o.work_dir = flags.work_dir;
   if (given("--keep-work-dir")) o.keep_work_dir = true;
+  if (given("--compare-plain")) o.compare_plain = true;
   if (given("--domain-id")) {
     o.bus.domain_id = flags.bus.domain_id;
     o.domain_given = true;
   }
   if (given("--qos-file")) o.bus.qos_file = flags.bus.qos_file;
   if (given("--security-dir")) o.bus.security_dir = flags.bus.security_dir;
-  const int runs = 2 * static_cast<int>(o.tools.size()) + (o.acquisition_seconds > 0 ? 1 : 0);
+  const int runs = (o.compare_plain ? 4 : 2) * static_cast<int>(o.tools.size()) +
+                   (o.acquisition_seconds > 0 ? 1 : 0);
   if (auto s = validate(o, runs); !s.ok()) return fail(kExitBadConfig, s.message());
 
   // The publisher (this thread) wakes within 1 us of its deadlines, not the default 50 us.
@@ -184,18 +189,29 @@ int main(int argc, char** argv) {
   std::optional<AcquisitionResult> acquisition;
   int domain = o.bus.domain_id;
   std::string failure;
+  // With --compare-plain, each secured run follows its plain twin, so both see the same load.
+  std::vector<bool> security_modes{!o.bus.security_dir.empty()};
+  if (o.compare_plain) security_modes = {false, true};
   for (const int n : o.tools) {
     for (const PathKind path : {PathKind::kRig, PathKind::kRelay}) {
-      ctx.logger->info("{} run, {} tools, domain {}: {} s", path_name(path), n, domain, o.seconds);
-      auto run = run_path(ctx, path, n, domain++);
-      if (!run.ok()) {
-        failure =
-            fmt::format("{} run with {} tools: {}", path_name(path), n, run.status().message());
-        break;
+      for (const bool secured : security_modes) {
+        Context run_ctx = ctx;
+        if (!secured) run_ctx.options.bus.security_dir.clear();
+        const char* mode = secured ? "secured" : "plain";
+        ctx.logger->info("{} run ({}), {} tools, domain {}: {} s", path_name(path), mode, n, domain,
+                         o.seconds);
+        auto run = run_path(run_ctx, path, n, domain++);
+        if (!run.ok()) {
+          failure = fmt::format("{} run ({}) with {} tools: {}", path_name(path), mode, n,
+                                run.status().message());
+          break;
+        }
+        ctx.logger->info("  p50 {:.1f} us, p99 {:.1f} us, lost {}, first answer {:.0f} ms",
+                         run->latency.p50_us, run->latency.p99_us, run->totals.lost,
+                         run->first_answer_ms);
+        results.push_back(std::move(run).value());
       }
-      ctx.logger->info("  p50 {:.1f} us, p99 {:.1f} us, lost {}", run->latency.p50_us,
-                       run->latency.p99_us, run->totals.lost);
-      results.push_back(std::move(run).value());
+      if (!failure.empty()) break;
     }
     if (!failure.empty()) break;
   }

@@ -42,19 +42,26 @@ if ! diff -u "$OUT_DIR/expected-files.txt" "$OUT_DIR/files.txt" >"$OUT_DIR/files
   cat "$OUT_DIR/files.diff" >&2
 fi
 for must in /usr/bin/mwd-acquisition /usr/bin/mwd-solver /usr/bin/mwd-gateway /usr/bin/mwd-monitor \
-            /etc/mwd/gateway.yaml /usr/share/mwd/fastdds/mwd_single_host.xml /usr/share/mwd/can/mwd.dbc \
+            /usr/bin/mwd-pki /etc/mwd/gateway.yaml /etc/default/mwd \
+            /usr/share/mwd/fastdds/mwd_single_host.xml /usr/share/mwd/can/mwd.dbc \
             /usr/lib/systemd/system/mwd-rig.target; do
   grep -qxF "$must" "$OUT_DIR/files.txt" || fail "$must is not in the package"
 done
 root="$OUT_DIR/root"
 dpkg-deb -x "$deb" "$root"
+is_elf() { [[ "$(head -c 4 "$1")" == $'\x7fELF' ]]; }
 for exe in "$root"/usr/bin/*; do
   [[ -x "$exe" ]] || fail "${exe#"$root"} is not executable"
+  is_elf "$exe" || continue # a script (mwd-pki): checked below
   if file_out="$(LC_ALL=C objdump -h "$exe" 2>/dev/null)" && grep -q '\.debug_info' <<<"$file_out"; then
     fail "${exe#"$root"} is not stripped"
   fi
   "$exe" --version >/dev/null 2>&1 || fail "${exe#"$root"} --version fails"
 done
+# mwd-pki: the script, with the package's version filled in.
+pki_version="$(bash "$root/usr/bin/mwd-pki" --version 2>&1 || true)"
+[[ "$pki_version" == "mwd-pki $version" ]] || fail "/usr/bin/mwd-pki --version says '$pki_version', not 'mwd-pki $version'"
+bash -n "$root/usr/bin/mwd-pki" || fail "/usr/bin/mwd-pki is not valid bash"
 
 # 2. Control fields. Depends is dpkg-shlibdeps' answer; check it against the packages that own
 # the libraries the executables link directly (their NEEDED entries, resolved by ldd), found here
@@ -68,6 +75,7 @@ depends="$(field Depends)"
 say "Depends: $depends"
 depends_names=" $(tr ',' '\n' <<<"$depends" | sed 's/^ *//; s/[ (].*//' | tr '\n' ' ')"
 for exe in "$root"/usr/bin/*; do
+  is_elf "$exe" || continue
   LC_ALL=C objdump -p "$exe" | awk '$1 == "NEEDED" { print $2 }' >"$OUT_DIR/needed.txt"
   ldd "$exe" | awk 'NR == FNR { needed[$1] = 1; next } $2 == "=>" && ($1 in needed) { print $3 }' \
     "$OUT_DIR/needed.txt" -
@@ -102,6 +110,11 @@ for script in postinst prerm postrm; do
   sh -n "$control/$script" || fail "$script is not valid sh"
 done
 grep -q 'adduser .*--system .*mwd$' "$control/postinst" || fail "postinst does not create the mwd system user"
+grep -q 'install -d -m 0750 -o root -g mwd /etc/mwd/security' "$control/postinst" ||
+  fail "postinst does not make /etc/mwd/security (0750, group mwd)"
+[[ "$(field Recommends)" == *openssl* ]] || fail "Recommends lacks openssl (mwd-pki needs it)"
+grep -qx 'MWD_BUS_ARGS=' "$root/etc/default/mwd" ||
+  fail "/etc/default/mwd does not leave the rig unsecured by default (MWD_BUS_ARGS=)"
 
 # 4. The systemd units.
 unit_dir="$root/usr/lib/systemd/system"
@@ -115,6 +128,10 @@ for name in "${services[@]}"; do
   [[ " $(key_of "$unit" StateDirectory) " == *" mwd "* ]] || fail "$name: StateDirectory lacks mwd"
   [[ "$(key_of "$unit" StandardError)" == journal ]] || fail "$name: StandardError is not the journal"
   grep -qx 'WantedBy=mwd-rig.target' "$unit" || fail "$name: not WantedBy mwd-rig.target"
+  [[ "$(key_of "$unit" EnvironmentFile)" == -/etc/default/mwd ]] ||
+    fail "$name: EnvironmentFile is not -/etc/default/mwd"
+  [[ "$(key_of "$unit" ExecStart)" == *' $MWD_BUS_ARGS' ]] ||
+    fail "$name: ExecStart does not end with \$MWD_BUS_ARGS (the security switch)"
   exec_path="$(key_of "$unit" ExecStart | awk '{ print $1 }')"
   grep -qxF "$exec_path" "$OUT_DIR/files.txt" || fail "$name: ExecStart runs $exec_path, which the package lacks"
   for conf in $(key_of "$unit" ExecStart | grep -o '/etc/mwd/[^ ]*' || true); do

@@ -5,7 +5,9 @@
 # ExecStart, User, Group, SupplementaryGroups, StateDirectory and WorkingDirectory; no systemd in
 # the chroot), the serial line on a pseudo-terminal read by mwd-monitor. Passes when frames reach
 # the monitor and the log store in /var/lib/mwd holds attitudes; reports the package size, the
-# install time and the time from the first service's start to the first frame.
+# install time and the time from the first service's start to the first frame. With --secure,
+# the PKI is made in the chroot with the installed mwd-pki (openssl comes as a Recommends) and
+# /etc/default/mwd switches every unit to DDS Security, as docs/SECURITY.md tells an operator.
 #
 # Usage: deploy/package/chroot-check.sh [options]     (--help)
 set -euo pipefail
@@ -28,6 +30,8 @@ Usage: deploy/package/chroot-check.sh [options]
   --seconds N       how long the installed rig runs (default: 10)
   --dir DIR         where the chroot is made (default: a new mktemp directory; removed after
                     the run unless --keep)
+  --secure          run the installed rig secured: mwd-pki init /etc/mwd/security (keys owned
+                    by mwd), MWD_BUS_ARGS set in /etc/default/mwd
   --keep            keep the chroot
   --mirror URL      Debian mirror (default: the host's first bookworm source)
   -h, --help        this text
@@ -42,6 +46,7 @@ build_dir="$ROOT/build"
 seconds=10
 chroot_dir=""
 keep=0
+secure=0
 mirror=""
 while [[ $# -gt 0 ]]; do
   case "$1" in
@@ -51,6 +56,7 @@ while [[ $# -gt 0 ]]; do
     --seconds) [[ $# -ge 2 ]] || die "--seconds needs a value"; seconds="$2"; shift 2 ;;
     --dir) [[ $# -ge 2 ]] || die "--dir needs a directory"; chroot_dir="$2"; shift 2 ;;
     --keep) keep=1; shift ;;
+    --secure) secure=1; shift ;;
     --mirror) [[ $# -ge 2 ]] || die "--mirror needs a URL"; mirror="$2"; shift 2 ;;
     *) die "unknown argument '$1' (see --help)" ;;
   esac
@@ -138,14 +144,26 @@ t_install1="$(date +%s.%N)"
 install_s="$(awk -v a="$t_install0" -v b="$t_install1" 'BEGIN { printf "%.1f", b - a }')"
 packages_installed="$(in_chroot dpkg-query -W -f='${db:Status-Abbrev}\n' | grep -c '^ii' || true)"
 in_chroot getent passwd mwd >/dev/null || die "the package's postinst made no mwd user"
+[[ "$(in_chroot stat -c '%a %U:%G' /etc/mwd/security)" == "750 root:mwd" ]] ||
+  die "the package's postinst made no /etc/mwd/security (0750 root:mwd)"
+if [[ $secure -eq 1 ]]; then
+  log "in the chroot: MWD_PKI_OWNER=mwd:mwd mwd-pki init /etc/mwd/security"
+  in_chroot /bin/sh -c 'MWD_PKI_OWNER=mwd:mwd mwd-pki init /etc/mwd/security' ||
+    die "the installed mwd-pki could not make the PKI"
+  in_chroot sed -i 's|^MWD_BUS_ARGS=$|MWD_BUS_ARGS=--security-dir /etc/mwd/security|' /etc/default/mwd
+  in_chroot grep -qx 'MWD_BUS_ARGS=--security-dir /etc/mwd/security' /etc/default/mwd ||
+    die "could not set MWD_BUS_ARGS in /etc/default/mwd"
+fi
 
 # 4. The rig, from the installed paths, as the units start it.
 cat >"$chroot_dir/root/run-installed-rig.sh" <<'RIG'
 #!/bin/bash
 # Runs inside the chroot: the services of mwd-rig.target as their units would, the monitor (the
-# legacy host) on a pseudo-terminal, then checks frames and the log store. Argument: seconds.
+# legacy host) on a pseudo-terminal, then checks frames and the log store. Arguments: seconds,
+# and 1 when the rig must run secured.
 set -euo pipefail
 seconds="$1"
+secure="$2"
 units=/usr/lib/systemd/system
 out=/root/rig
 mkdir -p "$out" /run/mwd
@@ -178,6 +196,13 @@ for service in $(sed -n 's/^Wants=//p' "$units/mwd-rig.target"); do
   workdir="$(key "$service" WorkingDirectory)"
   exec_start="$(key "$service" ExecStart)"
   [[ -n "$exec_start" && -n "$user" ]] || fail "$service has no ExecStart or User"
+  # EnvironmentFile (a leading '-': it may be missing) and the one variable our units expand.
+  env_file="$(key "$service" EnvironmentFile)"
+  MWD_BUS_ARGS=""
+  if [[ -n "$env_file" && -f "${env_file#-}" ]]; then
+    MWD_BUS_ARGS="$(sed -n 's/^MWD_BUS_ARGS=//p' "${env_file#-}" | tail -n1)"
+  fi
+  exec_start="${exec_start//'$MWD_BUS_ARGS'/$MWD_BUS_ARGS}"
   echo "installed rig: $service as $user:$groups in ${workdir:-/}: $exec_start"
   # shellcheck disable=SC2086 # ExecStart's words, as systemd splits them (no quotes in ours)
   (cd "${workdir:-/}" && exec setpriv --reuid "$user" --regid "$group" --groups "$groups" \
@@ -201,6 +226,14 @@ kill -TERM "$monitor_pid" 2>/dev/null || true
 wait "$monitor_pid" || true
 
 [[ -n "$first_frame" ]] || fail "no frame reached the monitor; service logs: $(tail -n 5 "$out"/*.log)"
+if [[ "$secure" == 1 ]]; then
+  for service in $(sed -n 's/^Wants=//p' "$units/mwd-rig.target"); do
+    log="$out/${service%.service}.log"
+    grep -q "DDS Security on: secured as '${service%.service}' from '/etc/mwd/security'" "$log" ||
+      fail "$service did not run secured: $(head -n 3 "$log")"
+  done
+  echo "installed rig: every service secured from /etc/mwd/security"
+fi
 frames=$(($(wc -l <"$out/monitor.csv") - 1))
 attitudes=$(($(/usr/bin/mwd-log --store /var/lib/mwd/mwd-log.sqlite --format csv | wc -l) - 1))
 [[ $attitudes -gt 0 ]] || fail "the log store /var/lib/mwd/mwd-log.sqlite holds no attitude"
@@ -212,12 +245,12 @@ echo "installed rig: last frames: $(tail -n 3 "$out/monitor.csv" | tr '\n' ' ')"
 RIG
 chmod 755 "$chroot_dir/root/run-installed-rig.sh"
 log "in the chroot: the rig of mwd-rig.target from /usr/bin and /etc/mwd for $seconds s"
-in_chroot /root/run-installed-rig.sh "$seconds" | tee "$chroot_dir/root/rig.out" ||
+in_chroot /root/run-installed-rig.sh "$seconds" "$secure" | tee "$chroot_dir/root/rig.out" ||
   die "the installed rig failed (see above)"
 summary="$(grep -o 'frames=.*' "$chroot_dir/root/rig.out" | head -n1)"
 [[ -n "$summary" ]] || die "the installed rig reported nothing"
 
-log "PASSED: $(basename "$deb") in a fresh $SUITE minbase chroot"
+log "PASSED: $(basename "$deb") in a fresh $SUITE minbase chroot$([[ $secure -eq 1 ]] && echo ', secured')"
 printf '  package size          %s bytes (%s KiB installed)\n' "$deb_bytes" "$installed_kib"
 printf '  debootstrap           %s s\n' "$debootstrap_s"
 printf '  apt-get install       %s s (%s packages installed in the chroot)\n' "$install_s" "$packages_installed"

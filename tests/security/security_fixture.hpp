@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 #include <string>
 #include <vector>
@@ -93,6 +94,77 @@ inline bool copy_pki(const std::string& to) {
   std::filesystem::copy(SharedPki::dir(), to, std::filesystem::copy_options::recursive, error);
   return !error;
 }
+
+// Certificates that expired long ago (2020-01-01 to 2020-01-02), made with `openssl ca`, which
+// takes explicit dates (x509 -req and req -x509 only count days from now). `work` is a scratch
+// directory of the test's. Each returns openssl's complaint, or "" when done.
+namespace expired {
+
+inline std::string ca_config(const std::string& work) {
+  const std::string config = work + "/past-ca.cnf";
+  std::ofstream(config) << "[ca]\ndefault_ca = past\n[past]\ndatabase = " << work
+                        << "/index.txt\nnew_certs_dir = " << work << "\nserial = " << work
+                        << "/serial\ndefault_md = sha256\npolicy = any\n"
+                           "[any]\ncommonName = supplied\norganizationName = optional\n"
+                           "[ca_ext]\nbasicConstraints = critical,CA:TRUE\n"
+                           "keyUsage = critical,keyCertSign,cRLSign,digitalSignature\n";
+  std::ofstream(work + "/index.txt", std::ios::trunc);
+  std::ofstream(work + "/serial", std::ios::trunc) << "01\n";
+  return config;
+}
+
+inline std::string past_dates_error(const RunResult& made) {
+  return made.status == 0 ? "" : "openssl ca failed: " + made.err;
+}
+
+// Replaces NAME's certificate in pki with one of the same key and subject, signed by the
+// identity CA, that has expired.
+inline std::string identity(const std::string& pki, const std::string& name,
+                            const std::string& work) {
+  std::filesystem::create_directories(work);
+  const std::string openssl = on_path("openssl"), csr = work + "/" + name + ".csr";
+  const RunResult request = run({openssl, "req", "-new", "-key", pki + "/" + name + "/key.pem",
+                                 "-subj", "/CN=" + name, "-out", csr});
+  if (request.status != 0) return "openssl req failed: " + request.err;
+  return past_dates_error(
+      run({openssl, "ca", "-config", ca_config(work), "-batch", "-notext", "-cert",
+           pki + "/identity_ca.pem", "-keyfile", pki + "/private/identity_ca.key", "-startdate",
+           "20200101000000Z", "-enddate", "20200102000000Z", "-in", csr, "-out",
+           pki + "/" + name + "/cert.pem"}));
+}
+
+// Replaces the CA of `role` (identity, permissions) with one of the same key and subject that
+// has expired.
+inline std::string ca(const std::string& pki, const std::string& role, const std::string& work) {
+  std::filesystem::create_directories(work);
+  const std::string openssl = on_path("openssl"), csr = work + "/" + role + "_ca.csr";
+  const std::string key = pki + "/private/" + role + "_ca.key";
+  const RunResult request = run(
+      {openssl, "req", "-new", "-key", key, "-subj", "/O=mwd/CN=mwd " + role + " CA", "-out", csr});
+  if (request.status != 0) return "openssl req failed: " + request.err;
+  return past_dates_error(
+      run({openssl, "ca", "-config", ca_config(work), "-batch", "-notext", "-selfsign", "-keyfile",
+           key, "-extensions", "ca_ext", "-startdate", "20200101000000Z", "-enddate",
+           "20200102000000Z", "-in", csr, "-out", pki + "/" + role + "_ca.pem"}));
+}
+
+// Re-issues NAME's certificate (same key and subject, valid now) by the identity CA in pki as it
+// is now: after ca(pki, "identity", ...), a certificate of the expired CA.
+inline std::string reissue(const std::string& pki, const std::string& name,
+                           const std::string& work) {
+  std::filesystem::create_directories(work);
+  const std::string openssl = on_path("openssl"), csr = work + "/" + name + "-now.csr";
+  const RunResult request = run({openssl, "req", "-new", "-key", pki + "/" + name + "/key.pem",
+                                 "-subj", "/CN=" + name, "-out", csr});
+  if (request.status != 0) return "openssl req failed: " + request.err;
+  const RunResult signed_cert =
+      run({openssl, "x509", "-req", "-sha256", "-in", csr, "-CA", pki + "/identity_ca.pem",
+           "-CAkey", pki + "/private/identity_ca.key", "-CAcreateserial", "-CAserial",
+           work + "/now.srl", "-days", "30", "-out", pki + "/" + name + "/cert.pem"});
+  return signed_cert.status == 0 ? "" : "openssl x509 -req failed: " + signed_cert.err;
+}
+
+}  // namespace expired
 
 inline unsigned file_mode(const std::string& path) {
   struct stat info {};

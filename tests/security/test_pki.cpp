@@ -128,5 +128,83 @@ TEST_F(PkiTest, renew_replaces_one_identity_and_nothing_else) {
   EXPECT_NE(unknown.err.find("unknown service 'mwd-nobody'"), std::string::npos) << unknown.err;
 }
 
+TEST_F(PkiTest, issue_makes_a_per_host_identity_with_the_services_permissions) {
+  TempDir dir("mwd-pki-host");
+  const std::string copy = dir.file("pki");
+  ASSERT_TRUE(copy_pki(copy));
+  // WHEN the solver of the host doghouse is issued
+  const RunResult issued =
+      run({on_path("bash"), pki_script(), "issue", copy, "mwd-solver@doghouse"});
+  ASSERT_EQ(issued.status, 0) << issued.err;
+  // THEN it has its own key and certificate, of the identity CA, under its own name
+  const std::string at_host = copy + "/mwd-solver@doghouse";
+  EXPECT_EQ(cert_verify(at_host + "/cert.pem", copy + "/identity_ca.pem").status, 0);
+  EXPECT_EQ(file_mode(at_host + "/key.pem"), 0600u);
+  EXPECT_NE(ChildProcess::read_file(at_host + "/cert.pem"),
+            ChildProcess::read_file(copy + "/mwd-solver/cert.pem"));
+  // AND the solver's permissions, granted to that subject, signed by the permissions CA
+  std::string permissions = ChildProcess::read_file(at_host + "/permissions.xml");
+  EXPECT_NE(permissions.find("<subject_name>CN=mwd-solver@doghouse</subject_name>"),
+            std::string::npos);
+  const std::string solver = ChildProcess::read_file(copy + "/mwd-solver/permissions.xml");
+  const auto rules = [](const std::string& text) {
+    return text.substr(text.find("<allow_rule>"),
+                       text.find("</allow_rule>") - text.find("<allow_rule>"));
+  };
+  EXPECT_EQ(rules(permissions), rules(solver));
+  EXPECT_EQ(smime_verify(at_host + "/permissions.p7s", copy + "/permissions_ca.pem").status, 0);
+  // AND an unknown service or a bad host is refused, naming it
+  const RunResult unknown = run({on_path("bash"), pki_script(), "issue", copy, "mwd-nobody@x"});
+  EXPECT_EQ(unknown.status, 2);
+  EXPECT_NE(unknown.err.find("unknown service 'mwd-nobody'"), std::string::npos) << unknown.err;
+  const RunResult bad_host =
+      run({on_path("bash"), pki_script(), "issue", copy, "mwd-solver@../mwd-gateway"});
+  EXPECT_EQ(bad_host.status, 2);
+  EXPECT_NE(bad_host.err.find("bad host in 'mwd-solver@../mwd-gateway'"), std::string::npos)
+      << bad_host.err;
+}
+
+TEST_F(PkiTest, issue_and_renew_refuse_an_expired_ca) {
+  TempDir dir("mwd-pki-expired");
+  const std::string copy = dir.file("pki");
+  ASSERT_TRUE(copy_pki(copy));
+  ASSERT_EQ(expired::ca(copy, "permissions", dir.file("past")), "");
+  for (const char* command : {"issue", "renew"}) {
+    const std::string name = std::string(command) == "issue" ? "mwd-solver@rig2" : "mwd-solver";
+    const RunResult refused = run({on_path("bash"), pki_script(), command, copy, name});
+    EXPECT_EQ(refused.status, 1) << command;
+    EXPECT_NE(
+        refused.err.find("the permissions CA '" + copy +
+                         "/permissions_ca.pem' has expired (notAfter=Jan  2 00:00:00 2020 GMT)"),
+        std::string::npos)
+        << refused.err;
+  }
+  EXPECT_FALSE(std::filesystem::exists(copy + "/mwd-solver@rig2"));
+}
+
+TEST_F(PkiTest, identities_are_given_to_the_owner_named) {
+  // The services under systemd run as mwd: MWD_PKI_OWNER gives each identity to that user
+  // (here nobody; making files of another user needs root, which the suite runs as).
+  ASSERT_EQ(::geteuid(), 0u) << "this test gives files to another user: run it as root";
+  TempDir dir("mwd-pki-owner");
+  const std::string copy = dir.file("pki");
+  ASSERT_TRUE(copy_pki(copy));
+  const RunResult issued = run({"/usr/bin/env", "MWD_PKI_OWNER=nobody", on_path("bash"),
+                                pki_script(), "issue", copy, "mwd-gateway@office"});
+  ASSERT_EQ(issued.status, 0) << issued.err;
+  struct stat info {};
+  ASSERT_EQ(::stat((copy + "/mwd-gateway@office/key.pem").c_str(), &info), 0);
+  EXPECT_EQ(info.st_uid, 65534u);  // nobody
+  EXPECT_EQ(info.st_mode & 07777u, 0600u);
+  // The CAs' keys stay with who ran it.
+  ASSERT_EQ(::stat((copy + "/private/identity_ca.key").c_str(), &info), 0);
+  EXPECT_EQ(info.st_uid, 0u);
+  const RunResult nobody = run({"/usr/bin/env", "MWD_PKI_OWNER=mwd-no-such-user", on_path("bash"),
+                                pki_script(), "issue", copy, "mwd-gateway@yard"});
+  EXPECT_EQ(nobody.status, 2);
+  EXPECT_NE(nobody.err.find("MWD_PKI_OWNER: no user 'mwd-no-such-user'"), std::string::npos)
+      << nobody.err;
+}
+
 }  // namespace
 }  // namespace mwd::test

@@ -8,52 +8,13 @@
 
 #include <cstring>
 
-#include "loopback_capture.hpp"
-#include "rig_fixture.hpp"
-#include "security_fixture.hpp"
+#include "packet_capture.hpp"
+#include "secure_rig_fixture.hpp"
 
 namespace mwd::test {
 namespace {
 
 using namespace std::chrono_literals;
-
-std::string one_tool(const std::string& id, double inclination_deg) {
-  return "  - id: " + id + "\n    program: [{inclination_deg: " + std::to_string(inclination_deg) +
-         ", azimuth_deg: 120, toolface_deg: 40, hold_s: 60}]\n";
-}
-
-// The gateway reads the solver's kept attitude history on joining, so a solution published
-// before its secured reader matched still reaches the log store.
-std::string gateway_config(const std::string& more_bus_keys) {
-  return "bus:\n  reader_profiles: {mwd/attitude: mwd/attitude.history.reader}" + more_bus_keys +
-         "\n";
-}
-
-class SecureRigTest : public RigTest {
- protected:
-  void SetUp() override {
-    RigTest::SetUp();
-    ASSERT_FALSE(SharedPki::dir().empty()) << SharedPki::error();
-  }
-  // Starts exe secured with the PKI at `pki` (the shared one by default).
-  ChildProcess& start_secure(const std::string& label, const std::string& exe,
-                             std::vector<std::string> args, std::string pki = {}) {
-    args.insert(args.begin(), {"--security-dir", pki.empty() ? SharedPki::dir() : pki});
-    return start(label, exe, std::move(args));
-  }
-  std::string solver_counts(ChildProcess& solver) {
-    const std::string err = solver.err();
-    const auto at = err.find("stopped: ");
-    return at == std::string::npos ? "" : err.substr(at, err.find(',', at) - at);
-  }
-  // A solver run that must be refused: its exit status and log.
-  std::pair<std::optional<int>, std::string> refused_solver(const std::string& pki) {
-    auto& solver = start_secure("refused", "mwd-solver",
-                                {"--ref-field-nt", "50000", "--ref-dip-deg", "60"}, pki);
-    const auto status = solver.wait_for_exit(30s);
-    return {status, solver.err()};
-  }
-};
 
 TEST_F(SecureRigTest, secured_rig_frames_and_logs_every_solution) {
   // GIVEN acquisition, solver and gateway secured, each as itself
@@ -315,7 +276,7 @@ class CaptureTest : public SecureRigTest {
   // logged attitude values in what was captured.
   Seen run_captured(bool secured, const std::string& label) {
     Seen seen;
-    LoopbackCapture capture(domain_id_);
+    PacketCapture capture(domain_id_);
     if (!capture.error().empty()) {
       seen.error = capture.error();
       return seen;

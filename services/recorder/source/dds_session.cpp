@@ -59,6 +59,10 @@ core::Result<std::unique_ptr<DdsSession>> DdsSession::open(
                         "Fast DDS could not start a participant on domain " +
                             std::to_string(config.domain_id) + transport::security_note(config)};
   }
+  if (const std::string secured = transport::security_on_line(config);
+      !secured.empty() && config.logger) {
+    config.logger->info("{}", secured);
+  }
   session->publisher_ = session->participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
   session->subscriber_ = session->participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
   if (session->publisher_ == nullptr || session->subscriber_ == nullptr) {

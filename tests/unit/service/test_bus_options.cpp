@@ -76,13 +76,43 @@ TEST_F(BusConfigTest, rejects_a_bad_security_section_naming_the_key) {
   for (const auto& [yaml, expected] :
        {std::pair{"bus:\n  security: {directory: /x}\n", "security"},
         std::pair{"bus:\n  security: {dir: ''}\n", "svc.yaml: bus.security.dir: empty"},
-        std::pair{"bus:\n  security: /x\n", "svc.yaml: bus.security: must be a map (dir)"}}) {
+        std::pair{"bus:\n  security: /x\n",
+                  "svc.yaml: bus.security: must be a map (dir, identity)"},
+        std::pair{"bus:\n  security: {dir: /x, identity: ''}\n",
+                  "svc.yaml: bus.security.identity: empty"}}) {
     FastDdsBusConfig config;
     const core::Status status = read(yaml, config);
     // THEN each is refused by name, and the config stays unsecured
     EXPECT_EQ(status.code(), core::StatusCode::kInvalidArgument) << yaml;
     EXPECT_NE(status.message().find(expected), std::string::npos) << status.message();
     EXPECT_EQ(config.security_dir, "");
+  }
+}
+
+TEST_F(BusConfigTest, reads_a_per_host_identity) {
+  FastDdsBusConfig config;
+  config.security_identity = "mwd-solver";
+  const core::Status status =
+      read("bus:\n  security: {dir: /etc/mwd/security, identity: mwd-solver@doghouse}\n", config);
+  ASSERT_TRUE(status.ok()) << status.message();
+  EXPECT_EQ(config.security_identity, "mwd-solver@doghouse");
+}
+
+TEST(SecurityIdentityTest, a_service_authenticates_as_itself_or_itself_at_a_host) {
+  EXPECT_TRUE(check_security_identity("mwd-solver", "mwd-solver").ok());
+  EXPECT_TRUE(check_security_identity("mwd-solver", "mwd-solver@doghouse").ok());
+  EXPECT_TRUE(check_security_identity("mwd-solver", "mwd-solver@rig-7.site").ok());
+  // Another service's identity, a path out of the directory, a bad or over-long host, a
+  // control character: each refused, naming the rule.
+  for (const std::string& bad : std::vector<std::string>{
+           "mwd-gateway", "mwd-solverx", "mwd-solver@", "mwd-solver@../mwd-gateway",
+           "mwd-solver@a/b", "mwd-solver@-x", "mwd-solver@" + std::string(64, 'h'),
+           std::string("mwd-solver@a\nb"), std::string("../mwd-solver")}) {
+    const core::Status status = check_security_identity("mwd-solver", bad);
+    EXPECT_EQ(status.code(), core::StatusCode::kInvalidArgument) << bad;
+    EXPECT_NE(status.message().find("must be 'mwd-solver' or 'mwd-solver@HOST'"), std::string::npos)
+        << status.message();
+    EXPECT_EQ(status.message().find('\n'), std::string::npos) << "escaped in the message";
   }
 }
 
@@ -145,6 +175,23 @@ TEST_F(BusConfigTest, flags_refuse_domain_out_of_range_and_missing_file) {
     CLI::App app{"test"};
     add_bus_options(app, config);
     std::vector<std::string> args{"/no/such/profiles.xml", "--qos-file"};
+    EXPECT_THROW(app.parse(args), CLI::ValidationError);
+  }
+}
+
+TEST_F(BusConfigTest, the_identity_flag_takes_the_services_own_per_host_name_only) {
+  FastDdsBusConfig config;
+  {
+    CLI::App app{"a solver", "mwd-solver"};
+    add_bus_options(app, config);
+    std::vector<std::string> args{"mwd-solver@doghouse", "--security-identity"};
+    app.parse(args);
+    EXPECT_EQ(config.security_identity, "mwd-solver@doghouse");
+  }
+  {
+    CLI::App app{"a solver", "mwd-solver"};
+    add_bus_options(app, config);
+    std::vector<std::string> args{"mwd-gateway", "--security-identity"};
     EXPECT_THROW(app.parse(args), CLI::ValidationError);
   }
 }

@@ -1,8 +1,11 @@
 // The bus settings a service takes from its YAML file and its command line.
 #include "mwd/service/bus_options.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <string>
 
+#include "mwd/runtime/peer_text.hpp"
 #include "mwd/runtime/yaml_config.hpp"
 #include "mwd/service/fastdds_log.hpp"
 #include "mwd/transport/fastdds_topics.hpp"
@@ -41,24 +44,56 @@ core::Status read_profile_map(const YAML::Node& section, const std::string& key,
   return {};
 }
 
-// The `security:` map of the bus section: {dir: DIR}.
-core::Status read_security(const YAML::Node& section, std::string& dir, const std::string& where) {
+// The `security:` map of the bus section: {dir: DIR, identity: NAME}.
+core::Status read_security(const YAML::Node& section, transport::FastDdsBusConfig& config,
+                           const std::string& where) {
   const YAML::Node node = section["security"];
   if (!node) return {};
   const std::string at = where + ".security";
   if (!node.IsMap()) {
-    return {core::StatusCode::kInvalidArgument,
-            at + ": must be a map (dir) (line " + std::to_string(node.Mark().line + 1) + ")"};
+    return {core::StatusCode::kInvalidArgument, at + ": must be a map (dir, identity) (line " +
+                                                    std::to_string(node.Mark().line + 1) + ")"};
   }
-  if (auto status = runtime::reject_unknown_keys(node, {"dir"}, at); !status.ok()) return status;
-  std::string parsed;
-  if (auto status = runtime::read_optional(node, "dir", parsed, at); !status.ok()) return status;
-  if (parsed.empty()) return {core::StatusCode::kInvalidArgument, at + ".dir: empty"};
-  dir = std::move(parsed);
+  if (auto status = runtime::reject_unknown_keys(node, {"dir", "identity"}, at); !status.ok()) {
+    return status;
+  }
+  std::string dir, identity;
+  if (auto status = runtime::read_optional(node, "dir", dir, at); !status.ok()) return status;
+  if (auto status = runtime::read_optional(node, "identity", identity, at); !status.ok()) {
+    return status;
+  }
+  if (dir.empty()) return {core::StatusCode::kInvalidArgument, at + ".dir: empty"};
+  if (node["identity"] && identity.empty()) {
+    return {core::StatusCode::kInvalidArgument, at + ".identity: empty"};
+  }
+  config.security_dir = std::move(dir);
+  if (!identity.empty()) config.security_identity = std::move(identity);
   return {};
 }
 
+bool is_host_name(const std::string& host) {
+  if (host.empty() || host.size() > 63 || !std::isalnum(static_cast<unsigned char>(host[0]))) {
+    return false;
+  }
+  return std::all_of(host.begin(), host.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '.';
+  });
+}
+
 }  // namespace
+
+core::Status check_security_identity(const std::string& service, const std::string& identity) {
+  if (identity == service) return {};
+  const std::string prefix = service + "@";
+  if (identity.compare(0, prefix.size(), prefix) == 0 &&
+      is_host_name(identity.substr(prefix.size()))) {
+    return {};
+  }
+  return {core::StatusCode::kInvalidArgument,
+          "security identity '" + runtime::escape_for_log(identity) + "' is not " + service +
+              "'s: it must be '" + service + "' or '" + service +
+              "@HOST' (HOST: letters, digits, '-' and '.', up to 63)"};
+}
 
 core::Status read_bus_config(const YAML::Node& bus_section, FastDdsBusConfig& config,
                              const std::string& where) {
@@ -84,7 +119,7 @@ core::Status read_bus_config(const YAML::Node& bus_section, FastDdsBusConfig& co
                                where),
         read_profile_map(bus_section, "writer_profiles", parsed.writer_profiles, where),
         read_profile_map(bus_section, "reader_profiles", parsed.reader_profiles, where),
-        read_security(bus_section, parsed.security_dir, where)}) {
+        read_security(bus_section, parsed, where)}) {
     if (!status.ok()) return status;
   }
   if (parsed.domain_id < 0 || parsed.domain_id > kMaxDomainId) {
@@ -109,6 +144,15 @@ void add_bus_options(CLI::App& app, FastDdsBusConfig& config) {
                  "DDS Security: the directory made by mwd-pki (docs/SECURITY.md); the service "
                  "authenticates as its own name in it")
       ->check(CLI::ExistingDirectory);
+  app.add_option("--security-identity", config.security_identity,
+                 "DDS Security: the identity to authenticate as, NAME@HOST of mwd-pki issue "
+                 "(default: this executable's name)")
+      ->check(CLI::Validator(
+          [service = app.get_name()](std::string& identity) {
+            const core::Status status = check_security_identity(service, identity);
+            return status.ok() ? std::string() : status.message();
+          },
+          "NAME[@HOST]"));
 }
 
 BusOptions::BusOptions(ServiceApp& app) : cli_(app.cli()) {
@@ -116,14 +160,20 @@ BusOptions::BusOptions(ServiceApp& app) : cli_(app.cli()) {
   config_.participant_name = app.name();
   config_.security_identity = app.name();
   app.add_config_section(
-      [this](const YAML::Node& root, const std::string& path) -> core::Status {
+      [this, name = app.name()](const YAML::Node& root, const std::string& path) -> core::Status {
         if (!root.IsMap() || !root["bus"]) return {};
-        return read_bus_config(root["bus"], config_, path + ".bus");
+        if (auto status = read_bus_config(root["bus"], config_, path + ".bus"); !status.ok()) {
+          return status;
+        }
+        return check_security_identity(name, config_.security_identity);
       },
       [this] {
         if (cli_.count("--domain-id") > 0) config_.domain_id = flags_.domain_id;
         if (cli_.count("--qos-file") > 0) config_.qos_file = flags_.qos_file;
         if (cli_.count("--security-dir") > 0) config_.security_dir = flags_.security_dir;
+        if (cli_.count("--security-identity") > 0) {
+          config_.security_identity = flags_.security_identity;
+        }
       });
   app.on_logger([this](const std::shared_ptr<spdlog::logger>& logger) {
     config_.logger = logger;

@@ -372,6 +372,9 @@ core::Result<std::unique_ptr<MessageBus>> make_fastdds_bus(const FastDdsBusConfi
                             config.participant_profile + "' of " + state->source +
                             security_note(config)};
   }
+  if (const std::string secured = security_on_line(config); !secured.empty()) {
+    state->logger->info("{}", secured);
+  }
   state->publisher = state->participant->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
   state->subscriber = state->participant->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
   if (state->publisher == nullptr || state->subscriber == nullptr) {

@@ -117,4 +117,10 @@ std::string security_note(const FastDdsBusConfig& config) {
          "': Fast DDS's log says what it refused)";
 }
 
+std::string security_on_line(const FastDdsBusConfig& config) {
+  if (config.security_dir.empty()) return "";
+  return "DDS Security on: secured as '" + config.security_identity + "' from '" +
+         config.security_dir + "'";
+}
+
 }  // namespace mwd::transport

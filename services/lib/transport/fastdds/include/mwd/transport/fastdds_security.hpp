@@ -39,4 +39,8 @@ core::Status add_security(const FastDdsBusConfig& config,
 // ("" when not).
 std::string security_note(const FastDdsBusConfig& config);
 
+// The line a secured participant logs once at start, so an operator (and the installed-rig
+// check) sees the rig runs secured, and as whom ("" when not secured).
+std::string security_on_line(const FastDdsBusConfig& config);
+
 }  // namespace mwd::transport

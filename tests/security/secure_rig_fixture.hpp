@@ -1,0 +1,54 @@
+#pragma once
+// The rig's services started secured, for the tests of tests/security: each with its identity of
+// a PKI of mwd-pki (the shared one unless a test passes its own copy), on the test's domain.
+
+#include <chrono>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "rig_fixture.hpp"
+#include "security_fixture.hpp"
+
+namespace mwd::test {
+
+inline std::string one_tool(const std::string& id, double inclination_deg) {
+  return "  - id: " + id + "\n    program: [{inclination_deg: " + std::to_string(inclination_deg) +
+         ", azimuth_deg: 120, toolface_deg: 40, hold_s: 60}]\n";
+}
+
+// The gateway reads the solver's kept attitude history on joining, so a solution published
+// before its secured reader matched still reaches the log store.
+inline std::string gateway_config(const std::string& more_bus_keys) {
+  return "bus:\n  reader_profiles: {mwd/attitude: mwd/attitude.history.reader}" + more_bus_keys +
+         "\n";
+}
+
+class SecureRigTest : public RigTest {
+ protected:
+  void SetUp() override {
+    RigTest::SetUp();
+    ASSERT_FALSE(SharedPki::dir().empty()) << SharedPki::error();
+  }
+  // Starts exe secured with the PKI at `pki` (the shared one by default).
+  ChildProcess& start_secure(const std::string& label, const std::string& exe,
+                             std::vector<std::string> args, std::string pki = {}) {
+    args.insert(args.begin(), {"--security-dir", pki.empty() ? SharedPki::dir() : pki});
+    return start(label, exe, std::move(args));
+  }
+  std::string solver_counts(ChildProcess& solver) {
+    const std::string err = solver.err();
+    const auto at = err.find("stopped: ");
+    return at == std::string::npos ? "" : err.substr(at, err.find(',', at) - at);
+  }
+  // A solver run that must be refused: its exit status and log.
+  std::pair<std::optional<int>, std::string> refused_solver(const std::string& pki) {
+    auto& solver = start_secure("refused", "mwd-solver",
+                                {"--ref-field-nt", "50000", "--ref-dip-deg", "60"}, pki);
+    const auto status = solver.wait_for_exit(std::chrono::seconds(30));
+    return {status, solver.err()};
+  }
+};
+
+}  // namespace mwd::test
