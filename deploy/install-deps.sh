@@ -64,6 +64,7 @@ PACKAGES=(
   busybox-static
   can-utils
   iproute2               # ip link add ... type vcan, in the guest; ip netns for tests/hosts/
+  nftables               # tests/hosts/: random loss on a host link (nft numgen random drop)
   cpio                   # the guest's initramfs
   # survey plots: SVG to PNG (mwd-survey plot)
   librsvg2-bin

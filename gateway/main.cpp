@@ -185,7 +185,7 @@ int main(int argc, char** argv) {
     (*logger)->info("signal {}: stopping", service_app.shutdown().signal_number());
     service.stop();
     (void)service.publish_health();
-    (*logger)->info("at shutdown: {}", service.stats_text());
+    (*logger)->info("at shutdown: {} {}", service.stats_text(), service.gaps_text());
   }
   if (wits) {
     wits->stop();

@@ -303,6 +303,18 @@ std::string GatewayService::stats_text() const {
          " log_pending=" + std::to_string(log.pending);
 }
 
+std::string GatewayService::gaps_text() const {
+  const auto gaps = log_writer_.sequence_gaps();
+  std::uint64_t ranges = 0, missing = 0;
+  for (const auto& [tool, track] : gaps) {
+    ranges += track.gaps.size();
+    for (const messages::SequenceGap& gap : track.gaps) missing += gap.size();
+  }
+  const std::string listed = messages::SequenceGaps::describe_tracks(gaps, kGapRangesReported);
+  return "gaps=" + std::to_string(ranges) + " missing=" + std::to_string(missing) +
+         " gap_ranges=" + (listed.empty() ? "none" : listed);
+}
+
 transport::ServiceHealthMsg GatewayService::health_message() const {
   const GatewayStats s = stats();
   transport::ServiceHealthMsg health;
@@ -313,7 +325,8 @@ transport::ServiceHealthMsg GatewayService::health_message() const {
   health.solutions_published = s.frames_written;
   health.qc_flagged = s.qc_flagged;
   health.unknown_tools = s.other_tools;
-  health.detail = stats_text() + " line=" + config_.line.device + " tool=" + config_.tool_id;
+  health.detail = stats_text() + " " + gaps_text() + " line=" + config_.line.device +
+                  " tool=" + config_.tool_id;
   return health;
 }
 

@@ -170,6 +170,37 @@ void write_tool_summaries(ExportFormat format, const std::vector<log_store::Tool
   out << array.dump(2, ' ', false, ordered_json::error_handler_t::replace) << '\n';
 }
 
+void write_sequence_gaps(ExportFormat format, const std::vector<log_store::StoredSequenceGap>& gaps,
+                         std::ostream& out) {
+  if (format == ExportFormat::kCsv) {
+    out << "tool_id,first_missing,last_missing,missing,t_before_ns,t_after_ns,t_detected_ns,"
+           "t_detected_utc\n";
+    for (const log_store::StoredSequenceGap& g : gaps) {
+      out << common::format_csv_row(
+                 {g.tool_id, std::to_string(g.gap.first), std::to_string(g.gap.last),
+                  std::to_string(g.gap.size()), std::to_string(g.gap.t_before_ns),
+                  std::to_string(g.gap.t_after_ns), std::to_string(g.gap.t_detected_ns),
+                  format_utc(g.gap.t_detected_ns)})
+          << '\n';
+    }
+    return;
+  }
+  ordered_json array = ordered_json::array();
+  for (const log_store::StoredSequenceGap& g : gaps) {
+    ordered_json object;
+    object["tool_id"] = g.tool_id;
+    object["first_missing"] = g.gap.first;
+    object["last_missing"] = g.gap.last;
+    object["missing"] = g.gap.size();
+    object["t_before_ns"] = g.gap.t_before_ns;
+    object["t_after_ns"] = g.gap.t_after_ns;
+    object["t_detected_ns"] = g.gap.t_detected_ns;
+    object["t_detected_utc"] = format_utc(g.gap.t_detected_ns);
+    array.push_back(std::move(object));
+  }
+  out << array.dump(2, ' ', false, ordered_json::error_handler_t::replace) << '\n';
+}
+
 std::string toolface_kind_name(std::uint8_t kind) {
   switch (kind) {
     case 0:

@@ -37,6 +37,11 @@ std::unique_ptr<AttitudeWriter> make_attitude_writer(ExportFormat format, std::o
 void write_tool_summaries(ExportFormat format, const std::vector<log_store::ToolSummary>& tools,
                           std::ostream& out);
 
+// The --gaps listing: tool_id, first_missing, last_missing, missing, t_before_ns, t_after_ns
+// (sample times either side of the gap), t_detected_ns, t_detected_utc.
+void write_sequence_gaps(ExportFormat format, const std::vector<log_store::StoredSequenceGap>& gaps,
+                         std::ostream& out);
+
 // "gravity", "magnetic", or the number of a kind this build does not know.
 std::string toolface_kind_name(std::uint8_t kind);
 

@@ -22,6 +22,9 @@ Rows are ordered by tool, sample time and sequence. Times (--from inclusive, --t
 are ns since the Unix epoch or ISO-8601 UTC, e.g. 2026-12-14T10:00:00Z or 2026-12-14.
 CSV has a header row and an empty cell for an undefined value; JSON is an array of objects
 with null for an undefined value. The store is opened read-only and never created.
+--gaps lists the sequences missing from the log instead: per tool, each range of sequence
+numbers never logged though later ones were, with when it was found (a range filled later
+shrinks or goes; a tool whose numbering restarted is not a gap).
 Config file keys (flags override): log_level, store, format, busy_timeout_ms.)";
 
 const std::vector<mwd::service::ExitCodeNote> kNotes{
@@ -48,6 +51,7 @@ int main(int argc, char** argv) {
   std::optional<std::int64_t> limit;
   std::optional<int> busy_timeout_ms;
   bool list_tools = false;
+  bool list_gaps = false;
 
   app.add_option("store", store_positional, "the log store file")->type_name("FILE");
   app.add_option("--store", store_flag, "the log store file (instead of the positional)")
@@ -66,6 +70,12 @@ int main(int argc, char** argv) {
       ->excludes(from)
       ->excludes(to)
       ->excludes(limit_option);
+  app.add_flag("--gaps", list_gaps,
+               "list the sequences missing from the log, as ranges per tool (or only --tool)")
+      ->excludes(from)
+      ->excludes(to)
+      ->excludes(limit_option)
+      ->excludes("--tools");
   if (auto code = service_app.parse(argc, argv)) return *code;
 
   // Config first; flags given on the command line override it.
@@ -160,6 +170,10 @@ int main(int argc, char** argv) {
       }
       log_export::write_tool_summaries(*format, listed, out);
     }
+  } else if (list_gaps) {
+    auto gaps = store.value()->sequence_gaps(tool_id);
+    status = gaps.status();
+    if (gaps.ok()) log_export::write_sequence_gaps(*format, *gaps, out);
   } else {
     auto writer = log_export::make_attitude_writer(*format, out);
     status = store.value()->for_each(query, [&](const log_store::StoredAttitude& row) {

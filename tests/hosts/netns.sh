@@ -17,11 +17,16 @@
 #                                     the host keeps its address and routes, as with a pulled cable
 #   netns.sh shape OWNER_PID HOST RATE
 #                                     limit the host's link to RATE (tc tbf, e.g. 1mbit) both ways
+#   netns.sh loss OWNER_PID HOST PERCENT
+#                                     drop PERCENT % (0-100) of the frames on the host's link, each
+#                                     way, at random (nftables numgen random; 0 removes the rules)
+#   netns.sh dropped OWNER_PID HOST   print how many frames the loss rules dropped so far
 #   netns.sh check                    exit 1 with the reason if namespaces cannot be made here
 #
 # Namespaces are named mwdh-OWNER_PID-HOST (the bridge: mwdh-OWNER_PID-br), so parallel runs do
 # not collide and a run killed before its cleanup is found and removed by the next `reap`.
-# Needs root and iproute2 (ip, bridge and veth support in the kernel), util-linux (unshare).
+# Needs root and iproute2 (ip, bridge and veth support in the kernel), util-linux (unshare);
+# `loss` needs nftables.
 set -euo pipefail
 
 PREFIX=mwdh
@@ -136,7 +141,42 @@ shape() {
     die "cannot shape host '$2' of owner $1 (tc tbf)"
 }
 
-[[ $# -ge 1 ]] || die "usage: netns.sh up|down|reap|exec|link|shape|check ... (see the header)"
+loss() {
+  [[ $# -eq 3 && "$1" =~ ^[0-9]+$ && "$3" =~ ^[0-9]+$ && "$3" -le 100 ]] ||
+    die "usage: netns.sh loss OWNER_PID HOST PERCENT (0-100)"
+  command -v nft >/dev/null || die "'nft' (nftables, deploy/install-deps.sh) is not installed"
+  local host_ns="$PREFIX-$1-$2" br_ns="$PREFIX-$1-br" ns dev
+  ip netns exec "$host_ns" true 2>/dev/null || die "no host '$2' of owner $1"
+  # At the ingress of each end of the host's veth: into the host (its eth0) and from it into the
+  # switch (its bridge port). Frames vanish on the wire; no sender is told (an output-hook drop
+  # would fail the sender's sendto, which a lost frame does not). This kernel has no egress hook.
+  for ns in "$host_ns" "$br_ns"; do
+    if [[ "$ns" == "$host_ns" ]]; then dev=eth0; else dev="to-$2"; fi
+    ip netns exec "$ns" nft delete table netdev "mwdloss-$2" 2>/dev/null || true
+    [[ "$3" -eq 0 ]] && continue
+    ip netns exec "$ns" nft -f - <<EOF || die "cannot add the loss rules on host '$2' (nft)"
+table netdev mwdloss-$2 {
+  chain ingress {
+    type filter hook ingress device "$dev" priority 0;
+    numgen random mod 100 < $3 counter drop
+  }
+}
+EOF
+  done
+}
+
+dropped() {
+  [[ $# -eq 2 && "$1" =~ ^[0-9]+$ ]] || die "usage: netns.sh dropped OWNER_PID HOST"
+  local ns total=0 n
+  for ns in "$PREFIX-$1-$2" "$PREFIX-$1-br"; do
+    n="$(ip netns exec "$ns" nft list table netdev "mwdloss-$2" 2>/dev/null |
+         sed -nE 's/.* counter packets ([0-9]+) .*/\1/p')"
+    total=$((total + ${n:-0}))
+  done
+  echo "$total"
+}
+
+[[ $# -ge 1 ]] || die "usage: netns.sh up|down|reap|exec|link|shape|loss|dropped|check ... (see the header)"
 command="$1"
 shift
 case "$command" in
@@ -146,6 +186,8 @@ case "$command" in
   exec) exec_on "$@" ;;
   link) link "$@" ;;
   shape) shape "$@" ;;
+  loss) loss "$@" ;;
+  dropped) dropped "$@" ;;
   check) check ;;
   *) die "unknown command '$command'" ;;
 esac

@@ -3,6 +3,7 @@ add_library(mwd_log_store
   source/attitude_rows.cpp
   source/attitudes.cpp
   source/edit_trail.cpp
+  source/gaps.cpp
   source/log_store.cpp
   source/migrations.cpp
   source/stations.cpp

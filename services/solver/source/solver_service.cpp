@@ -119,7 +119,16 @@ std::string SolverService::health_detail() const {
       << " publish_errors=" << c.publish_errors << " invalid_tool_ids=" << c.invalid_tool_ids
       << " reference=" << (reference_.ok() ? reference_->describe() : "invalid")
       << " reference_unavailable=" << c.reference_unavailable
-      << " reference_evaluations=" << c.reference_evaluations;
+      << " reference_evaluations=" << c.reference_evaluations
+      << " sequence_restarts=" << c.sequence_restarts;
+  const std::lock_guard<std::mutex> lock(mutex_);
+  // Which raw sequences never reached the solver, and which it solved but could not publish: a
+  // reader's gap inside these is not the link between the solver and that reader.
+  const std::string raw = raw_gaps_.describe(kRangesReported);
+  const std::string unpublished =
+      messages::SequenceGaps::describe_tracks(unpublished_, kRangesReported);
+  out << " raw_missing=" << raw_gaps_.missing() << " raw_gaps=" << (raw.empty() ? "none" : raw)
+      << " unpublished=" << (unpublished.empty() ? "none" : unpublished);
   return out.str();
 }
 
@@ -180,16 +189,7 @@ void SolverService::on_raw_sample(const transport::RawSampleMsg& sample) {
       return;
     }
     ToolState& tool = tool_state(sample.tool_id);
-    if (tool.last_sequence) {
-      if (sample.sequence <= *tool.last_sequence) {
-        ++counters_.out_of_order;
-        logger_->warn("tool '{}': sequence {} after {} (tool restarted or duplicate)",
-                      sample.tool_id, sample.sequence, *tool.last_sequence);
-      } else {
-        counters_.sequence_gaps += sample.sequence - *tool.last_sequence - 1;
-      }
-    }
-    tool.last_sequence = sample.sequence;
+    track_raw_sequence(sample);
 
     // The sample's own gain converts counts when the tool has no calibration; a gain that is
     // unusable makes the field non-finite, which the core flags.
@@ -254,6 +254,7 @@ void SolverService::on_raw_sample(const transport::RawSampleMsg& sample) {
   } else {
     const std::lock_guard<std::mutex> lock(mutex_);
     ++counters_.publish_errors;
+    add_unpublished(sample.tool_id, sample.sequence);
     logger_->error("tool '{}' sequence {}: attitude not published: {}", sample.tool_id,
                    sample.sequence, status.message());
   }
@@ -268,6 +269,48 @@ void SolverService::on_raw_sample(const transport::RawSampleMsg& sample) {
                     sample.tool_id, station->sample_count, station->attitude.inclination_deg,
                     station->attitude.azimuth_magnetic_deg, station->measured_depth_m);
     }
+  }
+}
+
+void SolverService::track_raw_sequence(const transport::RawSampleMsg& sample) {
+  const messages::SequenceTrack* before = raw_gaps_.track(sample.tool_id);
+  const std::uint64_t last = before ? before->last_sequence : 0;
+  switch (raw_gaps_.observe(sample.tool_id, sample.sequence, sample.t_sample_ns,
+                            runtime::wall_clock_ns())) {
+    case messages::SequenceEvent::kFirst:
+    case messages::SequenceEvent::kNext:
+      break;
+    case messages::SequenceEvent::kGapOpened:
+      counters_.sequence_gaps += sample.sequence - last - 1;
+      logger_->warn("tool '{}': raw samples {}-{} never received", sample.tool_id, last + 1,
+                    sample.sequence - 1);
+      break;
+    case messages::SequenceEvent::kGapFilled:
+      ++counters_.out_of_order;
+      logger_->info("tool '{}': raw sample {} arrived late (its gap shrinks)", sample.tool_id,
+                    sample.sequence);
+      break;
+    case messages::SequenceEvent::kRestart:
+      ++counters_.out_of_order;
+      ++counters_.sequence_restarts;
+      logger_->warn(
+          "tool '{}': sequence {} after {}, sampled later: the tool's numbering restarted",
+          sample.tool_id, sample.sequence, last);
+      break;
+    case messages::SequenceEvent::kDuplicate:
+      ++counters_.out_of_order;
+      logger_->warn("tool '{}': sequence {} after {}, sampled earlier: a duplicate", sample.tool_id,
+                    sample.sequence, last);
+      break;
+  }
+}
+
+void SolverService::add_unpublished(const std::string& tool_id, std::uint64_t sequence) {
+  std::vector<messages::SequenceGap>& ranges = unpublished_[tool_id].gaps;
+  if (!ranges.empty() && ranges.back().last + 1 == sequence) {
+    ranges.back().last = sequence;
+  } else {
+    ranges.push_back({sequence, sequence, 0, 0, runtime::wall_clock_ns()});
   }
 }
 

@@ -1,7 +1,7 @@
 # The log store and mwd-log on real SQLite files.
 mwd_add_unit_test(test_log_store
   SOURCES test_log_store.cpp test_log_store_migrations.cpp test_log_writer.cpp test_log_export.cpp
-    test_survey_edits.cpp
+    test_survey_edits.cpp test_sequence_gaps.cpp
   LIBS mwd::log_store mwd::log_export SQLite::SQLite3 nlohmann_json::nlohmann_json spdlog::spdlog)
 
 # mwd-log as a real process.

@@ -125,6 +125,7 @@ TEST_F(LogStoreTest, a_version_4_store_gains_the_reference_source_column_keeping
   {
     RawDb raw(path_);
     raw.exec(
+        "DROP TABLE sequence_gap; DROP TABLE sequence_track; "
         "ALTER TABLE attitude DROP COLUMN reference_source; "
         "ALTER TABLE survey_station DROP COLUMN reference_source; PRAGMA user_version = 4;");
     raw.exec(
@@ -137,7 +138,7 @@ TEST_F(LogStoreTest, a_version_4_store_gains_the_reference_source_column_keeping
   // WHEN it is opened for writing
   auto store = open_or_fail(path_);
   ASSERT_NE(store, nullptr);
-  // THEN it is at version 5, its rows whole and saying typed
+  // THEN it is at the latest version, its rows whole and saying typed
   EXPECT_EQ(store->schema_version().value(), kLatestSchemaVersion);
   auto rows = store->query({});
   ASSERT_TRUE(rows.ok()) << rows.status().message();

@@ -147,6 +147,46 @@ TEST_F(MwdLogTest, lists_tools_with_counts_and_time_spans) {
   EXPECT_EQ(table.cell(1, "count"), "1");
 }
 
+TEST_F(MwdLogTest, lists_the_missing_sequences_as_ranges_per_tool) {
+  // GIVEN T1 0-9 logged, then 13 and 15 a minute apart each (10-12 and 14 missing)
+  {
+    LogStoreConfig config;
+    config.path = path_;
+    auto store = LogStore::open(config);
+    ASSERT_TRUE(store.ok());
+    ASSERT_TRUE(store.value()
+                    ->append({make_attitude("T1", 13, kT0 + 13 * 60'000'000'000LL),
+                              make_attitude("T1", 15, kT0 + 15 * 60'000'000'000LL)})
+                    .ok());
+  }
+  // WHEN mwd-log lists the gaps, as CSV and as JSON
+  const auto result = mwd_log({path_, "--gaps"});
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const Table table = parse_csv(result.out);
+  // THEN each range is there with its size and the sample times around it
+  ASSERT_EQ(table.rows.size(), 2u) << result.out;
+  EXPECT_EQ(table.cell(0, "tool_id"), "T1");
+  EXPECT_EQ(table.cell(0, "first_missing"), "10");
+  EXPECT_EQ(table.cell(0, "last_missing"), "12");
+  EXPECT_EQ(table.cell(0, "missing"), "3");
+  EXPECT_EQ(table.cell(0, "t_before_ns"), std::to_string(kT0 + 9 * 60'000'000'000LL));
+  EXPECT_EQ(table.cell(0, "t_after_ns"), std::to_string(kT0 + 13 * 60'000'000'000LL));
+  EXPECT_EQ(table.cell(1, "first_missing"), "14");
+  EXPECT_EQ(table.cell(1, "last_missing"), "14");
+  EXPECT_EQ(table.cell(1, "t_detected_utc").substr(0, 2), "20") << table.cell(1, "t_detected_utc");
+  const auto json = mwd_log({path_, "--gaps", "--tool", "T1", "--format", "json"});
+  ASSERT_EQ(json.exit_code, 0) << json.err;
+  const auto parsed = nlohmann::json::parse(json.out);
+  ASSERT_EQ(parsed.size(), 2u);
+  EXPECT_EQ(parsed[1]["first_missing"], 14);
+  EXPECT_EQ(parsed[1]["missing"], 1);
+  // AND a tool without gaps lists none; --gaps with a time range is refused
+  const auto none = mwd_log({path_, "--gaps", "--tool", "T2"});
+  ASSERT_EQ(none.exit_code, 0) << none.err;
+  EXPECT_EQ(parse_csv(none.out).rows.size(), 0u);
+  EXPECT_EQ(mwd_log({path_, "--gaps", "--from", "2026-12-14"}).exit_code, 2);
+}
+
 TEST_F(MwdLogTest, reads_committed_rows_while_a_writer_holds_the_lock) {
   // GIVEN another connection in the middle of a write transaction (WAL: readers go on)
   RawDb writer(path_);

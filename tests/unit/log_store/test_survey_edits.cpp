@@ -129,6 +129,7 @@ TEST_F(SurveyEditsTest, migration_to_version_4_keeps_earlier_stations_without_de
   {
     RawDb raw(path);
     raw.exec(
+        "DROP TABLE sequence_gap; DROP TABLE sequence_track; "
         "DROP TABLE survey_station_edit; DROP INDEX survey_station_once; "
         "ALTER TABLE attitude DROP COLUMN reference_source; "
         "ALTER TABLE survey_station DROP COLUMN reference_source; "

@@ -266,6 +266,39 @@ TEST_F(SolverServiceTest, counts_sequence_gaps_and_reports_health_on_stop) {
   EXPECT_EQ(last.samples_received, 5u);
   EXPECT_EQ(last.solutions_published, 5u);
   EXPECT_NE(last.detail.find("sequence_gaps=3"), std::string::npos);
+  // AND the raw sequences never received are reported as a range, shrunk by the late sample 2
+  EXPECT_NE(last.detail.find(" raw_missing=2 raw_gaps=tool-1:3-4 unpublished=none"),
+            std::string::npos)
+      << last.detail;
+}
+
+TEST_F(SolverServiceTest, a_tool_numbering_again_from_zero_is_a_restart_not_a_gap) {
+  // GIVEN a tool that sent sequences 0..9, then 14 (4 lost)
+  auto service = start_service();
+  mwd::core::SensorSimulator sim({}, {});
+  for (std::uint64_t seq = 0; seq < 10; ++seq) {
+    publish(make_sample("tool-1", seq, sim.sample({30.0, 10.0, 0.0}), 1300.0));
+  }
+  publish(make_sample("tool-1", 14, sim.sample({30.0, 10.0, 0.0}), 1300.0));
+  // WHEN its acquisition restarts and numbers from 0 again, sampling later than before
+  for (std::uint64_t seq = 0; seq < 3; ++seq) {
+    auto sample = make_sample("tool-1", seq, sim.sample({30.0, 10.0, 0.0}), 1300.0);
+    sample.t_sample_ns += 1'000'000'000;
+    publish(sample);
+  }
+  // AND a sample of the first run arrives twice
+  publish(make_sample("tool-1", 5, sim.sample({30.0, 10.0, 0.0}), 1300.0));
+  service->stop();
+  // THEN the restart opens no gap: only 10-13 are missing; the duplicate is counted
+  const auto counters = service->counters();
+  EXPECT_EQ(counters.sequence_gaps, 4u);
+  EXPECT_EQ(counters.sequence_restarts, 1u);
+  EXPECT_EQ(counters.out_of_order, 2u);
+  ASSERT_FALSE(health_.messages.empty());
+  EXPECT_NE(health_.messages.back().detail.find(" raw_missing=4 raw_gaps=tool-1:10-13 "),
+            std::string::npos)
+      << health_.messages.back().detail;
+  EXPECT_EQ(attitudes_.messages.size(), 15u);  // every sample received is solved and published
 }
 
 }  // namespace

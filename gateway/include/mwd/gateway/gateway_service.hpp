@@ -101,6 +101,11 @@ class GatewayService {
   core::Status publish_health();
   // A one-line summary of the counters, for the log.
   std::string stats_text() const;
+  // The log store's open sequence gaps: "gaps=<ranges> missing=<sequences> gap_ranges=<list>",
+  // the list as "tool-1:600-899,1200;tool-2:5-9" (at most kGapRangesReported ranges, then
+  // ";...(+N)"), or "none".
+  std::string gaps_text() const;
+  static constexpr std::size_t kGapRangesReported = 20;
   // The interval frames are paced to.
   std::chrono::nanoseconds frame_interval() const { return interval_; }
 

@@ -2,6 +2,8 @@
 
 #include <sqlite3.h>
 
+#include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -26,6 +28,19 @@ core::Status LogStore::append(const std::vector<messages::AttitudeMsg>& batch) {
   const std::string what = "writing " + std::to_string(batch.size()) + " attitudes to " + path_;
   if (auto s = detail::exec(db_, "BEGIN IMMEDIATE", what); !s.ok()) return s;
   const std::int64_t t_logged_ns = wall_clock_ns();
+  // The tracker as it was before this batch, per tool touched: restored if the batch fails, so
+  // that the retried batch is seen afresh.
+  std::map<std::string, std::optional<messages::SequenceTrack>> before;
+  std::map<std::string, bool> gaps_changed;  // per tool touched: whether its gaps changed
+  const auto restore = [&] {
+    for (auto& [tool, track] : before) {
+      if (track) {
+        tracker_.restore(tool, std::move(*track));
+      } else {
+        tracker_.forget(tool);
+      }
+    }
+  };
   sqlite3_stmt* s = insert_attitude_;
   for (const messages::AttitudeMsg& a : batch) {
     sqlite3_reset(s);
@@ -39,13 +54,33 @@ core::Status LogStore::append(const std::vector<messages::AttitudeMsg>& batch) {
       core::Status status = detail::sqlite_error(db_, rc, what);
       sqlite3_reset(s);
       rollback_if_open(db_);
+      restore();
       return status;
     }
+    // A row already logged (the same solution again) was ignored and says nothing new.
+    if (sqlite3_changes(db_) == 0) continue;
+    if (auto [it, added] = before.try_emplace(a.tool_id); added) {
+      if (const messages::SequenceTrack* track = tracker_.track(a.tool_id)) it->second = *track;
+    }
+    const messages::SequenceEvent event =
+        tracker_.observe(a.tool_id, a.sequence, a.t_sample_ns, t_logged_ns);
+    bool& changed = gaps_changed[a.tool_id];
+    changed = changed || event == messages::SequenceEvent::kGapOpened ||
+              event == messages::SequenceEvent::kGapFilled;
   }
   sqlite3_reset(s);
-  if (auto status = detail::exec(db_, "COMMIT", what); !status.ok()) {
+  core::Status status = store_tracks(gaps_changed);
+  if (status.ok()) status = detail::exec(db_, "COMMIT", what);
+  if (!status.ok()) {
     rollback_if_open(db_);
+    restore();
     return status;
+  }
+  for (const auto& [tool, changed] : gaps_changed) {
+    if (changed) {
+      ++gap_revision_;
+      break;
+    }
   }
   return {};
 }

@@ -106,6 +106,7 @@ core::Result<std::unique_ptr<LogStore>> LogStore::open(const LogStoreConfig& con
     auto statement = detail::prepare(store->db_, sql);
     if (!statement.ok()) return statement.status();
     store->insert_attitude_ = std::move(statement).value().release();
+    if (auto s = store->load_gap_tracker(); !s.ok()) return s;
   }
   return core::Result<std::unique_ptr<LogStore>>(std::move(store));
 }

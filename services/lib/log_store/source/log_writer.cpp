@@ -16,7 +16,17 @@ LogWriter::LogWriter(std::unique_ptr<LogStore> store, LogWriterConfig config,
         return config;
       }()),
       logger_(logger ? std::move(logger) : spdlog::default_logger()),
-      thread_([this] { run(); }) {}
+      thread_([this] { run(); }) {
+  // The gaps the store already had (the thread only looks at them after a write).
+  std::lock_guard<std::mutex> lock(mutex_);
+  for (const auto& [tool, track] : store_->gap_tracker().tracks()) {
+    if (!track.gaps.empty()) gaps_.emplace(tool, track);
+  }
+  if (!gaps_.empty()) {
+    logger_->warn("log store {}: sequences missing: {}", store_->path(),
+                  messages::SequenceGaps::describe_tracks(gaps_, 20));
+  }
+}
 
 LogWriter::~LogWriter() {
   {
@@ -46,6 +56,59 @@ void LogWriter::enqueue(const messages::SurveyStationMsg& station) {
     ++enqueued_;
   }
   work_cv_.notify_one();  // stations are rare and wanted at once
+}
+
+std::map<std::string, messages::SequenceTrack> LogWriter::sequence_gaps() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return gaps_;
+}
+
+namespace {
+
+std::string range_text(const std::string& tool, const messages::SequenceGap& gap) {
+  return "tool " + tool + " sequences " + std::to_string(gap.first) + "-" +
+         std::to_string(gap.last) + " (" + std::to_string(gap.size()) + ")";
+}
+
+bool holds(const std::map<std::string, messages::SequenceTrack>& tracks, const std::string& tool,
+           const messages::SequenceGap& gap) {
+  const auto found = tracks.find(tool);
+  if (found == tracks.end()) return false;
+  for (const messages::SequenceGap& g : found->second.gaps) {
+    if (g.first == gap.first && g.last == gap.last) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+void LogWriter::take_gaps() {
+  std::map<std::string, messages::SequenceTrack> now;
+  for (const auto& [tool, track] : store_->gap_tracker().tracks()) {
+    if (!track.gaps.empty()) now.emplace(tool, track);
+  }
+  std::map<std::string, messages::SequenceTrack> was;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    was = gaps_;
+  }
+  for (const auto& [tool, track] : now) {
+    for (const messages::SequenceGap& gap : track.gaps) {
+      if (!holds(was, tool, gap)) {
+        logger_->warn("log store {}: {} missing", store_->path(), range_text(tool, gap));
+      }
+    }
+  }
+  for (const auto& [tool, track] : was) {
+    for (const messages::SequenceGap& gap : track.gaps) {
+      if (!holds(now, tool, gap)) {
+        logger_->info("log store {}: {} no longer missing as such (filled, wholly or in part)",
+                      store_->path(), range_text(tool, gap));
+      }
+    }
+  }
+  std::lock_guard<std::mutex> lock(mutex_);
+  gaps_ = std::move(now);
 }
 
 LogWriterStats LogWriter::stats() const {
@@ -90,6 +153,10 @@ core::Status LogWriter::write(Batch& batch, std::unique_lock<std::mutex>& lock) 
   if (!batch.attitudes.empty()) {
     lock.unlock();
     const core::Status status = store_->append(batch.attitudes);
+    if (status.ok() && store_->gap_revision() != gap_revision_) {
+      gap_revision_ = store_->gap_revision();
+      take_gaps();
+    }
     lock.lock();
     if (!status.ok()) return status;
     written_ += batch.attitudes.size();

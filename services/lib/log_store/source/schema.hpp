@@ -15,7 +15,7 @@ struct Migration {
   const char* sql;
 };
 
-inline constexpr std::array<Migration, 5> kMigrations{{
+inline constexpr std::array<Migration, 6> kMigrations{{
     {1, "attitude table",
      R"sql(
 CREATE TABLE attitude (
@@ -107,6 +107,42 @@ CREATE INDEX survey_station_edit_station ON survey_station_edit (station_id);
      R"sql(
 ALTER TABLE attitude ADD COLUMN reference_source TEXT NOT NULL DEFAULT 'typed';
 ALTER TABLE survey_station ADD COLUMN reference_source TEXT NOT NULL DEFAULT 'typed';
+)sql"},
+    // Sequences missing in the log, as ranges per tool (filled ones shrink or go), and each tool's
+    // last sequence, so that a reopened store goes on where it was. The gaps already in older rows
+    // are found as a reader would have: per tool in sample-time order, a jump forward.
+    {6, "sequence gaps",
+     R"sql(
+CREATE TABLE sequence_track (
+  tool_id TEXT PRIMARY KEY,
+  last_sequence INTEGER NOT NULL,
+  last_t_sample_ns INTEGER NOT NULL
+);
+CREATE TABLE sequence_gap (
+  id INTEGER PRIMARY KEY,
+  tool_id TEXT NOT NULL,
+  first_missing INTEGER NOT NULL,
+  last_missing INTEGER NOT NULL,
+  t_before_ns INTEGER NOT NULL,
+  t_after_ns INTEGER NOT NULL,
+  t_detected_ns INTEGER NOT NULL
+);
+CREATE INDEX sequence_gap_tool ON sequence_gap (tool_id, t_before_ns);
+INSERT INTO sequence_gap (tool_id, first_missing, last_missing, t_before_ns, t_after_ns,
+                          t_detected_ns)
+  SELECT tool_id, sequence + 1, next_sequence - 1, t_sample_ns, next_t_sample_ns, next_t_logged_ns
+  FROM (SELECT tool_id, sequence, t_sample_ns,
+               lead(sequence) OVER w AS next_sequence,
+               lead(t_sample_ns) OVER w AS next_t_sample_ns,
+               lead(t_logged_ns) OVER w AS next_t_logged_ns
+        FROM attitude WINDOW w AS (PARTITION BY tool_id ORDER BY t_sample_ns, sequence, id))
+  WHERE next_sequence > sequence + 1;
+INSERT INTO sequence_track (tool_id, last_sequence, last_t_sample_ns)
+  SELECT tool_id, sequence, t_sample_ns
+  FROM (SELECT tool_id, sequence, t_sample_ns, row_number() OVER (PARTITION BY tool_id
+               ORDER BY t_sample_ns DESC, sequence DESC, id DESC) AS newest
+        FROM attitude)
+  WHERE newest = 1;
 )sql"},
 }};
 

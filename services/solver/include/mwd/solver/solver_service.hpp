@@ -27,6 +27,7 @@
 #include "mwd/core/attitude_solver.hpp"
 #include "mwd/core/mag_calibration.hpp"
 #include "mwd/core/survey_detector.hpp"
+#include "mwd/messages/sequence_gaps.hpp"
 #include "mwd/solver/message_conversion.hpp"
 #include "mwd/transport/message_bus.hpp"
 
@@ -59,10 +60,11 @@ struct SolverCounters {
   std::uint64_t samples_received = 0;
   std::uint64_t samples_rejected = 0;  // invalid readings: attitude published, angles undefined
   std::uint64_t solutions_published = 0;
-  std::uint64_t qc_flagged = 0;     // solutions with a field, dip or hemisphere flag
-  std::uint64_t unknown_tools = 0;  // samples of tools not served
-  std::uint64_t sequence_gaps = 0;  // samples missing between consecutive sequence numbers
-  std::uint64_t out_of_order = 0;   // a sequence number not above the tool's last one
+  std::uint64_t qc_flagged = 0;         // solutions with a field, dip or hemisphere flag
+  std::uint64_t unknown_tools = 0;      // samples of tools not served
+  std::uint64_t sequence_gaps = 0;      // samples skipped between consecutive sequence numbers
+  std::uint64_t out_of_order = 0;       // a sequence number not above the tool's last one
+  std::uint64_t sequence_restarts = 0;  // of those, a tool's numbering starting again
   std::uint64_t survey_stations = 0;
   std::uint64_t calibrations_applied = 0;
   std::uint64_t calibrations_refused = 0;
@@ -104,7 +106,6 @@ class SolverService {
     core::ToolfaceSelector selector;
     core::StaticSurveyDetector detector;
     std::optional<core::MagCalibration> calibration;
-    std::optional<std::uint64_t> last_sequence;
     common::DailyReference reference;
   };
 
@@ -115,6 +116,11 @@ class SolverService {
   static constexpr std::uint64_t kInvalidToolIdsLogged = 10;
   void publish_health();
   void health_loop();
+  // With mutex_ held: a raw sample's sequence into raw_gaps_ (counted, logged); an attitude that
+  // could not be published into unpublished_.
+  void track_raw_sequence(const transport::RawSampleMsg& sample);
+  void add_unpublished(const std::string& tool_id, std::uint64_t sequence);
+  static constexpr std::size_t kRangesReported = 20;
 
   transport::MessageBus& bus_;
   const SolverServiceConfig config_;
@@ -129,8 +135,10 @@ class SolverService {
   std::unique_ptr<transport::Subscription> sample_subscription_;
   std::unique_ptr<transport::Subscription> depth_subscription_;
 
-  mutable std::mutex mutex_;  // guards tools_, counters_, unknown_logged_
+  mutable std::mutex mutex_;  // guards tools_, counters_, unknown_logged_, the gaps below
   std::map<std::string, ToolState> tools_;
+  messages::SequenceGaps raw_gaps_;  // raw sequences never received, per tool
+  std::map<std::string, messages::SequenceTrack> unpublished_;  // attitudes not published
   std::set<std::string> unknown_logged_;
   SolverCounters counters_;
   std::optional<transport::RigDepthMsg> depth_;  // the newest of config_.well_id

@@ -16,6 +16,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -23,6 +24,7 @@
 
 #include "mwd/core/status.hpp"
 #include "mwd/messages/messages.hpp"
+#include "mwd/messages/sequence_gaps.hpp"
 
 struct sqlite3;
 struct sqlite3_stmt;
@@ -31,8 +33,9 @@ namespace mwd::log_store {
 
 // The schema this build writes. Version 1: the attitude table and its (tool_id, t_sample_ns)
 // index. Version 2: the survey_station table. Version 3: one row per solution. Version 4:
-// survey depth, exclusion and the edit trail. Version 5: each row's reference_source.
-inline constexpr int kLatestSchemaVersion = 5;
+// survey depth, exclusion and the edit trail. Version 5: each row's reference_source. Version 6:
+// the sequence gaps (sequence_gap) and each tool's last sequence (sequence_track).
+inline constexpr int kLatestSchemaVersion = 6;
 
 struct LogStoreConfig {
   std::string path;
@@ -71,6 +74,13 @@ struct SurveyStationEdit {
   std::string reason;
 };
 
+// Sequences of a tool missing from the log: never logged, though later ones were (see
+// messages::SequenceGaps for what counts as missing, as filled, as a restart).
+struct StoredSequenceGap {
+  std::string tool_id;
+  messages::SequenceGap gap;
+};
+
 // What the store holds for one tool.
 struct ToolSummary {
   std::string tool_id;
@@ -92,7 +102,8 @@ class LogStore {
   // Writes the whole batch in one transaction, each row stamped with the same wall-clock time;
   // on failure nothing of it is written. Undefined (NaN) values are stored as NULL. Sequence
   // numbers are stored as their 64-bit pattern (values above 2^63 read back exactly but sort
-  // as negative).
+  // as negative). In the same transaction each tool's sequence gaps are kept up to date: a
+  // sequence skipped opens a gap, a late one fills it (messages::SequenceGaps).
   core::Status append(const std::vector<messages::AttitudeMsg>& batch);
   // A station already stored (same tool, t_first_ns and t_last_ns) is not stored again.
   core::Status append_survey_station(const messages::SurveyStationMsg& station);
@@ -130,6 +141,15 @@ class LogStore {
   core::Result<std::vector<ToolSummary>> tool_summaries() const;
   core::Result<std::vector<std::string>> tools() const;
 
+  // The open gaps (of one tool, or all when tool_id is empty), ordered by tool and sample time.
+  // A read-only store older than version 6 has no gap table: its gaps are found in its rows as
+  // the migration to version 6 would find them.
+  core::Result<std::vector<StoredSequenceGap>> sequence_gaps(const std::string& tool_id = {}) const;
+  // The writer's view of the same (kept in memory, updated by append), and a number that changes
+  // whenever a gap opens, shrinks or goes.
+  const messages::SequenceGaps& gap_tracker() const { return tracker_; }
+  std::uint64_t gap_revision() const { return gap_revision_; }
+
   core::Result<int> schema_version() const;
   const std::string& path() const { return path_; }
   bool read_only() const { return read_only_; }
@@ -143,10 +163,18 @@ class LogStore {
                                    const std::function<int(sqlite3_stmt*)>& bind_new,
                                    const std::string& new_value, const std::string& reason);
 
+  // Loads the tracker from sequence_track and sequence_gap (a writable store, on open).
+  core::Status load_gap_tracker();
+  // Writes the track of each tool given, and its gaps where marked true (inside append's
+  // transaction).
+  core::Status store_tracks(const std::map<std::string, bool>& tools);
+
   sqlite3* db_ = nullptr;
   sqlite3_stmt* insert_attitude_ = nullptr;  // prepared once, reused by every append
   std::string path_;
   bool read_only_ = false;
+  messages::SequenceGaps tracker_;
+  std::uint64_t gap_revision_ = 0;
 };
 
 }  // namespace mwd::log_store

@@ -16,8 +16,10 @@
 #include <cstddef>
 #include <cstdint>
 #include <deque>
+#include <map>
 #include <memory>
 #include <mutex>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -61,6 +63,9 @@ class LogWriter {
   void enqueue(const messages::SurveyStationMsg& station);
 
   LogWriterStats stats() const;
+  // The store's open sequence gaps as of the last write, per tool that has any (a gap that opens,
+  // shrinks or goes is also logged: a warning when sequences go missing, info when filled).
+  std::map<std::string, messages::SequenceTrack> sequence_gaps() const;
 
   // Waits until everything enqueued before the call is written (however long that takes).
   void flush();
@@ -77,6 +82,8 @@ class LogWriter {
   void take_batch(std::unique_lock<std::mutex>& lock, Batch& batch);
   // Writes what the batch holds, removing what was written; the first failure stops it.
   core::Status write(Batch& batch, std::unique_lock<std::mutex>& lock);
+  // After a write that changed the store's gaps: logs what changed and takes the new view.
+  void take_gaps();
   // Rate-limited: the first failure of a run, then at most one line per error_log_interval.
   void report_failure(const core::Status& status, std::uint64_t consecutive, std::uint64_t pending);
 
@@ -93,10 +100,12 @@ class LogWriter {
   std::uint64_t written_ = 0;
   std::uint64_t write_errors_ = 0;
   std::uint64_t flush_target_ = 0;  // a flush() waits until written_ reaches it
+  std::map<std::string, messages::SequenceTrack> gaps_;  // tools with gaps only
   bool stop_ = false;
   // Touched by the writer thread only.
   std::chrono::steady_clock::time_point last_error_log_{};
   std::uint64_t errors_since_log_ = 0;
+  std::uint64_t gap_revision_ = 0;
 
   std::thread thread_;  // last: starts after everything above is initialized
 };
