@@ -97,6 +97,8 @@ void SolverService::stop() {
   const SolverCounters c = counters();
   logger_->info("stopped: {} samples received, {} solutions, {} rejected, {} unknown-tool samples",
                 c.samples_received, c.solutions_published, c.samples_rejected, c.unknown_tools);
+  const std::string detail = health_detail();
+  logger_->info("at stop:{}", detail.substr(detail.find(" raw_missing=")));
 }
 
 SolverCounters SolverService::counters() const {

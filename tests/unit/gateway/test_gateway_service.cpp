@@ -210,5 +210,25 @@ TEST_F(GatewayServiceTest, a_stalled_line_resumes_with_the_newest_frame_not_a_ba
               static_cast<unsigned long long>(written_before), drained.size());
 }
 
+TEST_F(GatewayServiceTest, the_health_report_names_the_missing_sequences_of_each_tool) {
+  start();
+  // GIVEN tool-1's attitudes 1-3 and 8-9 (4-7 lost before the gateway), tool-2's 1 and 3
+  for (std::uint64_t s : {1u, 2u, 3u, 8u, 9u}) publish(attitude("tool-1", s, 10.0, 20.0, 30.0));
+  for (std::uint64_t s : {1u, 3u}) publish(attitude("tool-2", s, 10.0, 20.0, 30.0));
+  // WHEN they are in the log store
+  ASSERT_EQ(logged().size(), 7u);
+  // THEN the health report's detail gives the ranges per tool, as the log store holds them
+  const std::string detail = service_->health_message().detail;
+  EXPECT_NE(detail.find(" gaps=2 missing=5 gap_ranges=tool-1:4-7;tool-2:2 "), std::string::npos)
+      << detail;
+  // AND a late attitude 5 splits tool-1's gap; tool-2's 2 closes its own
+  publish(attitude("tool-1", 5, 10.0, 20.0, 30.0));
+  publish(attitude("tool-2", 2, 10.0, 20.0, 30.0));
+  ASSERT_EQ(logged().size(), 9u);
+  EXPECT_NE(service_->health_message().detail.find(" gaps=2 missing=3 gap_ranges=tool-1:4,6-7 "),
+            std::string::npos)
+      << service_->health_message().detail;
+}
+
 }  // namespace
 }  // namespace mwd::gateway
