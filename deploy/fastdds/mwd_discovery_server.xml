@@ -60,6 +60,9 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
       </qos>
+      <!-- A heartbeat every 100 ms, not Fast DDS's 3 s: a reader on a lossy link asks for
+           what it missed at once (at 30 % loss the 3 s default stalls the stream). -->
+      <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
     </data_writer>
     <data_reader profile_name="mwd/raw_sample.reader">
       <topic>
@@ -84,6 +87,9 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
+      <!-- A heartbeat every 100 ms, not Fast DDS's 3 s: a reader on a lossy link asks for
+           what it missed at once (at 30 % loss the 3 s default stalls the stream). -->
+      <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
     </data_writer>
     <data_reader profile_name="mwd/attitude.reader">
       <topic>
@@ -149,6 +155,9 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
+      <!-- A heartbeat every 100 ms, not Fast DDS's 3 s: a reader on a lossy link asks for
+           what it missed at once (at 30 % loss the 3 s default stalls the stream). -->
+      <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
     </data_writer>
     <data_reader profile_name="mwd/survey_station.reader">
       <topic>

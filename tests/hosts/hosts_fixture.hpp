@@ -56,6 +56,22 @@ class Hosts {
     return run_process({netns_script(), "shape", std::to_string(getpid()), host, rate}).exit_code ==
            0;
   }
+  // Drops `percent` % of the frames each way on the host's link at random (0: none again).
+  bool loss(const std::string& host, int percent) const {
+    return run_process(
+               {netns_script(), "loss", std::to_string(getpid()), host, std::to_string(percent)})
+               .exit_code == 0;
+  }
+  // How many frames the loss rules of `host` dropped so far (-1: unknown).
+  long long dropped(const std::string& host) const {
+    const ProcessResult r =
+        run_process({netns_script(), "dropped", std::to_string(getpid()), host});
+    try {
+      return r.exit_code == 0 ? std::stoll(r.out) : -1;
+    } catch (const std::exception&) {
+      return -1;
+    }
+  }
   // argv run on `host` (its network namespace, private /dev/shm).
   std::vector<std::string> on(const std::string& host, const std::vector<std::string>& argv) const {
     std::vector<std::string> out{netns_script(), "exec", hosts_.at(host).first};
