@@ -152,7 +152,7 @@ void LogWriter::take_batch(std::unique_lock<std::mutex>& lock, Batch& batch) {
 core::Status LogWriter::write(Batch& batch, std::unique_lock<std::mutex>& lock) {
   if (!batch.attitudes.empty()) {
     lock.unlock();
-    const core::Status status = store_->append(batch.attitudes);
+    core::Status status = store_->append(batch.attitudes);
     if (status.ok() && store_->gap_revision() != gap_revision_) {
       gap_revision_ = store_->gap_revision();
       take_gaps();
@@ -165,7 +165,7 @@ core::Status LogWriter::write(Batch& batch, std::unique_lock<std::mutex>& lock) 
   }
   while (!batch.stations.empty()) {
     lock.unlock();
-    const core::Status status = store_->append_survey_station(batch.stations.front());
+    core::Status status = store_->append_survey_station(batch.stations.front());
     lock.lock();
     if (!status.ok()) return status;
     batch.stations.pop_front();
