@@ -103,7 +103,9 @@ class LogStore {
   // on failure nothing of it is written. Undefined (NaN) values are stored as NULL. Sequence
   // numbers are stored as their 64-bit pattern (values above 2^63 read back exactly but sort
   // as negative). In the same transaction each tool's sequence gaps are kept up to date: a
-  // sequence skipped opens a gap, a late one fills it (messages::SequenceGaps).
+  // sequence skipped opens a gap, a late one fills it (messages::SequenceGaps). The tracker lives
+  // in this connection, loaded on open: one process appends attitudes to a file at a time (the
+  // gateway), as the rig runs it.
   core::Status append(const std::vector<messages::AttitudeMsg>& batch);
   // A station already stored (same tool, t_first_ns and t_last_ns) is not stored again.
   core::Status append_survey_station(const messages::SurveyStationMsg& station);
