@@ -105,6 +105,9 @@ int main(int argc, char** argv) {
   }
   if (health_interval_ms) config.health_interval = std::chrono::milliseconds{*health_interval_ms};
   if (auto s = gateway::check_gateway_config(config); !s.ok()) return fail(s.message());
+  // A hot-standby solver: what the reader dropped while the dead owner still counted as alive
+  // is in the new owner's history.
+  config.gateway.catch_up_owner_changes = bus_config.exclusive_ownership;
 
   auto logger = service_app.make_logger(config.log_level);
   if (!logger.ok()) return fail(logger.status().message());

@@ -261,5 +261,146 @@
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
     </data_reader>
+    <!-- A rig with a hot-standby solver (bus: ownership: exclusive on every participant;
+         docs/RIG.md): the solver's topics mwd/attitude and mwd/survey_station with EXCLUSIVE
+         ownership, so every reader takes each tool's samples from one solver, the strongest
+         alive (solver: ownership_strength). The bus names these "T.exclusive.X" for the
+         profile "T.X" of an ordinary rig; the rest of each profile is the same. Liveliness
+         MANUAL_BY_TOPIC (Fast DDS 2.9 asserts AUTOMATIC liveliness across participants, its
+         issue 4373, so a dead solver's writer could look alive): the writer asserts
+         with each write and every 10 ms between; a reader that hears nothing of the owner for
+         the 50 ms lease takes the next solver's samples. The deadline (500 ms per tool, longer
+         than the slowest tool's sample period) hands a tool over when its owner stops writing
+         it but lives. -->
+    <data_writer profile_name="mwd/attitude.exclusive.writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>500</depth></historyQos>
+        <resourceLimitsQos><max_instances>1000</max_instances><max_samples_per_instance>500</max_samples_per_instance><max_samples>500000</max_samples></resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <ownership><kind>EXCLUSIVE</kind></ownership>
+        <liveliness>
+          <kind>MANUAL_BY_TOPIC</kind>
+          <lease_duration><sec>0</sec><nanosec>50000000</nanosec></lease_duration>
+          <announcement_period><sec>0</sec><nanosec>10000000</nanosec></announcement_period>
+        </liveliness>
+        <deadline><period><sec>0</sec><nanosec>500000000</nanosec></period></deadline>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="mwd/attitude.exclusive.reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>100</depth></historyQos>
+        <resourceLimitsQos><max_instances>1000</max_instances><max_samples_per_instance>100</max_samples_per_instance><max_samples>100000</max_samples></resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <ownership><kind>EXCLUSIVE</kind></ownership>
+        <liveliness>
+          <kind>MANUAL_BY_TOPIC</kind>
+          <lease_duration><sec>0</sec><nanosec>50000000</nanosec></lease_duration>
+        </liveliness>
+        <deadline><period><sec>0</sec><nanosec>500000000</nanosec></period></deadline>
+      </qos>
+    </data_reader>
+    <data_reader profile_name="mwd/attitude.exclusive.latest.reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <resourceLimitsQos><max_instances>1000</max_instances><max_samples_per_instance>1</max_samples_per_instance><max_samples>1000</max_samples></resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <ownership><kind>EXCLUSIVE</kind></ownership>
+        <liveliness>
+          <kind>MANUAL_BY_TOPIC</kind>
+          <lease_duration><sec>0</sec><nanosec>50000000</nanosec></lease_duration>
+        </liveliness>
+        <deadline><period><sec>0</sec><nanosec>500000000</nanosec></period></deadline>
+      </qos>
+    </data_reader>
+    <data_reader profile_name="mwd/attitude.exclusive.history.reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>500</depth></historyQos>
+        <resourceLimitsQos><max_instances>1000</max_instances><max_samples_per_instance>500</max_samples_per_instance><max_samples>500000</max_samples></resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <ownership><kind>EXCLUSIVE</kind></ownership>
+        <liveliness>
+          <kind>MANUAL_BY_TOPIC</kind>
+          <lease_duration><sec>0</sec><nanosec>50000000</nanosec></lease_duration>
+        </liveliness>
+        <deadline><period><sec>0</sec><nanosec>500000000</nanosec></period></deadline>
+      </qos>
+    </data_reader>
+    <data_reader profile_name="mwd/attitude.exclusive.recorder.reader">
+      <topic>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
+        <resourceLimitsQos><max_instances>1000</max_instances><max_samples_per_instance>1000</max_samples_per_instance><max_samples>1000000</max_samples></resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <ownership><kind>EXCLUSIVE</kind></ownership>
+        <liveliness>
+          <kind>MANUAL_BY_TOPIC</kind>
+          <lease_duration><sec>0</sec><nanosec>50000000</nanosec></lease_duration>
+        </liveliness>
+        <deadline><period><sec>0</sec><nanosec>500000000</nanosec></period></deadline>
+      </qos>
+    </data_reader>
+    <data_writer profile_name="mwd/survey_station.exclusive.writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>100</depth></historyQos>
+        <resourceLimitsQos><max_instances>1000</max_instances><max_samples_per_instance>100</max_samples_per_instance><max_samples>100000</max_samples></resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <ownership><kind>EXCLUSIVE</kind></ownership>
+        <liveliness>
+          <kind>MANUAL_BY_TOPIC</kind>
+          <lease_duration><sec>0</sec><nanosec>50000000</nanosec></lease_duration>
+          <announcement_period><sec>0</sec><nanosec>10000000</nanosec></announcement_period>
+        </liveliness>
+        <deadline><period><sec>0</sec><nanosec>500000000</nanosec></period></deadline>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="mwd/survey_station.exclusive.reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>100</depth></historyQos>
+        <resourceLimitsQos><max_instances>1000</max_instances><max_samples_per_instance>100</max_samples_per_instance><max_samples>100000</max_samples></resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <ownership><kind>EXCLUSIVE</kind></ownership>
+        <liveliness>
+          <kind>MANUAL_BY_TOPIC</kind>
+          <lease_duration><sec>0</sec><nanosec>50000000</nanosec></lease_duration>
+        </liveliness>
+        <deadline><period><sec>0</sec><nanosec>500000000</nanosec></period></deadline>
+      </qos>
+    </data_reader>
+    <data_reader profile_name="mwd/survey_station.exclusive.recorder.reader">
+      <topic>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
+        <resourceLimitsQos><max_instances>1000</max_instances><max_samples_per_instance>1000</max_samples_per_instance><max_samples>1000000</max_samples></resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <ownership><kind>EXCLUSIVE</kind></ownership>
+        <liveliness>
+          <kind>MANUAL_BY_TOPIC</kind>
+          <lease_duration><sec>0</sec><nanosec>50000000</nanosec></lease_duration>
+        </liveliness>
+        <deadline><period><sec>0</sec><nanosec>500000000</nanosec></period></deadline>
+      </qos>
+    </data_reader>
   </profiles>
 </dds>

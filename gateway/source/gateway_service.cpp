@@ -68,6 +68,17 @@ core::Status GatewayService::start() {
 
   started_ = true;
   writer_ = std::thread([this] { run_writer(); });
+  if (config_.catch_up_owner_changes) {
+    // Only to the log store: the line and WITS carry the live attitudes, not history.
+    catch_up_ = std::make_unique<OwnerCatchUp>(
+        bus_,
+        [this](const transport::AttitudeMsg& attitude, const transport::ReceiveInfo&) {
+          if (!runtime::check_tool_id(attitude.tool_id).ok()) return;
+          ++history_attitudes_;
+          log_writer_.enqueue(attitude);
+        },
+        config_.catch_up_hold, logger_);
+  }
   auto subscription = bus_.subscribe<transport::AttitudeMsg>(
       [this](const transport::AttitudeMsg& attitude, const transport::ReceiveInfo& info) {
         on_attitude(attitude, info);
@@ -101,6 +112,7 @@ void GatewayService::stop() {
   // The subscription's destructor waits for a running callback: after it, nothing puts.
   subscription_.reset();
   station_subscription_.reset();
+  catch_up_.reset();
   {
     const std::lock_guard<std::mutex> lock(mutex_);
     if (stop_ && !writer_.joinable()) return;
@@ -117,6 +129,7 @@ void GatewayService::on_attitude(const transport::AttitudeMsg& attitude,
   ++attitudes_received_;
   if (refuse_tool_id(attitude.tool_id, "an attitude")) return;
   log_writer_.enqueue(attitude);
+  if (catch_up_) catch_up_->observe(attitude.tool_id, info.writer);
   if (attitude.qc & ~kQcGeometryMask) ++qc_flagged_;
 
   if (attitude.tool_id != config_.tool_id) {
@@ -280,6 +293,11 @@ GatewayStats GatewayService::stats() const {
   stats.qc_flagged = qc_flagged_.load();
   stats.survey_stations = stations_received_.load();
   stats.invalid_tool_ids = invalid_tool_ids_.load();
+  if (catch_up_) {
+    stats.owner_changes = catch_up_->owner_changes();
+    stats.catch_ups = catch_up_->catch_ups();
+  }
+  stats.history_attitudes = history_attitudes_.load();
   return stats;
 }
 
@@ -297,6 +315,9 @@ std::string GatewayService::stats_text() const {
          " qc_flagged=" + std::to_string(s.qc_flagged) +
          " survey_stations=" + std::to_string(s.survey_stations) +
          " invalid_tool_ids=" + std::to_string(s.invalid_tool_ids) +
+         " owner_changes=" + std::to_string(s.owner_changes) +
+         " catch_ups=" + std::to_string(s.catch_ups) +
+         " history_attitudes=" + std::to_string(s.history_attitudes) +
          " log_enqueued=" + std::to_string(log.enqueued) +
          " log_written=" + std::to_string(log.written) +
          " log_write_errors=" + std::to_string(log.write_errors) +

@@ -105,6 +105,9 @@ int main(int argc, char** argv) {
   auto logger = app.make_logger(level);
   if (!logger.ok()) return app.fail(service::kExitUsage, logger.status());
 
+  if (bus_options.config().exclusive_ownership) {
+    config.ownership_strength = bus_options.config().ownership_strength;
+  }
   auto bus = transport::make_fastdds_bus(bus_options.config());
   if (!bus.ok()) {
     return app.fail(service::exit_code_for_open(bus.status()), "bus: " + bus.status().message());
@@ -112,7 +115,12 @@ int main(int argc, char** argv) {
   {
     solver::SolverService service(**bus, config, *logger);
     if (auto s = service.start(); !s.ok()) return app.fail(service::kExitUnavailable, s);
-    (*logger)->info("running on domain {}", bus_options.config().domain_id);
+    if (config.ownership_strength) {
+      (*logger)->info("running on domain {}, exclusive ownership, strength {}",
+                      bus_options.config().domain_id, *config.ownership_strength);
+    } else {
+      (*logger)->info("running on domain {}", bus_options.config().domain_id);
+    }
     while (!app.shutdown().wait_for(std::chrono::milliseconds(500))) {
     }
     (*logger)->info("signal {}: stopping", app.shutdown().signal_number());

@@ -2,7 +2,7 @@
 set(MWD_RIG_EXECUTABLES mwd-acquisition mwd-solver mwd-gateway mwd-rig-depth)
 mwd_add_unit_test(test_rig
   SOURCES test_rig.cpp test_rig_bad_input.cpp test_rig_wits.cpp test_rig_depth.cpp
-    test_rig_reference.cpp
+    test_rig_reference.cpp test_rig_standby.cpp
   LIBS mwd::core mwd::common mwd::log_store mwd::transport_fastdds
   LABEL integration)
 target_compile_definitions(test_rig PRIVATE

@@ -1,6 +1,7 @@
 # Transport seams (interfaces + an in-process bus for unit tests) and the Fast DDS backend.
 add_library(mwd_transport
   source/in_process_bus.cpp
+  source/writer_id.cpp
 )
 add_library(mwd::transport ALIAS mwd_transport)
 target_include_directories(mwd_transport PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -21,12 +21,6 @@ namespace {
 namespace dds = eprosima::fastdds::dds;
 using eprosima::fastrtps::types::ReturnCode_t;
 
-std::string profile_for(const std::map<std::string, std::string>& overrides,
-                        const std::string& topic, const char* suffix) {
-  const auto it = overrides.find(topic);
-  return it != overrides.end() ? it->second : topic + suffix;
-}
-
 class RecordListener final : public dds::DataReaderListener {
  public:
   RecordListener(std::size_t index, SampleSink& sink) : index_(index), sink_(sink) {}
@@ -102,9 +96,11 @@ core::Result<std::unique_ptr<DdsRecorder>> DdsRecorder::create(
     }
     auto topic = impl->session->topic(rig->topic, rig->type_name);
     if (!topic.ok()) return topic.status();
-    const std::string writer_profile = profile_for(bus.writer_profiles, name, ".writer");
+    const std::string writer_profile =
+        transport::endpoint_profile(bus, bus.writer_profiles, name, ".writer");
     // The recorder's own reader profile: KEEP_ALL, deep enough to lose nothing (deploy/fastdds/).
-    const std::string reader_profile = profile_for(bus.reader_profiles, name, ".recorder.reader");
+    const std::string reader_profile =
+        transport::endpoint_profile(bus, bus.reader_profiles, name, ".recorder.reader");
     dds::DataWriterQos writer_qos;
     if (impl->session->publisher().get_datawriter_qos_from_profile(writer_profile, writer_qos) !=
         ReturnCode_t::RETCODE_OK) {

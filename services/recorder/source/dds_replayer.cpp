@@ -55,9 +55,9 @@ core::Status DdsReplayer::add_channel(std::uint16_t channel_id, const std::strin
   }
   auto dds_topic = impl_->session->topic(topic, type_name);
   if (!dds_topic.ok()) return dds_topic.status();
-  const auto& overrides = impl_->session->config().writer_profiles;
-  const auto it = overrides.find(topic);
-  const std::string profile = it != overrides.end() ? it->second : rig->writer_profile;
+  const transport::FastDdsBusConfig& bus = impl_->session->config();
+  const std::string profile =
+      transport::endpoint_profile(bus, bus.writer_profiles, topic, ".writer");
   dds::DataWriterQos qos;
   if (impl_->session->publisher().get_datawriter_qos_from_profile(profile, qos) !=
       ReturnCode_t::RETCODE_OK) {

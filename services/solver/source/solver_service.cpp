@@ -120,6 +120,10 @@ std::string SolverService::health_detail() const {
       << " reference=" << (reference_.ok() ? reference_->describe() : "invalid")
       << " reference_unavailable=" << c.reference_unavailable
       << " reference_evaluations=" << c.reference_evaluations;
+  if (config_.ownership_strength) {
+    out << " ownership_strength=" << *config_.ownership_strength;
+  }
+  if (attitude_writer_) out << " attitude_writer=" << transport::to_string(attitude_writer_->id());
   return out.str();
 }
 

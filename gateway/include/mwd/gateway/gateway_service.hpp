@@ -36,6 +36,7 @@
 #include "mwd/core/legacy_frame.hpp"
 #include "mwd/gateway/frame_policy.hpp"
 #include "mwd/gateway/latest_value.hpp"
+#include "mwd/gateway/owner_catch_up.hpp"
 #include "mwd/gateway/wits_output.hpp"
 #include "mwd/log_store/log_writer.hpp"
 #include "mwd/serial/serial_config.hpp"
@@ -58,6 +59,10 @@ struct GatewayConfig {
   std::chrono::milliseconds reopen_backoff_initial{100};
   std::chrono::milliseconds reopen_backoff_max{5000};
   std::string service_name = "mwd-gateway";
+  // A rig with a hot-standby solver (exclusive ownership): when a tool's attitudes come from
+  // another solver, read that solver's kept history for `catch_up_hold` (owner_catch_up.hpp).
+  bool catch_up_owner_changes = false;
+  std::chrono::milliseconds catch_up_hold{3000};
 };
 
 struct GatewayStats {
@@ -73,6 +78,9 @@ struct GatewayStats {
   std::uint64_t qc_flagged = 0;         // attitudes with a QC flag other than geometry
   std::uint64_t survey_stations = 0;    // survey stations received (all logged)
   std::uint64_t invalid_tool_ids = 0;   // attitudes and stations refused for their tool id
+  std::uint64_t owner_changes = 0;      // a tool's attitudes from another writer (solver)
+  std::uint64_t catch_ups = 0;          // the new owner's history read (owner_catch_up.hpp)
+  std::uint64_t history_attitudes = 0;  // attitudes those catch-ups gave the log store
 };
 
 class GatewayService {
@@ -121,6 +129,8 @@ class GatewayService {
   std::unique_ptr<transport::Writer<transport::ServiceHealthMsg>> health_writer_;
   std::unique_ptr<transport::Subscription> subscription_;
   std::unique_ptr<transport::Subscription> station_subscription_;
+  std::unique_ptr<OwnerCatchUp> catch_up_;
+  std::atomic<std::uint64_t> history_attitudes_{0};
   WitsOutput* wits_ = nullptr;
 
   // Guards the mailbox and stop_; the writer waits on wake_.

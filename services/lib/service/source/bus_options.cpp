@@ -58,6 +58,35 @@ core::Status read_security(const YAML::Node& section, std::string& dir, const st
   return {};
 }
 
+// `ownership: shared | exclusive`, the rig's, and `ownership_strength: N`, the participant's.
+core::Status read_ownership(const YAML::Node& section, FastDdsBusConfig& config,
+                            const std::string& where) {
+  if (section["ownership"]) {
+    std::string kind;
+    if (auto status = runtime::read_optional(section, "ownership", kind, where); !status.ok()) {
+      return status;
+    }
+    if (kind != "shared" && kind != "exclusive") {
+      return {core::StatusCode::kInvalidArgument,
+              where + ".ownership: '" + kind + "' is not shared or exclusive"};
+    }
+    config.exclusive_ownership = kind == "exclusive";
+  }
+  if (section["ownership_strength"]) {
+    long long strength = 0;
+    if (auto status = runtime::read_optional(section, "ownership_strength", strength, where);
+        !status.ok()) {
+      return status;
+    }
+    if (strength < 0 || strength > 1000000) {
+      return {core::StatusCode::kInvalidArgument,
+              where + ".ownership_strength: " + std::to_string(strength) + " is not in 0..1000000"};
+    }
+    config.ownership_strength = static_cast<std::uint32_t>(strength);
+  }
+  return {};
+}
+
 }  // namespace
 
 core::Status read_bus_config(const YAML::Node& bus_section, FastDdsBusConfig& config,
@@ -66,12 +95,13 @@ core::Status read_bus_config(const YAML::Node& bus_section, FastDdsBusConfig& co
     return {core::StatusCode::kInvalidArgument,
             where +
                 ": must be a map (domain_id, qos_file, participant_profile, "
-                "writer_profiles, reader_profiles, security)"};
+                "writer_profiles, reader_profiles, security, ownership, ownership_strength)"};
   }
-  if (auto status = runtime::reject_unknown_keys(bus_section,
-                                                 {"domain_id", "qos_file", "participant_profile",
-                                                  "writer_profiles", "reader_profiles", "security"},
-                                                 where);
+  if (auto status = runtime::reject_unknown_keys(
+          bus_section,
+          {"domain_id", "qos_file", "participant_profile", "writer_profiles", "reader_profiles",
+           "security", "ownership", "ownership_strength"},
+          where);
       !status.ok()) {
     return status;
   }
@@ -84,13 +114,20 @@ core::Status read_bus_config(const YAML::Node& bus_section, FastDdsBusConfig& co
                                where),
         read_profile_map(bus_section, "writer_profiles", parsed.writer_profiles, where),
         read_profile_map(bus_section, "reader_profiles", parsed.reader_profiles, where),
-        read_security(bus_section, parsed.security_dir, where)}) {
+        read_security(bus_section, parsed.security_dir, where),
+        read_ownership(bus_section, parsed, where)}) {
     if (!status.ok()) return status;
   }
   if (parsed.domain_id < 0 || parsed.domain_id > kMaxDomainId) {
     return {core::StatusCode::kInvalidArgument,
             where + ".domain_id: " + std::to_string(parsed.domain_id) + " is not in 0.." +
                 std::to_string(kMaxDomainId)};
+  }
+  if (parsed.ownership_strength > 0 && !parsed.exclusive_ownership) {
+    return {core::StatusCode::kInvalidArgument,
+            where +
+                ".ownership_strength: needs ownership: exclusive (on every participant of the "
+                "rig: a shared reader does not match an exclusive writer)"};
   }
   if (parsed.participant_profile.empty()) {
     return {core::StatusCode::kInvalidArgument, where + ".participant_profile: empty"};
@@ -109,6 +146,16 @@ void add_bus_options(CLI::App& app, FastDdsBusConfig& config) {
                  "DDS Security: the directory made by mwd-pki (docs/SECURITY.md); the service "
                  "authenticates as its own name in it")
       ->check(CLI::ExistingDirectory);
+  app.add_option_function<std::string>(
+         "--ownership",
+         [&config](const std::string& kind) { config.exclusive_ownership = kind == "exclusive"; },
+         "shared | exclusive: the rig's ownership of attitude and survey stations; exclusive on "
+         "every participant of a rig with a hot-standby solver (docs/RIG.md)")
+      ->check(CLI::IsMember({"shared", "exclusive"}));
+  app.add_option("--ownership-strength", config.ownership_strength,
+                 "this solver's ownership strength (exclusive ownership; the primary's is the "
+                 "highest)")
+      ->check(CLI::Range(0, 1000000));
 }
 
 BusOptions::BusOptions(ServiceApp& app) : cli_(app.cli()) {
@@ -124,6 +171,10 @@ BusOptions::BusOptions(ServiceApp& app) : cli_(app.cli()) {
         if (cli_.count("--domain-id") > 0) config_.domain_id = flags_.domain_id;
         if (cli_.count("--qos-file") > 0) config_.qos_file = flags_.qos_file;
         if (cli_.count("--security-dir") > 0) config_.security_dir = flags_.security_dir;
+        if (cli_.count("--ownership") > 0) config_.exclusive_ownership = flags_.exclusive_ownership;
+        if (cli_.count("--ownership-strength") > 0) {
+          config_.ownership_strength = flags_.ownership_strength;
+        }
       });
   app.on_logger([this](const std::shared_ptr<spdlog::logger>& logger) {
     config_.logger = logger;

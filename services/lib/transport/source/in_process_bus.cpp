@@ -45,7 +45,7 @@ class InProcessTopic final : public Publisher<Msg>,
   base::Result<std::unique_ptr<Subscription>> subscribe(Handler<Msg> handler) override {
     const std::lock_guard<std::recursive_mutex> lock(mutex_);
     const std::int64_t now_ns = base::wall_clock_ns();
-    for (const auto& [key, message] : last_) handler(message, ReceiveInfo{now_ns, now_ns});
+    for (const auto& [key, message] : last_) handler(message, ReceiveInfo{now_ns, now_ns, {}});
     const std::uint64_t id = next_id_++;
     handlers_.emplace(id, std::move(handler));
     return std::unique_ptr<Subscription>(
@@ -91,7 +91,7 @@ class InProcessTopic final : public Publisher<Msg>,
     const std::lock_guard<std::recursive_mutex> lock(mutex_);
     if constexpr (Durability<Msg>::kDurable) last_[Durability<Msg>::key(message)] = message;
     const std::int64_t now_ns = base::wall_clock_ns();
-    const ReceiveInfo info{now_ns, now_ns};
+    const ReceiveInfo info{now_ns, now_ns, {}};
     for (auto& [id, handler] : handlers_) handler(message, info);
   }
 

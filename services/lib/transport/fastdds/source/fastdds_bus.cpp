@@ -1,11 +1,15 @@
 #include "mwd/transport/fastdds_bus.hpp"
 
 #include <atomic>
+#include <chrono>
+#include <condition_variable>
 #include <cstdint>
+#include <cstring>
 #include <exception>
 #include <fstream>
 #include <mutex>
 #include <string>
+#include <thread>
 #include <utility>
 
 #include <spdlog/spdlog.h>
@@ -64,11 +68,51 @@ core::Status load_profiles_file(dds::DomainParticipantFactory& factory, const st
   return {};
 }
 
-std::string profile_for(const std::map<std::string, std::string>& overrides,
-                        const std::string& topic, const char* suffix) {
-  const auto it = overrides.find(topic);
-  return it != overrides.end() ? it->second : topic + suffix;
+WriterId writer_id(const eprosima::fastrtps::rtps::GUID_t& guid) {
+  WriterId id{};
+  std::memcpy(id.data(), guid.guidPrefix.value, 12);
+  std::memcpy(id.data() + 12, guid.entityId.value, 4);
+  return id;
 }
+
+// A duration of a profile, or zero when it is infinite (or no longer than a microsecond).
+std::chrono::microseconds finite_period(const eprosima::fastrtps::Duration_t& duration) {
+  if (duration == eprosima::fastrtps::c_TimeInfinite) return std::chrono::microseconds{0};
+  return std::chrono::microseconds{static_cast<std::int64_t>(duration.to_ns() / 1000)};
+}
+
+// Asserts a MANUAL_BY_TOPIC writer's liveliness on a timer, so that readers keep it as the owner
+// while it has nothing to write (every write asserts it too).
+class LivelinessTimer {
+ public:
+  LivelinessTimer(dds::DataWriter* writer, std::chrono::microseconds period)
+      : writer_(writer), period_(period), thread_([this] { run(); }) {}
+  ~LivelinessTimer() {
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      stop_ = true;
+    }
+    wake_.notify_all();
+    thread_.join();
+  }
+  LivelinessTimer(const LivelinessTimer&) = delete;
+  LivelinessTimer& operator=(const LivelinessTimer&) = delete;
+
+ private:
+  void run() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    while (!wake_.wait_for(lock, period_, [this] { return stop_; })) {
+      (void)writer_->assert_liveliness();
+    }
+  }
+
+  dds::DataWriter* writer_;
+  std::chrono::microseconds period_;
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  bool stop_ = false;
+  std::thread thread_;  // last: it starts once the rest is in place
+};
 
 // Everything Fast DDS: shared by the bus and its endpoints, so the participant is deleted
 // after the last endpoint, whatever order they are destroyed in.
@@ -111,9 +155,15 @@ struct BusState {
 template <typename Msg>
 class FastDdsWriter final : public Writer<Msg> {
  public:
-  FastDdsWriter(std::shared_ptr<BusState> state, dds::DataWriter* writer)
-      : state_(std::move(state)), writer_(writer) {}
+  FastDdsWriter(std::shared_ptr<BusState> state, dds::DataWriter* writer,
+                std::chrono::microseconds assert_period)
+      : state_(std::move(state)), writer_(writer) {
+    if (assert_period.count() > 0) {
+      liveliness_ = std::make_unique<LivelinessTimer>(writer_, assert_period);
+    }
+  }
   ~FastDdsWriter() override {
+    liveliness_.reset();  // no more assertions before the writer goes
     if (state_->publisher->delete_datawriter(writer_) != ReturnCode_t::RETCODE_OK) {
       state_->logger->error("Fast DDS could not delete a writer of {}",
                             fastdds::TopicTraits<Msg>::kTopic);
@@ -145,9 +195,12 @@ class FastDdsWriter final : public Writer<Msg> {
     return status.current_count;
   }
 
+  WriterId id() const override { return writer_id(writer_->guid()); }
+
  private:
   std::shared_ptr<BusState> state_;
   dds::DataWriter* writer_;
+  std::unique_ptr<LivelinessTimer> liveliness_;
 };
 
 // Takes every sample on Fast DDS's thread and hands the valid ones to the handler. The mutex
@@ -172,7 +225,12 @@ class ReaderListener final : public dds::DataReaderListener {
         state_.reject(fastdds::TopicTraits<Msg>::kTopic, status.message());
         continue;
       }
-      const ReceiveInfo receive{info.source_timestamp.to_ns(), info.reception_timestamp.to_ns()};
+      ReceiveInfo receive{info.source_timestamp.to_ns(), info.reception_timestamp.to_ns(), {}};
+      // The publication handle is the writer's GUID.
+      std::memcpy(
+          receive.writer.data(),
+          static_cast<const eprosima::fastrtps::rtps::octet*>(info.publication_handle.value),
+          receive.writer.size());
       try {
         handler_(message, receive);
       } catch (const std::exception& e) {
@@ -233,24 +291,37 @@ class FastDdsTopicEndpoints final : public Publisher<Msg>, public Subscriber<Msg
 
   core::Result<std::unique_ptr<Writer<Msg>>> make_writer() override {
     const std::string topic = fastdds::TopicTraits<Msg>::kTopic;
-    const std::string profile = profile_for(state_->config.writer_profiles, topic, ".writer");
+    const std::string profile =
+        endpoint_profile(state_->config, state_->config.writer_profiles, topic, ".writer");
     dds::DataWriterQos qos;
     if (state_->publisher->get_datawriter_qos_from_profile(profile, qos) !=
         ReturnCode_t::RETCODE_OK) {
       return core::Status{core::StatusCode::kInvalidArgument,
                           "no data_writer profile '" + profile + "' in " + state_->source};
     }
+    // The strength is the participant's (primary or standby), not the profile's.
+    if (qos.ownership().kind == dds::EXCLUSIVE_OWNERSHIP_QOS) {
+      qos.ownership_strength().value = state_->config.ownership_strength;
+    }
+    std::chrono::microseconds assert_period{0};
+    if (qos.liveliness().kind == dds::MANUAL_BY_TOPIC_LIVELINESS_QOS) {
+      assert_period = finite_period(qos.liveliness().announcement_period);
+      if (assert_period.count() == 0)
+        assert_period = finite_period(qos.liveliness().lease_duration) / 4;
+    }
     dds::DataWriter* writer = state_->publisher->create_datawriter(state_->topics.at(topic), qos);
     if (writer == nullptr) {
       return core::Status{core::StatusCode::kIoError, "Fast DDS refused a writer of " + topic +
                                                           " with profile '" + profile + "'"};
     }
-    return std::unique_ptr<Writer<Msg>>(std::make_unique<FastDdsWriter<Msg>>(state_, writer));
+    return std::unique_ptr<Writer<Msg>>(
+        std::make_unique<FastDdsWriter<Msg>>(state_, writer, assert_period));
   }
 
   core::Result<std::unique_ptr<Subscription>> subscribe(Handler<Msg> handler) override {
     const std::string topic = fastdds::TopicTraits<Msg>::kTopic;
-    const std::string profile = profile_for(state_->config.reader_profiles, topic, ".reader");
+    const std::string profile =
+        endpoint_profile(state_->config, state_->config.reader_profiles, topic, ".reader");
     dds::DataReaderQos qos;
     if (state_->subscriber->get_datareader_qos_from_profile(profile, qos) !=
         ReturnCode_t::RETCODE_OK) {
@@ -327,11 +398,33 @@ core::Status check_overrides(const std::map<std::string, std::string>& overrides
 
 }  // namespace
 
+bool is_owned_topic(const std::string& topic) {
+  return topic == messages::kAttitudeTopic || topic == messages::kSurveyStationTopic;
+}
+
+std::string endpoint_profile(const FastDdsBusConfig& config,
+                             const std::map<std::string, std::string>& overrides,
+                             const std::string& topic, const std::string& suffix) {
+  const auto it = overrides.find(topic);
+  std::string profile = it != overrides.end() ? it->second : topic + suffix;
+  const std::string prefix = topic + ".";
+  if (config.exclusive_ownership && is_owned_topic(topic) && profile.rfind(prefix, 0) == 0) {
+    profile.insert(prefix.size(), "exclusive.");
+  }
+  return profile;
+}
+
 core::Result<std::unique_ptr<MessageBus>> make_fastdds_bus(const FastDdsBusConfig& config) {
   if (config.domain_id < 0 || config.domain_id > kMaxDomainId) {
     return core::Status{core::StatusCode::kInvalidArgument,
                         "domain id " + std::to_string(config.domain_id) + " is not in 0.." +
                             std::to_string(kMaxDomainId)};
+  }
+  if (config.ownership_strength > 0 && !config.exclusive_ownership) {
+    return core::Status{core::StatusCode::kInvalidArgument,
+                        "ownership strength " + std::to_string(config.ownership_strength) +
+                            " needs exclusive ownership on the whole rig (bus: ownership: "
+                            "exclusive on every participant)"};
   }
   if (auto status = check_overrides(config.writer_profiles, "writer_profiles"); !status.ok()) {
     return status;

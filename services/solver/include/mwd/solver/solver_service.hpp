@@ -53,6 +53,9 @@ struct SolverServiceConfig {
   double sensor_offset_m = 0.0;
   std::chrono::milliseconds health_interval{1000};
   std::string instance_name = "mwd-solver";
+  // The bus's ownership strength (a hot standby, docs/RIG.md): reported in the health detail
+  // with the attitude writer's id, so a reader can tell which solver owns a tool.
+  std::optional<std::uint32_t> ownership_strength;
 };
 
 struct SolverCounters {

@@ -1,10 +1,11 @@
 #pragma once
 // The DDS bus part of the service skeleton: the `bus:` section of the config file (keys
-// domain_id, qos_file, participant_profile, writer_profiles, reader_profiles, security: {dir};
-// unknown keys and unknown topics are rejected), the flags --domain-id, --qos-file and
-// --security-dir over it, the participant named after the executable (and, secured, holding the
-// executable's own identity of the security directory: docs/SECURITY.md), and Fast DDS's own log
-// routed into the executable's logger.
+// domain_id, qos_file, participant_profile, writer_profiles, reader_profiles, security: {dir},
+// ownership: shared|exclusive, ownership_strength: N; unknown keys and unknown topics are
+// rejected), the flags --domain-id, --qos-file, --security-dir, --ownership and
+// --ownership-strength over it, the participant named after the executable (and, secured, holding
+// the executable's own identity of the security directory: docs/SECURITY.md), and Fast DDS's own
+// log routed into the executable's logger.
 
 #include <string>
 
@@ -23,7 +24,8 @@ namespace mwd::service {
 core::Status read_bus_config(const YAML::Node& bus_section, transport::FastDdsBusConfig& config,
                              const std::string& where);
 
-// Adds --domain-id, --qos-file and --security-dir, writing into flags.
+// Adds --domain-id, --qos-file, --security-dir, --ownership and --ownership-strength, writing
+// into flags.
 void add_bus_options(CLI::App& app, transport::FastDdsBusConfig& flags);
 
 class BusOptions {

@@ -13,6 +13,7 @@
 // it must not block for long. Destroying a Subscription stops its deliveries (the destructor
 // waits for a running handler to return).
 
+#include <array>
 #include <chrono>
 #include <cstdint>
 #include <functional>
@@ -27,6 +28,11 @@
 
 namespace mwd::transport {
 
+// A writer's identity on the bus (Fast DDS: its GUID); all zeros where the backend has none.
+// Which of two solvers a sample came from, on a rig with a hot standby.
+using WriterId = std::array<std::uint8_t, 16>;
+std::string to_string(const WriterId& id);  // hex, e.g. "010f...|00000103"
+
 template <typename Msg>
 class Writer {
  public:
@@ -39,11 +45,14 @@ class Writer {
   // Waits until every matched reliable reader has acknowledged what was written, so a
   // publisher that is about to exit does not take its last messages with it. False on timeout.
   virtual bool wait_for_acknowledgments(std::chrono::milliseconds timeout) = 0;
+  // This writer's identity, as its readers see it in ReceiveInfo::writer.
+  virtual WriterId id() const { return {}; }
 };
 
 struct ReceiveInfo {
   std::int64_t source_timestamp_ns = 0;     // the writer's time of writing
   std::int64_t reception_timestamp_ns = 0;  // this reader's time of arrival
+  WriterId writer{};                        // the writer that wrote it
 };
 
 template <typename Msg>

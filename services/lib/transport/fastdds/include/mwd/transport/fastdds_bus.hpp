@@ -4,7 +4,12 @@
 //
 // Profiles: participant `participant_profile` (default "mwd_participant"); for topic T (see
 // fastdds_topics.hpp) data_writer "T.writer" and data_reader "T.reader", unless
-// writer_profiles / reader_profiles name another one for T.
+// writer_profiles / reader_profiles name another one for T. On a rig with exclusive ownership
+// (a hot-standby solver, docs/RIG.md) the solver's topics (is_owned_topic) use "T.exclusive.X"
+// for the profile "T.X": EXCLUSIVE ownership, MANUAL_BY_TOPIC liveliness and a deadline.
+// Ownership must match between writer and reader, so every participant of the rig sets it.
+// A writer whose profile has MANUAL_BY_TOPIC liveliness asserts it with each write and on a
+// timer (the profile's announcement period), so a solver with nothing to write stays owner.
 //
 // Failures: make_fastdds_bus fails with kIoError when the profiles file cannot be read or the
 // participant cannot start, kParseError when Fast DDS cannot parse the file, kInvalidArgument
@@ -20,6 +25,7 @@
 // Fast DDS keeps XML profiles per process: the first definition of a profile name wins. The
 // built-in profiles are loaded once per process; a process should use one profiles source.
 
+#include <cstdint>
 #include <map>
 #include <memory>
 #include <string>
@@ -51,10 +57,26 @@ struct FastDdsBusConfig {
   // solution of each tool on joining).
   std::map<std::string, std::string> writer_profiles;
   std::map<std::string, std::string> reader_profiles;
+  // The rig's ownership of the solver's topics: false, SHARED (every reader gets every
+  // solver's samples); true, EXCLUSIVE (each tool's samples from the strongest alive solver).
+  bool exclusive_ownership = false;
+  // This participant's ownership strength on those topics (exclusive only; the primary solver
+  // has the highest).
+  std::uint32_t ownership_strength = 0;
   // Received samples that cannot be converted are dropped, counted and logged here;
   // null: spdlog's default logger.
   std::shared_ptr<spdlog::logger> logger;
 };
 
 core::Result<std::unique_ptr<MessageBus>> make_fastdds_bus(const FastDdsBusConfig& config);
+
+// The topics whose ownership the rig sets: what a solver writes (attitude, survey stations).
+bool is_owned_topic(const std::string& topic);
+
+// The profile an endpoint of `topic` looks up: overrides' entry for it, else topic + suffix
+// (".writer", ".reader", ".recorder.reader"); with exclusive ownership, an owned topic's
+// "T.X" becomes "T.exclusive.X" (a profile named otherwise is used as it is).
+std::string endpoint_profile(const FastDdsBusConfig& config,
+                             const std::map<std::string, std::string>& overrides,
+                             const std::string& topic, const std::string& suffix);
 }  // namespace mwd::transport
