@@ -5,6 +5,7 @@ target_link_libraries(bench_solver PRIVATE mwd::core benchmark::benchmark mwd_wa
 # The pipeline latency tool: real solver and gateway processes beside a bare Fast DDS relay.
 if(MWD_BUILD_SERVICES AND MWD_WITH_FASTDDS)
   add_subdirectory(latency)
+  add_subdirectory(failover)
 endif()
 
 # MCAP file reading and writing (services/lib/mcap).
