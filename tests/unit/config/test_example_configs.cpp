@@ -241,6 +241,7 @@ example_readers() {
   static const std::map<std::string,
                         std::function<core::Status(const YAML::Node&, const std::string&)>>
       kReaders{{"solver.yaml", read_solver},
+               {"solver-standby.yaml", read_solver},
                {"can_bridge.yaml", read_can_bridge},
 #ifdef MWD_HAVE_DASHBOARD
                {"dashboard.yaml", read_dashboard}

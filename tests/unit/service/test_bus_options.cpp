@@ -64,6 +64,32 @@ TEST_F(BusConfigTest, rejects_unknown_key_naming_it) {
   EXPECT_EQ(config.domain_id, 0);
 }
 
+TEST_F(BusConfigTest, reads_the_ownership_of_a_rig_with_a_hot_standby) {
+  FastDdsBusConfig config;
+  const core::Status status =
+      read("bus:\n  ownership: exclusive\n  ownership_strength: 20\n", config);
+  ASSERT_TRUE(status.ok()) << status.message();
+  EXPECT_TRUE(config.exclusive_ownership);
+  EXPECT_EQ(config.ownership_strength, 20u);
+  // The default: shared, strength 0 (the rig as it was).
+  FastDdsBusConfig plain;
+  ASSERT_TRUE(read("bus:\n  domain_id: 3\n", plain).ok());
+  EXPECT_FALSE(plain.exclusive_ownership);
+  EXPECT_EQ(plain.ownership_strength, 0u);
+}
+
+TEST_F(BusConfigTest, rejects_a_bad_ownership_naming_the_key) {
+  for (const char* yaml : {"bus:\n  ownership: exclusiv\n", "bus:\n  ownership_strength: -1\n",
+                           "bus:\n  ownership_strength: 10\n"}) {
+    FastDdsBusConfig config;
+    const core::Status status = read(yaml, config);
+    EXPECT_EQ(status.code(), core::StatusCode::kInvalidArgument) << yaml;
+    EXPECT_NE(status.message().find("ownership"), std::string::npos) << status.message();
+    EXPECT_FALSE(config.exclusive_ownership);
+    EXPECT_EQ(config.ownership_strength, 0u);
+  }
+}
+
 TEST_F(BusConfigTest, reads_the_security_directory) {
   FastDdsBusConfig config;
   const core::Status status = read("bus:\n  security: {dir: /etc/mwd/security}\n", config);

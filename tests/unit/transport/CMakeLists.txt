@@ -21,13 +21,18 @@ mwd_add_unit_test(test_message_bus_contract
   SOURCES test_message_bus_contract.cpp asan_options.cpp
   LIBS mwd::transport mwd::transport_fastdds
   LABEL integration)
+# Exclusive ownership (a hot-standby solver): the strongest writer's samples, then the next's.
+mwd_add_unit_test(test_fastdds_ownership
+  SOURCES test_fastdds_ownership.cpp asan_options.cpp
+  LIBS mwd::transport_fastdds
+  LABEL integration)
 mwd_add_unit_test(test_fastdds_bus_builtin
   SOURCES test_fastdds_bus_builtin.cpp asan_options.cpp
   LIBS mwd::transport_fastdds
   LABEL integration)
 
 foreach(_test test_transport_fastdds test_transport_fastdds_builtin_profiles test_fastdds_bus
-              test_fastdds_bus_builtin test_message_bus_contract)
+              test_fastdds_bus_builtin test_message_bus_contract test_fastdds_ownership)
   target_compile_definitions(${_test} PRIVATE
     MWD_QOS_TEST_FILE="${_mwd_qos_test_file}" MWD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()

@@ -2,6 +2,7 @@
 // participant starts.
 #include <cstdio>
 #include <fstream>
+#include <map>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -73,6 +74,40 @@ TEST_F(FastDdsBusErrorsTest, profile_override_for_unknown_topic_is_refused) {
   ASSERT_FALSE(bus.ok());
   EXPECT_EQ(bus.status().code(), core::StatusCode::kInvalidArgument);
   EXPECT_NE(bus.status().message().find("mwd/attitudes"), std::string::npos);
+}
+
+TEST_F(FastDdsBusErrorsTest, ownership_strength_on_a_shared_rig_is_refused) {
+  // A strength means nothing to shared readers, and an exclusive writer would match none.
+  FastDdsBusConfig config = loopback();
+  config.ownership_strength = 20;
+  const auto bus = make_fastdds_bus(config);
+  ASSERT_FALSE(bus.ok());
+  EXPECT_EQ(bus.status().code(), core::StatusCode::kInvalidArgument);
+  EXPECT_NE(bus.status().message().find("exclusive"), std::string::npos) << bus.status().message();
+}
+
+TEST(EndpointProfileTest, exclusive_ownership_names_the_exclusive_profiles_of_the_solvers_topics) {
+  FastDdsBusConfig shared;
+  FastDdsBusConfig exclusive;
+  exclusive.exclusive_ownership = true;
+  const std::map<std::string, std::string> none;
+  const std::map<std::string, std::string> history{{"mwd/attitude", "mwd/attitude.history.reader"}};
+  const std::map<std::string, std::string> site{{"mwd/attitude", "site.attitude.reader"}};
+  // A shared rig: the profiles as they were.
+  EXPECT_EQ(endpoint_profile(shared, none, "mwd/attitude", ".writer"), "mwd/attitude.writer");
+  EXPECT_EQ(endpoint_profile(shared, history, "mwd/attitude", ".reader"),
+            "mwd/attitude.history.reader");
+  // An exclusive rig: the solver's topics, overrides included; other topics unchanged.
+  EXPECT_EQ(endpoint_profile(exclusive, none, "mwd/attitude", ".writer"),
+            "mwd/attitude.exclusive.writer");
+  EXPECT_EQ(endpoint_profile(exclusive, history, "mwd/attitude", ".reader"),
+            "mwd/attitude.exclusive.history.reader");
+  EXPECT_EQ(endpoint_profile(exclusive, none, "mwd/survey_station", ".recorder.reader"),
+            "mwd/survey_station.exclusive.recorder.reader");
+  EXPECT_EQ(endpoint_profile(exclusive, none, "mwd/raw_sample", ".reader"),
+            "mwd/raw_sample.reader");
+  // A profile named otherwise is the site's own: used as it is.
+  EXPECT_EQ(endpoint_profile(exclusive, site, "mwd/attitude", ".reader"), "site.attitude.reader");
 }
 
 }  // namespace

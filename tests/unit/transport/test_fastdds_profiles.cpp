@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 
+#include "mwd/transport/fastdds_bus.hpp"
 #include "mwd/transport/fastdds_topics.hpp"
 
 namespace mwd::transport {
@@ -118,6 +119,58 @@ TEST_F(FastDdsProfilesTest, recorder_readers_keep_every_sample_of_every_topic) {
     EXPECT_EQ(attributes.topic.resourceLimitsQos.max_instances, 1000);
     EXPECT_EQ(attributes.topic.resourceLimitsQos.max_samples_per_instance, 1000);
     EXPECT_EQ(attributes.topic.resourceLimitsQos.max_samples, 1000000);
+  }
+}
+
+// A rig with a hot-standby solver: "T.exclusive.X" is "T.X" plus EXCLUSIVE ownership,
+// MANUAL_BY_TOPIC liveliness (50 ms lease) and a 500 ms deadline (docs/RIG.md).
+template <typename Attributes>
+void expect_exclusive_twin(const Attributes& plain, const Attributes& exclusive) {
+  EXPECT_EQ(plain.qos.m_ownership.kind, dds::SHARED_OWNERSHIP_QOS);
+  EXPECT_EQ(exclusive.qos.m_ownership.kind, dds::EXCLUSIVE_OWNERSHIP_QOS);
+  EXPECT_EQ(exclusive.qos.m_liveliness.kind, dds::MANUAL_BY_TOPIC_LIVELINESS_QOS);
+  EXPECT_EQ(exclusive.qos.m_liveliness.lease_duration.to_ns(), 50'000'000);
+  EXPECT_EQ(exclusive.qos.m_deadline.period.to_ns(), 500'000'000);
+  EXPECT_EQ(exclusive.qos.m_reliability.kind, plain.qos.m_reliability.kind);
+  EXPECT_EQ(exclusive.qos.m_durability.kind, plain.qos.m_durability.kind);
+  EXPECT_EQ(exclusive.topic.historyQos.kind, plain.topic.historyQos.kind);
+  EXPECT_EQ(exclusive.topic.historyQos.depth, plain.topic.historyQos.depth);
+  EXPECT_EQ(exclusive.topic.resourceLimitsQos.max_instances,
+            plain.topic.resourceLimitsQos.max_instances);
+  EXPECT_EQ(exclusive.topic.resourceLimitsQos.max_samples_per_instance,
+            plain.topic.resourceLimitsQos.max_samples_per_instance);
+}
+
+TEST_F(FastDdsProfilesTest, exclusive_profiles_are_the_plain_ones_with_ownership_and_liveliness) {
+  for (const char* profile : {"mwd/attitude.writer", "mwd/survey_station.writer"}) {
+    SCOPED_TRACE(profile);
+    FastDdsBusConfig config;
+    config.exclusive_ownership = true;
+    const std::string name(profile);
+    const std::string topic = name.substr(0, name.find('.'));
+    eprosima::fastrtps::PublisherAttributes plain, exclusive;
+    ASSERT_EQ(XMLProfileManager::fillPublisherAttributes(profile, plain, false), XMLP_ret::XML_OK);
+    ASSERT_EQ(XMLProfileManager::fillPublisherAttributes(
+                  endpoint_profile(config, {{topic, name}}, topic, ""), exclusive, false),
+              XMLP_ret::XML_OK);
+    expect_exclusive_twin(plain, exclusive);
+    // The writer asserts between writes more often than the lease.
+    EXPECT_LT(exclusive.qos.m_liveliness.announcement_period.to_ns(), 50'000'000);
+  }
+  for (const char* profile : {"mwd/attitude.reader", "mwd/attitude.latest.reader",
+                              "mwd/attitude.history.reader", "mwd/attitude.recorder.reader",
+                              "mwd/survey_station.reader", "mwd/survey_station.recorder.reader"}) {
+    SCOPED_TRACE(profile);
+    FastDdsBusConfig config;
+    config.exclusive_ownership = true;
+    const std::string name(profile);
+    const std::string topic = name.substr(0, name.find('.'));
+    eprosima::fastrtps::SubscriberAttributes plain, exclusive;
+    ASSERT_EQ(XMLProfileManager::fillSubscriberAttributes(profile, plain, false), XMLP_ret::XML_OK);
+    ASSERT_EQ(XMLProfileManager::fillSubscriberAttributes(
+                  endpoint_profile(config, {{topic, name}}, topic, ""), exclusive, false),
+              XMLP_ret::XML_OK);
+    expect_exclusive_twin(plain, exclusive);
   }
 }
 
