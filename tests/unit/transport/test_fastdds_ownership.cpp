@@ -23,6 +23,7 @@ std::unique_ptr<MessageBus> make_exclusive_bus(const std::string& name, std::uin
   config.participant_name = name;
   config.exclusive_ownership = true;
   config.ownership_strength = strength;
+  config.ownership_warmup = std::chrono::milliseconds(0);  // the strength from the first write
   auto bus = make_fastdds_bus(config);
   EXPECT_TRUE(bus.ok()) << bus.status().message();
   return bus.ok() ? std::move(bus).value() : nullptr;

@@ -82,11 +82,19 @@ std::chrono::microseconds finite_period(const eprosima::fastrtps::Duration_t& du
 }
 
 // Asserts a MANUAL_BY_TOPIC writer's liveliness on a timer, so that readers keep it as the owner
-// while it has nothing to write (every write asserts it too).
+// while it has nothing to write (every write asserts it too). An exclusive writer starts at
+// strength 0 and takes its own after the warm-up: a restarted primary then owns a tool only once
+// its history holds what the standby was still delivering (docs/RIG.md).
 class LivelinessTimer {
  public:
-  LivelinessTimer(dds::DataWriter* writer, std::chrono::microseconds period)
-      : writer_(writer), period_(period), thread_([this] { run(); }) {}
+  LivelinessTimer(dds::DataWriter* writer, std::chrono::microseconds period, std::uint32_t strength,
+                  std::chrono::milliseconds warmup, std::shared_ptr<spdlog::logger> logger)
+      : writer_(writer),
+        period_(period),
+        strength_(strength),
+        raise_at_(std::chrono::steady_clock::now() + warmup),
+        logger_(std::move(logger)),
+        thread_([this] { run(); }) {}
   ~LivelinessTimer() {
     {
       const std::lock_guard<std::mutex> lock(mutex_);
@@ -103,11 +111,25 @@ class LivelinessTimer {
     std::unique_lock<std::mutex> lock(mutex_);
     while (!wake_.wait_for(lock, period_, [this] { return stop_; })) {
       (void)writer_->assert_liveliness();
+      if (strength_ > 0 && std::chrono::steady_clock::now() >= raise_at_) raise_strength();
     }
+  }
+  void raise_strength() {
+    dds::DataWriterQos qos = writer_->get_qos();
+    qos.ownership_strength().value = strength_;
+    if (writer_->set_qos(qos) != ReturnCode_t::RETCODE_OK) {
+      logger_->error("Fast DDS refused ownership strength {}: this writer stays at 0", strength_);
+    } else {
+      logger_->info("ownership strength {} taken", strength_);
+    }
+    strength_ = 0;  // once
   }
 
   dds::DataWriter* writer_;
   std::chrono::microseconds period_;
+  std::uint32_t strength_;
+  std::chrono::steady_clock::time_point raise_at_;
+  std::shared_ptr<spdlog::logger> logger_;
   std::mutex mutex_;
   std::condition_variable wake_;
   bool stop_ = false;
@@ -156,10 +178,12 @@ template <typename Msg>
 class FastDdsWriter final : public Writer<Msg> {
  public:
   FastDdsWriter(std::shared_ptr<BusState> state, dds::DataWriter* writer,
-                std::chrono::microseconds assert_period)
+                std::chrono::microseconds assert_period, std::uint32_t strength_after_warmup)
       : state_(std::move(state)), writer_(writer) {
     if (assert_period.count() > 0) {
-      liveliness_ = std::make_unique<LivelinessTimer>(writer_, assert_period);
+      liveliness_ =
+          std::make_unique<LivelinessTimer>(writer_, assert_period, strength_after_warmup,
+                                            state_->config.ownership_warmup, state_->logger);
     }
   }
   ~FastDdsWriter() override {
@@ -299,12 +323,17 @@ class FastDdsTopicEndpoints final : public Publisher<Msg>, public Subscriber<Msg
       return core::Status{core::StatusCode::kInvalidArgument,
                           "no data_writer profile '" + profile + "' in " + state_->source};
     }
-    // The strength is the participant's (primary or standby), not the profile's.
-    if (qos.ownership().kind == dds::EXCLUSIVE_OWNERSHIP_QOS) {
-      qos.ownership_strength().value = state_->config.ownership_strength;
-    }
+    // The strength is the participant's (primary or standby), not the profile's; with a
+    // MANUAL_BY_TOPIC liveliness timer, taken after the warm-up.
     std::chrono::microseconds assert_period{0};
-    if (qos.liveliness().kind == dds::MANUAL_BY_TOPIC_LIVELINESS_QOS) {
+    std::uint32_t strength_after_warmup = 0;
+    const bool manual = qos.liveliness().kind == dds::MANUAL_BY_TOPIC_LIVELINESS_QOS;
+    if (qos.ownership().kind == dds::EXCLUSIVE_OWNERSHIP_QOS) {
+      const bool warm_up = manual && state_->config.ownership_warmup.count() > 0;
+      qos.ownership_strength().value = warm_up ? 0 : state_->config.ownership_strength;
+      if (warm_up) strength_after_warmup = state_->config.ownership_strength;
+    }
+    if (manual) {
       assert_period = finite_period(qos.liveliness().announcement_period);
       if (assert_period.count() == 0)
         assert_period = finite_period(qos.liveliness().lease_duration) / 4;
@@ -315,7 +344,7 @@ class FastDdsTopicEndpoints final : public Publisher<Msg>, public Subscriber<Msg
                                                           " with profile '" + profile + "'"};
     }
     return std::unique_ptr<Writer<Msg>>(
-        std::make_unique<FastDdsWriter<Msg>>(state_, writer, assert_period));
+        std::make_unique<FastDdsWriter<Msg>>(state_, writer, assert_period, strength_after_warmup));
   }
 
   core::Result<std::unique_ptr<Subscription>> subscribe(Handler<Msg> handler) override {

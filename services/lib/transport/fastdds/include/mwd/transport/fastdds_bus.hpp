@@ -25,6 +25,7 @@
 // Fast DDS keeps XML profiles per process: the first definition of a profile name wins. The
 // built-in profiles are loaded once per process; a process should use one profiles source.
 
+#include <chrono>
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -63,6 +64,11 @@ struct FastDdsBusConfig {
   // This participant's ownership strength on those topics (exclusive only; the primary solver
   // has the highest).
   std::uint32_t ownership_strength = 0;
+  // An exclusive writer writes at strength 0 for this long after it is made, then at
+  // ownership_strength: a restarted primary takes a tool over only when its own kept history
+  // covers what the standby may still be delivering (what a reader drops at the switch is read
+  // back from the new owner's history).
+  std::chrono::milliseconds ownership_warmup{2000};
   // Received samples that cannot be converted are dropped, counted and logged here;
   // null: spdlog's default logger.
   std::shared_ptr<spdlog::logger> logger;
