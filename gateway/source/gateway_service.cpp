@@ -112,7 +112,12 @@ void GatewayService::stop() {
   // The subscription's destructor waits for a running callback: after it, nothing puts.
   subscription_.reset();
   station_subscription_.reset();
-  catch_up_.reset();
+  if (catch_up_) {
+    // Its counters outlive it, for the health published after stop().
+    owner_changes_at_stop_ = catch_up_->owner_changes();
+    catch_ups_at_stop_ = catch_up_->catch_ups();
+    catch_up_.reset();
+  }
   {
     const std::lock_guard<std::mutex> lock(mutex_);
     if (stop_ && !writer_.joinable()) return;
@@ -293,6 +298,8 @@ GatewayStats GatewayService::stats() const {
   stats.qc_flagged = qc_flagged_.load();
   stats.survey_stations = stations_received_.load();
   stats.invalid_tool_ids = invalid_tool_ids_.load();
+  stats.owner_changes = owner_changes_at_stop_.load();
+  stats.catch_ups = catch_ups_at_stop_.load();
   if (catch_up_) {
     stats.owner_changes = catch_up_->owner_changes();
     stats.catch_ups = catch_up_->catch_ups();

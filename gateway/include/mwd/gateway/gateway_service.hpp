@@ -131,6 +131,8 @@ class GatewayService {
   std::unique_ptr<transport::Subscription> station_subscription_;
   std::unique_ptr<OwnerCatchUp> catch_up_;
   std::atomic<std::uint64_t> history_attitudes_{0};
+  std::atomic<std::uint64_t> owner_changes_at_stop_{0};
+  std::atomic<std::uint64_t> catch_ups_at_stop_{0};
   WitsOutput* wits_ = nullptr;
 
   // Guards the mailbox and stop_; the writer waits on wake_.
