@@ -131,6 +131,10 @@ std::string SolverService::health_detail() const {
       messages::SequenceGaps::describe_tracks(unpublished_, kRangesReported);
   out << " raw_missing=" << raw_gaps_.missing() << " raw_gaps=" << (raw.empty() ? "none" : raw)
       << " unpublished=" << (unpublished.empty() ? "none" : unpublished);
+  if (config_.ownership_strength) {
+    out << " ownership_strength=" << *config_.ownership_strength;
+  }
+  if (attitude_writer_) out << " attitude_writer=" << transport::to_string(attitude_writer_->id());
   return out.str();
 }
 

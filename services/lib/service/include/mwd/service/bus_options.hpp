@@ -1,11 +1,12 @@
 #pragma once
 // The DDS bus part of the service skeleton: the `bus:` section of the config file (keys
 // domain_id, qos_file, participant_profile, writer_profiles, reader_profiles, security: {dir,
-// identity}; unknown keys and unknown topics are rejected), the flags --domain-id, --qos-file,
-// --security-dir and --security-identity over it, the participant named after the executable
-// (and, secured, holding the executable's own identity of the security directory, or its
-// per-host identity NAME@HOST: docs/SECURITY.md), and Fast DDS's own log routed into the
-// executable's logger.
+// identity}, ownership: shared|exclusive, ownership_strength: N; unknown keys and unknown topics
+// are rejected), the flags --domain-id, --qos-file, --security-dir, --security-identity,
+// --ownership and --ownership-strength over it, the participant named after the executable (and,
+// secured, holding the executable's own identity of the security directory, or its per-host
+// identity NAME@HOST: docs/SECURITY.md), and Fast DDS's own log routed into the executable's
+// logger.
 
 #include <string>
 
@@ -29,7 +30,8 @@ core::Status read_bus_config(const YAML::Node& bus_section, transport::FastDdsBu
 // be given another's identity, nor a name that leaves the security directory.
 core::Status check_security_identity(const std::string& service, const std::string& identity);
 
-// Adds --domain-id, --qos-file, --security-dir and --security-identity, writing into flags.
+// Adds --domain-id, --qos-file, --security-dir, --security-identity, --ownership and
+// --ownership-strength, writing into flags.
 void add_bus_options(CLI::App& app, transport::FastDdsBusConfig& flags);
 
 class BusOptions {
