@@ -149,8 +149,7 @@ core::Status read_bus_config(const YAML::Node& bus_section, FastDdsBusConfig& co
                                where),
         read_profile_map(bus_section, "writer_profiles", parsed.writer_profiles, where),
         read_profile_map(bus_section, "reader_profiles", parsed.reader_profiles, where),
-        read_security(bus_section, parsed, where),
-        read_ownership(bus_section, parsed, where)}) {
+        read_security(bus_section, parsed, where), read_ownership(bus_section, parsed, where)}) {
     if (!status.ok()) return status;
   }
   if (parsed.domain_id < 0 || parsed.domain_id > kMaxDomainId) {
