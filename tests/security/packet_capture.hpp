@@ -138,4 +138,12 @@ class PacketCapture {
   std::thread thread_;
 };
 
+// The 8 bytes of a double as CDR carries it on this (little-endian) host: what to look for in
+// captured payloads.
+inline std::string bytes_of(double value) {
+  std::string bytes(sizeof value, '\0');
+  std::memcpy(bytes.data(), &value, sizeof value);
+  return bytes;
+}
+
 }  // namespace mwd::test

@@ -15,12 +15,6 @@ namespace {
 
 using namespace std::chrono_literals;
 
-std::string bytes_of(double value) {  // as CDR carries it on this (little-endian) host
-  std::string bytes(sizeof value, '\0');
-  std::memcpy(bytes.data(), &value, sizeof value);
-  return bytes;
-}
-
 class SecureHostsTest : public HostsRigTest {
  protected:
   struct Seen {

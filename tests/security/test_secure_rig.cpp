@@ -257,13 +257,6 @@ TEST_F(SecureRigTest, an_identity_of_another_ca_is_refused_with_the_reason) {
       << log;
 }
 
-// The 8 bytes of a double as CDR carries it on this (little-endian) host.
-std::string bytes_of(double value) {
-  std::string bytes(sizeof value, '\0');
-  std::memcpy(bytes.data(), &value, sizeof value);
-  return bytes;
-}
-
 class CaptureTest : public SecureRigTest {
  protected:
   struct Seen {
