@@ -1,6 +1,7 @@
 // Exclusive ownership between real participants (three buses in one process over UDP on
 // 127.0.0.1): a hot-standby solver's topics as the bus sets them up (docs/RIG.md).
 #include <memory>
+#include <set>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -29,11 +30,15 @@ std::unique_ptr<MessageBus> make_exclusive_bus(const std::string& name, std::uin
   return bus.ok() ? std::move(bus).value() : nullptr;
 }
 
+// The distinct solutions (sequences) of tool `key` received from `writer`: write_until_matched
+// writes its first one until the reader has it, so that one may arrive more than once.
 std::size_t count_from(const std::vector<test::Received<AttitudeMsg>>& all, const std::string& key,
                        const WriterId& writer) {
-  std::size_t n = 0;
-  for (const auto& r : all) n += r.message.tool_id == key && r.info.writer == writer ? 1 : 0;
-  return n;
+  std::set<std::uint64_t> sequences;
+  for (const auto& r : all) {
+    if (r.message.tool_id == key && r.info.writer == writer) sequences.insert(r.message.sequence);
+  }
+  return sequences.size();
 }
 
 TEST(FastDdsOwnershipTest, readers_take_the_strongest_writer_then_the_next_when_it_goes) {
