@@ -13,6 +13,7 @@
 #include <set>
 #include <string>
 #include <tuple>
+#include <vector>
 
 #include "mwd/transport/fastdds_bus.hpp"
 
@@ -49,7 +50,8 @@ class ChaosObserver {
         [this](const transport::AttitudeMsg& msg, const transport::ReceiveInfo& info) {
           const std::lock_guard<std::mutex> lock(mutex_);
           ++attitude_receipts_;
-          attitudes_.emplace(key_of(msg), msg);  // the first copy: re-deliveries are equal
+          // The first copy: re-deliveries are equal.
+          if (attitudes_.emplace(key_of(msg), msg).second) arrivals_.push_back(key_of(msg));
           source_times_.insert(info.source_timestamp_ns);
         });
     if (!attitudes.ok()) return attitudes.status().message();
@@ -96,6 +98,15 @@ class ChaosObserver {
     for (const auto& entry : attitudes_) keys.insert(keys.end(), entry.first);
     return keys;
   }
+  // The attitudes first received since the call that returned `cursor` (0: all), in order of
+  // arrival; cursor moves on. A long run checks what is new, not everything again.
+  std::vector<AttitudeKey> attitude_keys_since(std::size_t& cursor) const {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    std::vector<AttitudeKey> out(arrivals_.begin() + static_cast<std::ptrdiff_t>(cursor),
+                                 arrivals_.end());
+    cursor = arrivals_.size();
+    return out;
+  }
   std::map<StationKey, messages::SurveyStationMsg> stations() const {
     const std::lock_guard<std::mutex> lock(mutex_);
     return stations_;
@@ -118,6 +129,7 @@ class ChaosObserver {
   std::uint64_t attitude_receipts_ = 0;
   std::uint64_t depth_receipts_ = 0;
   std::map<AttitudeKey, messages::AttitudeMsg> attitudes_;
+  std::vector<AttitudeKey> arrivals_;  // the keys of attitudes_, in order of arrival
   std::map<StationKey, messages::SurveyStationMsg> stations_;
   std::map<StationKey, std::chrono::steady_clock::time_point> station_arrivals_;
   std::set<std::int64_t> source_times_;

@@ -8,16 +8,23 @@
 //
 // MWD_CHAOS_KILLS (default 12), MWD_CHAOS_SEED (default 13), MWD_CHAOS_TOOLS (default 3),
 // MWD_CHAOS_SERVICES (default all five), MWD_CHAOS_MAX_OUTAGE_MS (default 3000):
-// tests/chaos/run_chaos.sh sets them.
+// tests/chaos/run_chaos.sh sets them. MWD_CHAOS_MINUTES makes it a soak (tests/chaos/run_soak.sh):
+// kills go on for that long, the services' memory and descriptors are sampled every
+// MWD_CHAOS_SAMPLE_S (default 30) into resources.csv (or MWD_CHAOS_RESOURCES), and the services
+// never killed must not grow.
 #include <algorithm>
 #include <csignal>
 #include <cstdlib>
 #include <iostream>
+#include <iterator>
+#include <limits>
 #include <random>
 
 #include "../integration/rig_fixture.hpp"
 #include "chaos_checks.hpp"
 #include "chaos_observer.hpp"
+#include "log_follower.hpp"
+#include "process_resources.hpp"
 
 namespace mwd::test {
 namespace {
@@ -27,6 +34,13 @@ using namespace std::chrono_literals;
 enum Service { kAcquisition, kSolver, kGateway, kRecorder, kRigDepth, kServices };
 constexpr const char* kNames[kServices] = {"acquisition", "solver", "gateway", "recorder",
                                            "rig-depth"};
+
+struct ResourceSample {
+  double seconds;  // since the kills began
+  Service service;
+  int generation;  // 0 for a service never restarted
+  ProcessResources resources;
+};
 
 unsigned env_or(const char* name, unsigned fallback) {
   const char* value = std::getenv(name);
@@ -104,17 +118,25 @@ class ChaosTest : public RigTest {
   ChildProcess* services_[kServices] = {};
   int generation_[kServices] = {};
   std::set<std::string> shm_seen_;
+  std::set<AttitudeKey> lost_for_good_;  // given up on after a kill; the final check names them
 };
 
 TEST_F(ChaosTest, sigkill_of_any_service_loses_and_duplicates_nothing) {
-  const unsigned seed = env_or("MWD_CHAOS_SEED", 13), kills = env_or("MWD_CHAOS_KILLS", 12),
-                 tools = env_or("MWD_CHAOS_TOOLS", 3),
-                 max_outage_ms = env_or("MWD_CHAOS_MAX_OUTAGE_MS", 3000);
+  const unsigned seed = env_or("MWD_CHAOS_SEED", 13), tools = env_or("MWD_CHAOS_TOOLS", 3),
+                 max_outage_ms = env_or("MWD_CHAOS_MAX_OUTAGE_MS", 3000),
+                 minutes = env_or("MWD_CHAOS_MINUTES", 0),
+                 sample_s = std::max(1u, env_or("MWD_CHAOS_SAMPLE_S", 30));
+  // A soak kills for its minutes, however many kills that makes.
+  const unsigned kills =
+      minutes > 0 ? std::numeric_limits<unsigned>::max() : env_or("MWD_CHAOS_KILLS", 12);
   std::string error;
   const std::vector<Service> victims = services_to_kill(error);
   ASSERT_FALSE(victims.empty()) << error;
-  std::cout << "chaos: seed " << seed << ", " << kills << " kills, " << tools
-            << " tools, outages 0-" << max_outage_ms << " ms, domain " << domain_id_ << std::endl;
+  std::cout << "chaos: seed " << seed << ", "
+            << (minutes > 0 ? std::to_string(minutes) + " minutes of kills"
+                            : std::to_string(kills) + " kills")
+            << ", " << tools << " tools, outages 0-" << max_outage_ms << " ms, domain "
+            << domain_id_ << std::endl;
   RecordProperty("seed", static_cast<int>(seed));
   const auto started = std::chrono::steady_clock::now();
 
@@ -134,23 +156,69 @@ TEST_F(ChaosTest, sigkill_of_any_service_loses_and_duplicates_nothing) {
   // rounds of the services in a seeded order, never the same service twice in a row
   std::mt19937 random(seed);
   std::vector<Service> order;
-  while (order.size() < kills) {
-    std::vector<Service> round = victims;
-    for (std::size_t i = round.size() - 1; i > 0; --i)
-      std::swap(round[i], round[random() % (i + 1)]);
-    if (round.size() > 1 && !order.empty() && round[0] == order.back()) {
-      std::swap(round[0], round[1]);
+  const auto victim = [&](unsigned k) {
+    while (order.size() <= k) {
+      std::vector<Service> round = victims;
+      for (std::size_t i = round.size() - 1; i > 0; --i)
+        std::swap(round[i], round[random() % (i + 1)]);
+      if (round.size() > 1 && !order.empty() && round[0] == order.back()) {
+        std::swap(round[0], round[1]);
+      }
+      order.insert(order.end(), round.begin(), round.end());
     }
-    order.insert(order.end(), round.begin(), round.end());
-  }
-  order.resize(kills);
+    return order[k];
+  };
+  const auto minutes_of_kills = std::chrono::minutes(minutes);
+  const auto kills_started = std::chrono::steady_clock::now();
+  const auto go_on = [&](unsigned k) {
+    return minutes > 0 ? std::chrono::steady_clock::now() - kills_started < minutes_of_kills
+                       : k < kills;
+  };
+  // What the observer has seen, checked against the log as it grows: pending is what the
+  // log does not hold yet.
+  LogFollower log(path("log.sqlite"));
+  std::size_t observed_cursor = 0;
+  std::set<AttitudeKey> pending;
+  const auto missing_now = [&] {
+    for (auto& key : observer_.attitude_keys_since(observed_cursor)) pending.insert(key);
+    log.update();
+    for (auto it = pending.begin(); it != pending.end();) {
+      it = log.holds(*it) || lost_for_good_.count(*it) != 0 ? pending.erase(it) : std::next(it);
+    }
+    return pending;
+  };
+  const char* resources_file = std::getenv("MWD_CHAOS_RESOURCES");  // else in the run's dir
+  std::ofstream resources(resources_file != nullptr && *resources_file != '\0'
+                              ? std::string(resources_file)
+                              : path("resources.csv"));
+  resources << "seconds,service,generation,pid,rss_kib,fds\n";
+  std::vector<ResourceSample> samples;
+  auto next_sample = std::chrono::steady_clock::now();
+  const auto sample_resources = [&] {
+    const auto now = std::chrono::steady_clock::now();
+    if (now < next_sample) return;
+    next_sample = now + std::chrono::seconds(sample_s);
+    const double seconds = std::chrono::duration<double>(now - kills_started).count();
+    std::cout << "soak: " << static_cast<int>(seconds) << " s";
+    for (int s = 0; s < kServices; ++s) {
+      const auto r = process_resources(services_[s]->pid());
+      if (!r) continue;
+      samples.push_back({seconds, static_cast<Service>(s), generation_[s], *r});
+      resources << seconds << "," << kNames[s] << "," << generation_[s] << ","
+                << services_[s]->pid() << "," << r->rss_kib << "," << r->fds << "\n";
+      std::cout << ", " << kNames[s] << " " << r->rss_kib / 1024 << " MiB " << r->fds << " fds";
+    }
+    resources.flush();
+    std::cout << "; " << log.rows() << " rows logged" << std::endl;
+  };
   int killed[kServices] = {};
   std::vector<int> outages_ms;
   std::uint64_t lines_not_resumed = 0, not_recovered = 0;
-  std::set<AttitudeKey> lost_for_good;
   std::vector<std::chrono::steady_clock::time_point> solver_restarts;
-  for (unsigned k = 0; k < kills; ++k) {
-    const Service s = order[k];
+  unsigned k = 0;
+  for (; go_on(k); ++k) {
+    const Service s = victim(k);
+    sample_resources();
     std::this_thread::sleep_for(std::chrono::milliseconds(200 + random() % 1800));
     const int outage_ms = static_cast<int>(random() % (max_outage_ms + 1));
     note_shm(s);
@@ -158,7 +226,8 @@ TEST_F(ChaosTest, sigkill_of_any_service_loses_and_duplicates_nothing) {
     ASSERT_EQ(services_[s]->wait_for_exit(10s), 128 + SIGKILL) << kNames[s];
     std::this_thread::sleep_for(std::chrono::milliseconds(outage_ms));
     // What the rig had delivered when the service came back must all reach the log.
-    const std::set<AttitudeKey> seen = observer_.attitude_keys();
+    for (auto& key : observer_.attitude_keys_since(observed_cursor)) pending.insert(key);
+    const std::set<AttitudeKey> seen = pending;
     const std::uint64_t receipts = observer_.attitude_receipts();
     const std::uint64_t depths = observer_.depth_receipts();
     const std::size_t frames = line_->frames().size();
@@ -195,34 +264,32 @@ TEST_F(ChaosTest, sigkill_of_any_service_loses_and_duplicates_nothing) {
     }
     std::set<AttitudeKey> missing;
     const auto caught_up = [&] {
-      missing = missing_from_log(path("log.sqlite"), seen);
-      for (const auto& key : lost_for_good) missing.erase(key);
+      const std::set<AttitudeKey>& not_logged = missing_now();
+      missing.clear();
+      std::set_intersection(seen.begin(), seen.end(), not_logged.begin(), not_logged.end(),
+                            std::inserter(missing, missing.end()));
       return missing.empty();
     };
     if (!eventually(caught_up, 60s, 500ms)) {
       // Lost: the final check names them; later kills do not wait for them again.
       ++not_recovered;
-      lost_for_good.insert(missing.begin(), missing.end());
+      lost_for_good_.insert(missing.begin(), missing.end());
     }
     // Figures only (nothing waits on them): when it was back, when the log had caught up.
     std::cout << "chaos: kill " << k + 1 << " " << kNames[s] << ", outage " << outage_ms
               << " ms, back after " << back_ms << " ms, log complete after " << since_restart_ms()
               << " ms" << std::endl;
   }
+  const unsigned kills_done = k;
+  next_sample = {};
+  sample_resources();
   for (int s = 0; s < kServices; ++s) note_shm(static_cast<Service>(s));
 
   // AND the rig is stopped politely once everything the observer saw is logged
   std::this_thread::sleep_for(1s);
   EXPECT_EQ(services_[kAcquisition]->stop(), 0) << services_[kAcquisition]->err();
   std::this_thread::sleep_for(1s);  // the last solutions reach every reader
-  const std::set<AttitudeKey> all_seen = observer_.attitude_keys();
-  eventually(
-      [&] {
-        std::set<AttitudeKey> missing = missing_from_log(path("log.sqlite"), all_seen);
-        for (const auto& key : lost_for_good) missing.erase(key);
-        return missing.empty();
-      },
-      60s, 500ms);
+  eventually([&] { return missing_now().empty(); }, 60s, 500ms);
   EXPECT_EQ(services_[kGateway]->stop(), 0) << services_[kGateway]->err();
   EXPECT_EQ(services_[kRecorder]->stop(), 0) << services_[kRecorder]->err();
   EXPECT_EQ(services_[kSolver]->stop(), 0) << services_[kSolver]->err();
@@ -355,7 +422,7 @@ TEST_F(ChaosTest, sigkill_of_any_service_loses_and_duplicates_nothing) {
           .count();
   int outage_total = 0, outage_max = 0;
   for (int o : outages_ms) outage_total += o, outage_max = std::max(outage_max, o);
-  std::cout << "chaos: seed " << seed << ", " << kills << " kills (";
+  std::cout << "chaos: seed " << seed << ", " << kills_done << " kills (";
   for (int s = 0; s < kServices; ++s) std::cout << (s ? ", " : "") << kNames[s] << " " << killed[s];
   std::cout << "), outages total " << outage_total << " ms, max " << outage_max << " ms; "
             << observed.size() << " attitudes observed, " << rows << " rows logged, " << lost.size()
@@ -368,6 +435,36 @@ TEST_F(ChaosTest, sigkill_of_any_service_loses_and_duplicates_nothing) {
             << recorded_unobserved << " not observed); " << frames.size() << " frames, "
             << line_stats.rejected_frames << " rejected, " << line_stats.bad_bytes << " bad bytes; "
             << stale.size() << " stale shm files; " << seconds << " s" << std::endl;
+
+  // AND (a soak) the services that were never killed did not grow after their warm-up: memory
+  // within 10 % + 8 MiB of what they held then, descriptors within 4
+  for (int s = 0; s < kServices; ++s) {
+    if (killed[s] > 0) continue;
+    std::vector<const ResourceSample*> own;
+    for (const auto& sample : samples) {
+      if (sample.service == s) own.push_back(&sample);
+    }
+    if (own.size() < 2) continue;
+    const double warm_up_s = std::max(60.0, own.back()->seconds / 6);
+    const ResourceSample* warm = own.back();
+    for (const auto* sample : own) {
+      if (sample->seconds >= warm_up_s) {
+        warm = sample;
+        break;
+      }
+    }
+    std::uint64_t peak_kib = 0;
+    for (const auto* sample : own) peak_kib = std::max(peak_kib, sample->resources.rss_kib);
+    const auto& [at_warm, at_end] = std::pair{warm->resources, own.back()->resources};
+    std::cout << "soak: " << kNames[s] << " never killed: after warm-up (" << warm->seconds
+              << " s) " << at_warm.rss_kib << " KiB, " << at_warm.fds << " fds; at the end ("
+              << own.back()->seconds << " s) " << at_end.rss_kib << " KiB, " << at_end.fds
+              << " fds; peak " << peak_kib << " KiB" << std::endl;
+    if (minutes >= 10) {
+      EXPECT_LE(at_end.rss_kib, at_warm.rss_kib + at_warm.rss_kib / 10 + 8 * 1024) << kNames[s];
+      EXPECT_LE(at_end.fds, at_warm.fds + 4) << kNames[s];
+    }
+  }
 }
 
 TEST_F(ChaosTest, gateway_down_longer_than_the_kept_history_leaves_one_gap_per_tool) {
