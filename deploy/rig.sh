@@ -148,26 +148,8 @@ start() {  # start NAME COMMAND...: in the background, its stderr to WORK_DIR/NA
   names+=("$name")
 }
 
-stopping=0
-stop_all() {
-  [[ $stopping -eq 1 ]] && return
-  stopping=1
-  # Downstream last, so the monitor sees every frame the gateway writes.
-  local i pid deadline
-  for ((i = ${#pids[@]} - 1; i >= 0; i--)); do
-    pid="${pids[i]}"
-    kill -TERM "$pid" 2>/dev/null || true
-    deadline=$((SECONDS + 15))
-    while kill -0 "$pid" 2>/dev/null && [[ $SECONDS -lt $deadline ]]; do sleep 0.1; done
-    if kill -0 "$pid" 2>/dev/null; then
-      say "${names[i]} did not stop within 15 s: killing it"
-      kill -KILL "$pid" 2>/dev/null || true
-    fi
-    wait "$pid" 2>/dev/null || true
-  done
-}
-trap 'stop_all' EXIT
-trap 'say "stopping"; stop_all; exit 0' INT TERM
+# shellcheck source=lib/processes.sh
+source "$ROOT/deploy/lib/processes.sh"  # stop_all, on exit and on a signal
 
 : >"$work_dir/monitor.log"
 rm -f "$tty_link"

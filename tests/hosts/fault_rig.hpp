@@ -6,6 +6,7 @@
 // solver received and published when its own health says raw_missing=0 and unpublished=none).
 #include <chrono>
 #include <functional>
+#include <iostream>
 #include <set>
 #include <thread>
 
@@ -44,11 +45,11 @@ inline std::vector<std::pair<std::uint64_t, std::uint64_t>> ranges_of(
 struct FaultRun {
   double rate_hz = 50;
   std::uint64_t samples = 500;
-  bool discovery_servers = false;
   // Applied once `logged_before` solutions are in the log store; returns when the fault is healed
   // (or, for a fault that lasts, at once). Its return value: the heal's steady time, or empty.
   std::uint64_t logged_before = 100;
   std::function<std::optional<std::chrono::steady_clock::time_point>()> fault;
+  bool discovery_servers = false;
 };
 
 struct FaultResult {
@@ -182,12 +183,48 @@ class FaultRigTest : public HostsRigTest {
     };
   }
 
+  // A fault that lasts to the end of the run (loss, a rate limit): applied, checked, not healed.
+  static std::function<std::optional<std::chrono::steady_clock::time_point>()> lasting(
+      std::function<bool()> apply) {
+    return [apply]() -> std::optional<std::chrono::steady_clock::time_point> {
+      EXPECT_TRUE(apply());
+      return std::nullopt;
+    };
+  }
+
   // Checks a run whose link lost nothing for good: every sequence logged once, no gap anywhere.
   static void expect_everything(const FaultResult& r) {
     EXPECT_EQ(r.logged, r.truth);
     EXPECT_TRUE(r.gap_table.empty()) << ranges_text(r.gap_table);
     EXPECT_NE(r.gateway_err.find("gaps=0 missing=0 gap_ranges=none"), std::string::npos)
         << r.gateway_err;
+  }
+
+  // Checks a run that lost some for good: the sequences the gateway never logged, from the truth
+  // of what the solver published, are exactly the log store's gap table, the gateway's report
+  // and mwd-log's listing.
+  static void expect_gaps_reported_exactly(const FaultResult& r) {
+    std::set<std::uint64_t> missing;
+    for (std::uint64_t s : r.truth) {
+      if (r.logged.count(s) == 0) missing.insert(s);
+    }
+    const auto expected = ranges_of(missing);
+    std::cout << "missing after the cut: " << missing.size() << " solutions, "
+              << ranges_text(expected) << "\n";
+    // How many depends on the acquisition's pace on a loaded machine; that some are is certain.
+    EXPECT_FALSE(missing.empty()) << "the cut lost nothing: it proves nothing";
+    EXPECT_EQ(ranges_text(r.gap_table), ranges_text(expected));
+    EXPECT_NE(r.gateway_err.find(" missing=" + std::to_string(missing.size()) +
+                                 " gap_ranges=tool-1:" + ranges_text(expected) + "\n"),
+              std::string::npos)
+        << r.gateway_err;
+    EXPECT_EQ(r.mwd_log_gaps.rfind("tool_id,first_missing,last_missing,missing,", 0), 0u)
+        << r.mwd_log_gaps;
+    for (const auto& [first, last] : expected) {
+      const std::string row = "\ntool-1," + std::to_string(first) + "," + std::to_string(last) +
+                              "," + std::to_string(last - first + 1) + ",";
+      EXPECT_NE(r.mwd_log_gaps.find(row), std::string::npos) << r.mwd_log_gaps;
+    }
   }
 };
 
