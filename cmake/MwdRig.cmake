@@ -40,6 +40,7 @@ set(MWD_INSTALLED_EXECUTABLES
 set(MWD_SYSTEMD_UNITS
     mwd-acquisition.service
     mwd-solver.service
+    mwd-solver-standby.service
     mwd-gateway.service
     mwd-rig-depth.service
     mwd-can-bridge.service
@@ -51,6 +52,7 @@ set(MWD_SYSTEMD_UNITS
 set(MWD_CONFIG_FILES
     acquisition.yaml
     solver.yaml
+    solver-standby.yaml
     gateway.yaml
     can_bridge.yaml
     dashboard.yaml)

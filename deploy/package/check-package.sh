@@ -118,7 +118,7 @@ grep -qx 'MWD_BUS_ARGS=' "$root/etc/default/mwd" ||
 
 # 4. The systemd units.
 unit_dir="$root/usr/lib/systemd/system"
-services=(mwd-acquisition mwd-solver mwd-gateway mwd-rig-depth mwd-can-bridge mwd-record mwd-dashboard)
+services=(mwd-acquisition mwd-solver mwd-solver-standby mwd-gateway mwd-rig-depth mwd-can-bridge mwd-record mwd-dashboard)
 key_of() { sed -n "s/^$2=//p" "$1"; } # key_of UNIT KEY: its values, one a line
 for name in "${services[@]}"; do
   unit="$unit_dir/$name.service"
@@ -143,6 +143,9 @@ done
 for name in mwd-acquisition mwd-solver mwd-gateway mwd-rig-depth mwd-dashboard; do
   grep -q "^Wants=.*$name.service" "$unit_dir/mwd-rig.target" || fail "mwd-rig.target does not want $name"
 done
+# The standby joins the rig only when enabled: it needs exclusive ownership on every participant.
+! grep -q "^Wants=.*mwd-solver-standby.service" "$unit_dir/mwd-rig.target" ||
+  fail "mwd-rig.target wants mwd-solver-standby: a rig without exclusive ownership would get two solvers"
 
 # systemd-analyze verify, offline, on the unpacked tree (--root: the ExecStart binaries are found
 # there), with the host's own units beside ours (sysinit.target, network.target, ...). Any message
