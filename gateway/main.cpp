@@ -35,7 +35,7 @@ int main(int argc, char** argv) {
     return service_app.fail(code, message);
   };
   std::optional<std::string> header, tool_id, log_store_path;
-  std::optional<long long> min_interval_ms, health_interval_ms, max_age_ms;
+  std::optional<long long> min_interval_ms, health_interval_ms, max_age_ms, log_max_backlog;
   serial::SerialLineFlags line_flags;
   serial::add_serial_line_flags(app, line_flags);
   app.add_option("--header", header, "frame header byte, e.g. 0xFF (serial.header)");
@@ -48,6 +48,10 @@ int main(int argc, char** argv) {
                  "attitudes older than this on arrival are logged, not framed (0: no limit)")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--log-store", log_store_path, "SQLite log store file (log_store.path)");
+  app.add_option("--log-max-backlog", log_max_backlog,
+                 "attitudes held while the log store fails; beyond, the oldest are shed "
+                 "(log_store.max_backlog; default 1000000)")
+      ->check(CLI::PositiveNumber);
   std::optional<std::string> wits_device;
   std::optional<int> wits_tcp_port;
   app.add_option("--wits-device", wits_device,
@@ -95,6 +99,7 @@ int main(int argc, char** argv) {
   if (min_interval_ms) config.gateway.min_interval = std::chrono::milliseconds{*min_interval_ms};
   if (max_age_ms) config.gateway.max_age = std::chrono::milliseconds{*max_age_ms};
   if (log_store_path) config.log_store.path = *log_store_path;
+  if (log_max_backlog) config.log_writer.max_backlog = static_cast<std::size_t>(*log_max_backlog);
   if (wits_device) {
     config.wits.enabled = true;
     config.wits.line.device = *wits_device;

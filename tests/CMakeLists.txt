@@ -4,7 +4,7 @@ include(GoogleTest)
 #                   [FIXTURE <ctest fixture its tests require>]);
 # every test links mwd::test_support (tests/support).
 function(mwd_add_unit_test name)
-  cmake_parse_arguments(ARG "" "LABEL;FIXTURE" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "" "LABEL;FIXTURE;TIMEOUT" "SOURCES;LIBS" ${ARGN})
   if(NOT ARG_LABEL)
     set(ARG_LABEL unit)
   endif()
@@ -14,11 +14,14 @@ function(mwd_add_unit_test name)
   target_compile_definitions(${name} PRIVATE
     MWD_REFS_DIR="${MWD_REFS_DIR}" MWD_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
-  set(_fixture)
+  set(_properties)
   if(ARG_FIXTURE)
-    set(_fixture FIXTURES_REQUIRED ${ARG_FIXTURE})
+    list(APPEND _properties FIXTURES_REQUIRED ${ARG_FIXTURE})
   endif()
-  gtest_discover_tests(${name} PROPERTIES LABELS ${ARG_LABEL} ${_fixture} DISCOVERY_TIMEOUT 60)
+  if(ARG_TIMEOUT)
+    list(APPEND _properties TIMEOUT ${ARG_TIMEOUT})
+  endif()
+  gtest_discover_tests(${name} PROPERTIES LABELS ${ARG_LABEL} ${_properties} DISCOVERY_TIMEOUT 60)
 endfunction()
 
 # Public reference data (a copy with its provenance in tests/data/refs/README.md).

@@ -23,6 +23,8 @@ log_store:
   path: attitude.sqlite       # required (or --log-store); relative to this file
   batch_size: 256
   flush_interval_ms: 200
+  max_backlog: 1000000        # attitudes held while the store cannot write; beyond, the oldest
+                              # are shed, counted and reported (docs/RIG.md, full disks)
 wits:                         # WITS level 0 (docs/WITS.md); --wits-device / --wits-tcp-port
   enabled: false
   device: ""                  # a second serial device (with baud, data_bits, parity, stop_bits)

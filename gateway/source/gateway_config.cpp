@@ -66,8 +66,8 @@ core::Status read_log_store_section(const YAML::Node& section, GatewayAppConfig&
                                     const std::string& where) {
   core::Status status = check_map(section, where);
   if (!status.ok() || !section) return status;
-  status =
-      runtime::reject_unknown_keys(section, {"path", "batch_size", "flush_interval_ms"}, where);
+  status = runtime::reject_unknown_keys(
+      section, {"path", "batch_size", "flush_interval_ms", "max_backlog"}, where);
   if (!status.ok()) return status;
   status = runtime::read_optional(section, "path", config.log_store.path, where);
   if (!status.ok()) return status;
@@ -76,6 +76,11 @@ core::Status read_log_store_section(const YAML::Node& section, GatewayAppConfig&
   if (!status.ok()) return status;
   if (batch < 1) return invalid(where + ".batch_size: must be at least 1");
   config.log_writer.batch_size = static_cast<std::size_t>(batch);
+  long long backlog = static_cast<long long>(config.log_writer.max_backlog);
+  status = runtime::read_optional(section, "max_backlog", backlog, where);
+  if (!status.ok()) return status;
+  if (backlog < 1) return invalid(where + ".max_backlog: must be at least 1");
+  config.log_writer.max_backlog = static_cast<std::size_t>(backlog);
   return read_ms(section, "flush_interval_ms", config.log_writer.flush_interval, where);
 }
 
@@ -204,6 +209,13 @@ core::Status check_gateway_config(const GatewayAppConfig& config) {
   }
   if (config.log_store.path.empty()) {
     return invalid("no log store: set log_store.path or --log-store");
+  }
+  // The batch being retried is never shed, so the backlog must hold at least one.
+  if (config.log_writer.max_backlog < config.log_writer.batch_size) {
+    return invalid("log_store.max_backlog / --log-max-backlog (" +
+                   std::to_string(config.log_writer.max_backlog) +
+                   ") is below log_store.batch_size (" +
+                   std::to_string(config.log_writer.batch_size) + ")");
   }
   const core::Status line = serial::validate(config.gateway.line);
   if (!line.ok()) return line;

@@ -311,6 +311,9 @@ GatewayStats GatewayService::stats() const {
 std::string GatewayService::stats_text() const {
   const GatewayStats s = stats();
   const log_store::LogWriterStats log = log_writer_.stats();
+  // What the full backlog shed: the store shows it as gaps once it writes rows after them.
+  const std::string shed =
+      messages::SequenceGaps::describe_tracks(log_writer_.shed_ranges(), kGapRangesReported);
   return "attitudes_received=" + std::to_string(s.attitudes_received) +
          " frames_written=" + std::to_string(s.frames_written) +
          " frames_superseded=" + std::to_string(s.frames_superseded) +
@@ -328,7 +331,8 @@ std::string GatewayService::stats_text() const {
          " log_enqueued=" + std::to_string(log.enqueued) +
          " log_written=" + std::to_string(log.written) +
          " log_write_errors=" + std::to_string(log.write_errors) +
-         " log_pending=" + std::to_string(log.pending);
+         " log_pending=" + std::to_string(log.pending) + " log_shed=" + std::to_string(log.shed) +
+         " log_shed_ranges=" + (shed.empty() ? "none" : shed);
 }
 
 std::string GatewayService::gaps_text() const {

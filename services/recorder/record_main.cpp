@@ -119,6 +119,12 @@ int main(int argc, char** argv) {
   const auto limit = std::chrono::nanoseconds(static_cast<std::int64_t>(config.duration_s * 1e9));
   while (!service_app.shutdown().wait_for(std::chrono::milliseconds(100))) {
     if (config.duration_s > 0.0 && std::chrono::steady_clock::now() - started >= limit) break;
+    // A failed write (a full disk) fails every later one: stop, closing what the file holds, and
+    // exit 1, rather than run on recording nothing.
+    if (queue.failed()) {
+      log->error("the recording failed: stopping");
+      break;
+    }
   }
   if (service_app.shutdown().signal_number() != 0)
     log->info("signal {}: stopping", service_app.shutdown().signal_number());
@@ -136,7 +142,7 @@ int main(int argc, char** argv) {
     log->info("{}: received {}, written {}, lost {}, rejected {}", config.topics[i], c.received,
               queue.writer().written(i), c.lost, c.rejected);
   }
-  const std::uint64_t written = queue.writer().written_total();
+  const std::uint64_t written = queue.writer().written_total() - queue.writer().unwritten();
   const std::uint64_t dropped = queue.dropped();
   log->info("total: received {}, written {}, dropped {}, lost {}, rejected {}, queue high water {}",
             received, written, dropped, lost, rejected, queue.high_water());

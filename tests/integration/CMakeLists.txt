@@ -19,3 +19,12 @@ if(MWD_BUILD_BENCHMARKS)  # bench/ comes later in the tree: its targets are not 
   add_dependencies(test_executables_cli mwd-bare-relay mwd-pipeline-latency)
   target_compile_definitions(test_executables_cli PRIVATE MWD_WITH_LATENCY_BENCH=1)
 endif()
+
+# The rig with its log store on a small tmpfs that fills and frees (root, as CI runs).
+mwd_add_unit_test(test_rig_disk
+  SOURCES test_rig_disk.cpp
+  LIBS mwd::core mwd::common mwd::log_store mwd::transport_fastdds
+  LABEL integration TIMEOUT 120)
+target_compile_definitions(test_rig_disk PRIVATE
+  MWD_BIN_DIR="$<TARGET_FILE_DIR:mwd-solver>" MWD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(test_rig_disk ${MWD_RIG_EXECUTABLES})

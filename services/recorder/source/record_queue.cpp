@@ -108,6 +108,11 @@ core::Status RecordQueue::finish() {
   return first_failure_;
 }
 
+bool RecordQueue::failed() const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  return !first_failure_.ok();
+}
+
 std::uint64_t RecordQueue::queued_total() const {
   const std::lock_guard<std::mutex> lock(mutex_);
   return queued_total_;

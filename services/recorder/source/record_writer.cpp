@@ -91,8 +91,7 @@ core::Status RecordWriter::roll_if_due(std::int64_t log_time_ns) {
     due = true;
   }
   if (!due) return {};
-  if (auto status = writer_->close(); !status.ok()) return status;
-  writer_.reset();
+  if (auto status = close_file(); !status.ok()) return status;
   return open_file();
 }
 
@@ -136,8 +135,15 @@ core::Status RecordWriter::tick(std::int64_t now_ns) {
 core::Status RecordWriter::close() {
   if (closed_) return {};
   closed_ = true;
+  return close_file();
+}
+
+core::Status RecordWriter::close_file() {
   if (!writer_) return {};
+  const std::uint64_t accepted = writer_->message_count();
   core::Status status = writer_->close();
+  // A failed write leaves its chunk out of the file (the file itself still closes well).
+  unwritten_ += accepted - writer_->messages_in_file();
   writer_.reset();
   return status;
 }

@@ -159,6 +159,7 @@ core::Status compare_gateway(const YAML::Node& root, const std::string& where, D
   d.check("log_store.batch_size", read.log_writer.batch_size, built_in.log_writer.batch_size);
   d.check("log_store.flush_interval_ms", read.log_writer.flush_interval,
           built_in.log_writer.flush_interval);
+  d.check("log_store.max_backlog", read.log_writer.max_backlog, built_in.log_writer.max_backlog);
   const gateway::WitsConfig& w = read.wits;
   const gateway::WitsConfig& w0 = built_in.wits;
   d.check("wits.enabled", w.enabled, w0.enabled);

@@ -10,8 +10,9 @@ target_compile_definitions(test_mwd_monitor PRIVATE MWD_MONITOR_BIN="$<TARGET_FI
 add_dependencies(test_mwd_monitor mwd-monitor)
 
 if(MWD_WITH_FASTDDS)
-  mwd_add_unit_test(test_mwd_gateway SOURCES test_mwd_gateway.cpp
+  mwd_add_unit_test(test_mwd_gateway SOURCES test_mwd_gateway.cpp test_mwd_gateway_log_store.cpp
     LIBS mwd::core mwd::log_store mwd::transport_fastdds mwd::serial_test_support
+      SQLite::SQLite3
     LABEL integration)
   target_compile_definitions(test_mwd_gateway PRIVATE
     MWD_GATEWAY_BIN="$<TARGET_FILE:mwd-gateway>"

@@ -11,3 +11,9 @@ mwd_add_unit_test(test_mwd_log
   LABEL integration)
 target_compile_definitions(test_mwd_log PRIVATE MWD_LOG_BIN="$<TARGET_FILE:mwd-log>")
 add_dependencies(test_mwd_log mwd-log)
+
+# The store and its writer on a real full file system (a small tmpfs: needs root, as CI runs).
+mwd_add_unit_test(test_log_store_full_disk
+  SOURCES test_full_disk.cpp
+  LIBS mwd::log_store SQLite::SQLite3 spdlog::spdlog
+  LABEL integration TIMEOUT 60)

@@ -11,3 +11,7 @@ if(TARGET mwd-mcap)
   target_compile_definitions(test_mcap_cli PRIVATE MWD_MCAP_TOOL="$<TARGET_FILE:mwd-mcap>")
   add_dependencies(test_mcap_cli mwd-mcap)
 endif()
+
+# The writer on a real full file system (a small tmpfs: root, as CI runs).
+mwd_add_unit_test(test_mcap_full_disk SOURCES test_mcap_full_disk.cpp LIBS mwd::mcap
+  LABEL integration TIMEOUT 60)

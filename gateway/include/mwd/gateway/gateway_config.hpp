@@ -7,7 +7,8 @@
 //   serial: {device: /dev/ttyS0, baud: 9600, data_bits: 8, parity: none, stop_bits: 1,
 //            header: 0xFF, tool_id: tool-1, min_interval_ms: 0, reject_suspect: false,
 //            write_timeout_ms: 250, max_age_ms: 2000}
-//   log_store: {path: /var/lib/mwd/attitude.sqlite, batch_size: 256, flush_interval_ms: 200}
+//   log_store: {path: /var/lib/mwd/attitude.sqlite, batch_size: 256, flush_interval_ms: 200,
+//               max_backlog: 1000000}   (attitudes held while the store fails; then shed)
 //   wits: {enabled: false, device: "", baud: 9600, ... (serial keys), tcp_port: -1,
 //          tcp_bind: 0.0.0.0, decimals: 2, live_interval_ms: 1000,
 //          heartbeat_interval_ms: 30000, well_id: MWD,
@@ -15,7 +16,8 @@
 //
 // Failures (kInvalidArgument, naming file and key): an unknown key in any section, a value of
 // the wrong type, an unsupported baud/parity/data or stop bits, a header that is not a byte or
-// not a valid legacy header, a negative interval, a batch size of 0.
+// not a valid legacy header, a negative interval, a batch size of 0, a max_backlog below the
+// batch size (check_gateway_config).
 
 #include <chrono>
 #include <string>

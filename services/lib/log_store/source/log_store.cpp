@@ -1,6 +1,10 @@
 #include "mwd/log_store/log_store.hpp"
 
 #include <sqlite3.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 
 #include <filesystem>
 #include <system_error>
@@ -39,7 +43,10 @@ core::Status open_failure(const std::string& path, int rc, sqlite3* db) {
   } else if (fs::is_directory(file, ec)) {
     hint = "; it is a directory";
   } else if (!fs::exists(file, ec)) {
-    hint = "; is directory " + dir.string() + " writable?";
+    // access() answers for root too: a read-only file system is EROFS even to root.
+    hint = ::access(dir.c_str(), W_OK) == 0
+               ? "; is directory " + dir.string() + " writable?"
+               : "; directory " + dir.string() + " is not writable (" + std::strerror(errno) + ")";
   }
   const core::Status status = detail::sqlite_error(db, rc, "cannot open log store " + path);
   return core::Status{status.code(), status.message() + hint};
@@ -74,6 +81,21 @@ core::Result<std::unique_ptr<LogStore>> LogStore::open(const LogStoreConfig& con
     return open_failure(path, rc, connection.db);
   }
   sqlite3_busy_timeout(connection.db, config.busy_timeout_ms);
+  // SQLite quietly opens a file it may not write (a read-only file system, a file or directory
+  // without write permission) read-only: every write would fail later, so say it now.
+  if (!config.read_only && sqlite3_db_readonly(connection.db, "main") == 1) {
+    const std::string dir = std::filesystem::path(path).has_parent_path()
+                                ? std::filesystem::path(path).parent_path().string()
+                                : std::string(".");
+    std::string reason = "SQLite opened it read-only";
+    if (::access(path.c_str(), W_OK) != 0) {
+      reason = std::string("the file is not writable (") + std::strerror(errno) + ")";
+    } else if (::access(dir.c_str(), W_OK) != 0) {
+      reason = std::string("its directory is not writable (") + std::strerror(errno) + ")";
+    }
+    return core::Status{core::StatusCode::kIoError,
+                        "log store " + path + " cannot be written: " + reason};
+  }
 
   auto version = read_version(connection.db, path);
   if (!version.ok()) return version.status();

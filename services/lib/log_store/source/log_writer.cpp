@@ -13,6 +13,8 @@ LogWriter::LogWriter(std::unique_ptr<LogStore> store, LogWriterConfig config,
     : store_(std::move(store)),
       config_([&config] {
         config.batch_size = std::max<std::size_t>(config.batch_size, 1);
+        // The batch being retried is never shed: the cap must leave room for it.
+        config.max_backlog = std::max(config.max_backlog, config.batch_size);
         return config;
       }()),
       logger_(logger ? std::move(logger) : spdlog::default_logger()),
@@ -39,14 +41,43 @@ LogWriter::~LogWriter() {
 
 void LogWriter::enqueue(const messages::AttitudeMsg& attitude) {
   bool wake = false;
+  bool shed = false;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     queue_.push_back(attitude);
     ++enqueued_;
+    // max_backlog >= batch_size >= in_flight_, so the queue holds one to shed.
+    if (queue_.size() + in_flight_ > config_.max_backlog) {
+      shed_oldest();
+      shed = true;
+    }
     // The writer waits either for a first row or for a full batch: wake it for those only.
     wake = queue_.size() == 1 || queue_.size() >= config_.batch_size;
   }
   if (wake) work_cv_.notify_one();
+  if (shed) written_cv_.notify_all();  // a flush() counts shed attitudes as done
+}
+
+void LogWriter::shed_oldest() {
+  messages::AttitudeMsg& oldest = queue_.front();
+  messages::SequenceTrack& track = shed_ranges_[oldest.tool_id];
+  // The queue is in arrival order, so a tool's shed sequences mostly run on: one range each.
+  if (!track.gaps.empty() && track.gaps.back().last + 1 == oldest.sequence) {
+    track.gaps.back().last = oldest.sequence;
+    track.gaps.back().t_after_ns = oldest.t_sample_ns;
+  } else {
+    track.gaps.push_back(
+        {oldest.sequence, oldest.sequence, oldest.t_sample_ns, oldest.t_sample_ns, 0});
+  }
+  track.last_sequence = oldest.sequence;
+  track.last_t_sample_ns = oldest.t_sample_ns;
+  queue_.pop_front();
+  ++shed_;
+}
+
+std::map<std::string, messages::SequenceTrack> LogWriter::shed_ranges() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return shed_ranges_;
 }
 
 void LogWriter::enqueue(const messages::SurveyStationMsg& station) {
@@ -113,7 +144,7 @@ void LogWriter::take_gaps() {
 
 LogWriterStats LogWriter::stats() const {
   std::lock_guard<std::mutex> lock(mutex_);
-  return {enqueued_, written_, write_errors_, enqueued_ - written_};
+  return {enqueued_, written_, write_errors_, shed_, enqueued_ - written_ - shed_};
 }
 
 void LogWriter::flush() {
@@ -121,7 +152,7 @@ void LogWriter::flush() {
   const std::uint64_t target = enqueued_;
   flush_target_ = std::max(flush_target_, target);
   work_cv_.notify_one();
-  written_cv_.wait(lock, [&] { return written_ >= target; });
+  written_cv_.wait(lock, [&] { return written_ + shed_ >= target; });
 }
 
 bool LogWriter::flush_for(std::chrono::milliseconds timeout) {
@@ -129,20 +160,21 @@ bool LogWriter::flush_for(std::chrono::milliseconds timeout) {
   const std::uint64_t target = enqueued_;
   flush_target_ = std::max(flush_target_, target);
   work_cv_.notify_one();
-  return written_cv_.wait_for(lock, timeout, [&] { return written_ >= target; });
+  return written_cv_.wait_for(lock, timeout, [&] { return written_ + shed_ >= target; });
 }
 
 void LogWriter::take_batch(std::unique_lock<std::mutex>& lock, Batch& batch) {
   // A batch is full, or as full as flush_interval after its first row made it, or whatever
   // is there when someone waits for it (flush, shutdown), or a station came.
   work_cv_.wait_for(lock, config_.flush_interval, [this] {
-    return stop_ || queue_.size() >= config_.batch_size || flush_target_ > written_ ||
+    return stop_ || queue_.size() >= config_.batch_size || flush_target_ > written_ + shed_ ||
            !stations_.empty();
   });
   const std::size_t n = std::min(config_.batch_size, queue_.size());
   batch.attitudes.assign(std::make_move_iterator(queue_.begin()),
                          std::make_move_iterator(queue_.begin() + static_cast<std::ptrdiff_t>(n)));
   queue_.erase(queue_.begin(), queue_.begin() + static_cast<std::ptrdiff_t>(n));
+  in_flight_ = n;
   while (!stations_.empty()) {
     batch.stations.push_back(std::move(stations_.front()));
     stations_.pop_front();
@@ -160,6 +192,7 @@ core::Status LogWriter::write(Batch& batch, std::unique_lock<std::mutex>& lock) 
     lock.lock();
     if (!status.ok()) return status;
     written_ += batch.attitudes.size();
+    in_flight_ = 0;
     batch.attitudes.clear();
     written_cv_.notify_all();
   }
@@ -190,32 +223,41 @@ void LogWriter::run() {
       take_batch(lock, batch);
     }
     const core::Status status = write(batch, lock);
+    const bool shed_unreported = shed_ != shed_reported_;
 
     if (status.ok()) {
       if (consecutive_failures > 0) {
         lock.unlock();
         logger_->info("log store {}: writing again after {} failed attempts", store_->path(),
                       consecutive_failures);
+        // Everything shed in the run, now that the store will show it as gaps.
+        report_shed(true);
         lock.lock();
         consecutive_failures = 0;
         errors_since_log_ = 0;
         last_error_log_ = {};
         backoff = config_.retry_backoff;
+      } else if (shed_unreported) {
+        lock.unlock();
+        report_shed(false);  // a store slower than the bus, though not failing
+        lock.lock();
       }
       continue;
     }
 
     ++write_errors_;
     ++consecutive_failures;
-    const std::uint64_t pending = enqueued_ - written_;
+    const std::uint64_t pending = enqueued_ - written_ - shed_;
     if (stop_ && !stopping) {
       stopping = true;
       give_up_at = std::chrono::steady_clock::now() + config_.shutdown_retry_limit;
     }
     lock.unlock();
     report_failure(status, consecutive_failures, pending);
+    if (shed_unreported) report_shed(false);
     if (stopping && std::chrono::steady_clock::now() >= give_up_at) {
       // Never silent: the count of what is lost goes to the log as an error.
+      report_shed(true);
       logger_->error(
           "log store {}: giving up at shutdown after {} failed attempts; {} "
           "rows (attitudes and survey stations) were not written: {}",
@@ -239,6 +281,28 @@ void LogWriter::report_failure(const core::Status& status, std::uint64_t consecu
       store_->path(), errors_since_log_, pending, status.message());
   errors_since_log_ = 0;
   last_error_log_ = now;
+}
+
+void LogWriter::report_shed(bool force) {
+  std::uint64_t shed = 0;
+  std::map<std::string, messages::SequenceTrack> ranges;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    shed = shed_;
+    if (shed == shed_reported_) return;
+    if (!force && shed_reported_ != 0 &&
+        std::chrono::steady_clock::now() - last_shed_log_ < config_.error_log_interval) {
+      return;
+    }
+    ranges = shed_ranges_;
+  }
+  logger_->error(
+      "log store {}: backlog of {} attitudes full: {} of the oldest waiting shed since the last "
+      "report, {} in all: {}",
+      store_->path(), config_.max_backlog, shed - shed_reported_, shed,
+      messages::SequenceGaps::describe_tracks(ranges, 20));
+  shed_reported_ = shed;
+  last_shed_log_ = std::chrono::steady_clock::now();
 }
 
 }  // namespace mwd::log_store

@@ -10,9 +10,15 @@ core::Result<int> read_version(sqlite3* db, const std::string& path) {
   auto version = query_int(db, "PRAGMA user_version", "reading the schema version");
   if (!version.ok()) {
     const int rc = sqlite3_errcode(db);
-    if (rc == SQLITE_NOTADB || rc == SQLITE_CORRUPT) {
+    if (rc == SQLITE_NOTADB) {
       return core::Status{core::StatusCode::kParseError,
                           path + " is not an SQLite database (" + sqlite3_errmsg(db) + ")"};
+    }
+    // SQLite checks the header's page count against the file's size: a copy cut short.
+    if (rc == SQLITE_CORRUPT) {
+      return core::Status{core::StatusCode::kParseError,
+                          path + " is a damaged SQLite database (" + sqlite3_errmsg(db) +
+                              "; cut short or overwritten?): move it aside, or restore a copy"};
     }
     return core::Status{version.status().code(), path + ": " + version.status().message()};
   }

@@ -1,5 +1,8 @@
 #include "mwd/mcap/mcap_writer.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cerrno>
 #include <cstdio>
@@ -32,16 +35,30 @@ struct Writer::Impl {
   std::string path;
   WriterOptions options;
   std::FILE* file = nullptr;
+  int fd = -1;  // a real file's descriptor (unbuffered stream): -1 for memory
   bool open = false;
   Status failure;  // sticky: the first I/O error
+
+  // The file as it stood after the last record that reached it whole (a chunk with its indexes,
+  // a schema, a channel): where close() ends the data section after a failed write.
+  std::uint64_t good_offset = 0;
+  std::uint32_t good_crc = 0;
+  // Disk space held beyond the end (fallocate, KEEP_SIZE) for the next chunk and the summary, so
+  // that a full disk refuses a chunk before it is begun and the summary still fits after it.
+  std::uint64_t reserved_end = 0;
+  bool can_reserve = true;  // false on a file system without fallocate
+  std::uint64_t schema_bytes = 0, channel_bytes = 0;  // their records, repeated in the summary
 
   std::uint64_t offset = 0;  // bytes handed to the file
   std::uint32_t crc = 0;     // running CRC of the current section
   std::vector<Schema> schemas;
   std::vector<Channel> channels;
+  // What the file holds (chunks written): the statistics. The open chunk's are counted apart.
   std::vector<std::uint64_t> channel_counts;  // by channel id
   std::uint64_t messages = 0;
   std::uint64_t start_time = 0, end_time = 0;
+  std::uint64_t chunk_messages = 0;
+  std::map<std::uint16_t, std::uint64_t> chunk_channel_counts;
 
   // The open chunk: its uncompressed records and, per channel, (log time, offset) pairs.
   std::vector<std::uint8_t> chunk;
@@ -105,8 +122,49 @@ struct Writer::Impl {
     e.end_record(at);
   }
 
+  void mark_good() {
+    good_offset = offset;
+    good_crc = crc;
+  }
+
+  // An upper bound of DataEnd, the summary (with one more chunk index), summary offsets, footer.
+  std::uint64_t tail_bound() const {
+    const std::uint64_t per_chunk_index = 9 + 8 * 4 + 4 + 10 * channels.size() + 8 + 4 +
+                                          std::strlen(compression_name(options.compression)) + 8 + 8;
+    return 13 + schema_bytes + channel_bytes + (9 + 46 + 10 * channels.size()) +
+           (chunk_indexes.size() + 1) * per_chunk_index + 4 * 26 + 37 + 64;
+  }
+
+  // Holds the space for `bytes` more and the tail after them; a refusal (ENOSPC) is the sticky
+  // failure, before anything of those bytes is written.
+  Status reserve(std::uint64_t bytes) {
+    if (!failure.ok()) return failure;
+    if (fd < 0 || !can_reserve) return {};
+    const std::uint64_t need = offset + bytes + tail_bound();
+    if (need <= reserved_end) return {};
+    // A chunk's worth ahead: one fallocate per chunk at most.
+    const std::uint64_t want = need + options.chunk_size;
+    if (::fallocate(fd, FALLOC_FL_KEEP_SIZE, static_cast<off_t>(offset),
+                    static_cast<off_t>(want - offset)) == 0) {
+      reserved_end = want;
+      return {};
+    }
+    if (errno == EOPNOTSUPP || errno == ENOSYS) {
+      can_reserve = false;  // written unguarded; a failure is then cut back in close()
+      return {};
+    }
+    if (::fallocate(fd, FALLOC_FL_KEEP_SIZE, static_cast<off_t>(offset),
+                    static_cast<off_t>(need - offset)) == 0) {
+      reserved_end = need;
+      return {};
+    }
+    failure = Status(StatusCode::kIoError, "cannot write " + path + ": " + std::strerror(errno));
+    return failure;
+  }
+
   Status end_chunk() {
     if (chunk.empty()) return failure;
+    if (!failure.ok()) return failure;
     const std::uint64_t chunk_offset = offset;
     const std::uint32_t records_crc =
         options.crc ? detail::crc32_update(0, chunk.data(), chunk.size()) : 0;
@@ -128,7 +186,10 @@ struct Writer::Impl {
     e.u32(records_crc);
     e.string(compression);
     e.u64(compressed_size);
-    s = emit(scratch);
+    std::uint64_t index_bytes = 0;
+    for (const auto& [channel_id, pairs] : chunk_index) index_bytes += 9 + 2 + 4 + 16 * pairs.size();
+    s = reserve(scratch.size() + compressed_size + index_bytes);
+    if (s.ok()) s = emit(scratch);
     if (s.ok()) s = emit(compressed, compressed_size);
     if (!s.ok()) return s;
 
@@ -163,11 +224,50 @@ struct Writer::Impl {
       return failure;
     }
 
+    if (chunk_has_messages) {
+      start_time = messages == 0 ? chunk_start : std::min(start_time, chunk_start);
+      end_time = messages == 0 ? chunk_end : std::max(end_time, chunk_end);
+    }
+    messages += chunk_messages;
+    for (const auto& [channel_id, n] : chunk_channel_counts) channel_counts[channel_id] += n;
+    mark_good();
+    drop_chunk();
+    return {};
+  }
+
+  void drop_chunk() {
     chunk.clear();
-    for (auto& [channel_id, pairs] : chunk_index) pairs.clear();
     chunk_index.clear();
     chunk_has_messages = false;
-    return {};
+    chunk_messages = 0;
+    chunk_channel_counts.clear();
+  }
+
+  // After a failure: the data section ends at the last whole record, the open chunk is dropped,
+  // and the summary is written there (into the reserved space). If even that fails, the file is
+  // cut back to the last whole record: unindexed, but every chunk in it reads.
+  Status salvage() {
+    const std::uint64_t lost = chunk_messages;
+    const Status first = failure;
+    drop_chunk();
+    if (fd < 0) return first;
+    if (offset != good_offset) {
+      if (::ftruncate(fd, static_cast<off_t>(good_offset)) != 0 ||
+          std::fseek(file, static_cast<long>(good_offset), SEEK_SET) != 0) {
+        return first;
+      }
+      offset = good_offset;
+      crc = good_crc;
+    }
+    std::clearerr(file);
+    failure = {};
+    const Status tail = finish();
+    if (!tail.ok()) (void)::ftruncate(fd, static_cast<off_t>(good_offset));
+    std::string note = tail.ok() ? "; the file is closed with its summary"
+                                 : "; the file ends at its last whole chunk, without a summary";
+    note += " and " + std::to_string(messages) + " messages";
+    if (lost > 0) note += " (" + std::to_string(lost) + " of the last chunk not written)";
+    return Status(first.code(), first.message() + note);
   }
 
   Status finish() {
@@ -277,6 +377,10 @@ struct Writer::Impl {
     if (std::fflush(file) != 0) {
       failure = Status(StatusCode::kIoError, "cannot write " + path + ": " + std::strerror(errno));
     }
+    // The space held beyond the end goes back (truncating to the size releases it).
+    if (failure.ok() && fd >= 0 && reserved_end > offset) {
+      (void)::ftruncate(fd, static_cast<off_t>(offset));
+    }
     return failure;
   }
 };
@@ -303,6 +407,10 @@ Result<Writer> Writer::open(const std::string& path, const WriterOptions& option
   if (impl->file == nullptr) {
     return Status(StatusCode::kIoError, "cannot create " + path + ": " + std::strerror(errno));
   }
+  // Unbuffered: records are emitted whole (a chunk at a time), and after a failed write the
+  // file's length is exactly what was written, so close() can end it at the last whole record.
+  std::setvbuf(impl->file, nullptr, _IONBF, 0);
+  impl->fd = ::fileno(impl->file);
   return start(std::move(impl));
 }
 
@@ -331,11 +439,13 @@ Result<Writer> Writer::start(std::unique_ptr<Impl> impl) {
   e.string(options.profile);
   e.string(options.library);
   e.end_record(at);
-  Status s = impl->emit(bytes);
+  Status s = impl->reserve(bytes.size());
+  if (s.ok()) s = impl->emit(bytes);
   if (!s.ok()) {
     std::fclose(impl->file);
     return s;
   }
+  impl->mark_good();
   return Writer(std::move(impl));
 }
 
@@ -350,8 +460,12 @@ Result<std::uint16_t> Writer::add_schema(const std::string& name, const std::str
   // Straight into the data section (not a chunk), so a cut later in the file keeps it.
   impl_->scratch.clear();
   Impl::encode_schema(impl_->scratch, schema);
-  Status s = impl_->emit(impl_->scratch);
+  // Twice: here and in the summary.
+  Status s = impl_->reserve(2 * impl_->scratch.size());
+  if (s.ok()) s = impl_->emit(impl_->scratch);
   if (!s.ok()) return s;
+  impl_->schema_bytes += impl_->scratch.size();
+  impl_->mark_good();
   impl_->schemas.push_back(std::move(schema));
   return impl_->schemas.back().id;
 }
@@ -373,8 +487,11 @@ Result<std::uint16_t> Writer::add_channel(std::uint16_t schema_id, const std::st
                   message_encoding, metadata};
   impl_->scratch.clear();
   Impl::encode_channel(impl_->scratch, channel);
-  Status s = impl_->emit(impl_->scratch);
+  Status s = impl_->reserve(2 * impl_->scratch.size());
+  if (s.ok()) s = impl_->emit(impl_->scratch);
   if (!s.ok()) return s;
+  impl_->channel_bytes += impl_->scratch.size();
+  impl_->mark_good();
   impl_->channels.push_back(std::move(channel));
   impl_->channel_counts.resize(impl_->channels.size() + 1, 0);
   return impl_->channels.back().id;
@@ -411,14 +528,8 @@ Status Writer::write(const MessageView& message) {
     w.chunk_start = std::min(w.chunk_start, message.log_time_ns);
     w.chunk_end = std::max(w.chunk_end, message.log_time_ns);
   }
-  if (w.messages == 0) {
-    w.start_time = w.end_time = message.log_time_ns;
-  } else {
-    w.start_time = std::min(w.start_time, message.log_time_ns);
-    w.end_time = std::max(w.end_time, message.log_time_ns);
-  }
-  ++w.messages;
-  ++w.channel_counts[message.channel_id];
+  ++w.chunk_messages;
+  ++w.chunk_channel_counts[message.channel_id];
   if (w.chunk.size() >= w.options.chunk_size) return w.end_chunk();
   return {};
 }
@@ -437,7 +548,8 @@ Status Writer::flush() {
 
 Status Writer::close() {
   if (!impl_ || !impl_->open) return {};
-  Status s = impl_->finish();
+  Status s = impl_->failure.ok() ? impl_->finish() : impl_->failure;
+  if (!s.ok()) s = impl_->salvage();
   impl_->open = false;
   if (std::fclose(impl_->file) != 0 && s.ok()) {
     s = Status(StatusCode::kIoError, "cannot close " + impl_->path + ": " + std::strerror(errno));
@@ -454,6 +566,9 @@ std::uint64_t Writer::bytes_written() const {
   return impl_ ? impl_->offset : 0;
 }
 std::uint64_t Writer::message_count() const {
+  return impl_ ? impl_->messages + impl_->chunk_messages : 0;
+}
+std::uint64_t Writer::messages_in_file() const {
   return impl_ ? impl_->messages : 0;
 }
 

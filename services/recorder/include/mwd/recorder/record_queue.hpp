@@ -34,6 +34,8 @@ class RecordQueue final : public SampleSink {
   // has stopped; returns the close status (or the first write failure).
   core::Status finish();
 
+  // Whether a write or flush has failed (the file takes nothing more: time to stop).
+  bool failed() const;
   std::uint64_t queued_total() const;
   std::uint64_t dropped() const;
   std::size_t high_water() const;

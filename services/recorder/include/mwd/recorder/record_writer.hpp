@@ -11,7 +11,9 @@
 //
 // What can fail: open (kIoError: the file cannot be created; kInvalidArgument: no topics),
 // write (kInvalidArgument: topic index out of range; kIoError: the disk write failed), tick and
-// close (kIoError). Not thread-safe: one thread drives it (RecordQueue does).
+// close (kIoError). After a failed write (a full disk) the file still closes valid, with the
+// chunks written before (mcap::Writer::close). Not thread-safe: one thread drives it
+// (RecordQueue does).
 
 #include <cstdint>
 #include <memory>
@@ -63,12 +65,15 @@ class RecordWriter {
   const std::vector<std::string>& files() const { return files_; }
   std::uint64_t written(std::size_t topic_index) const { return written_.at(topic_index); }
   std::uint64_t written_total() const;
+  // Of those, the ones that are not in a file: taken, but their chunk failed (a full disk).
+  std::uint64_t unwritten() const { return unwritten_; }
   std::size_t topic_count() const { return topics_.size(); }
 
  private:
   RecordWriter(RecordWriterOptions options, std::vector<RecordTopic> topics);
   core::Status open_file();
   core::Status roll_if_due(std::int64_t log_time_ns);
+  core::Status close_file();
 
   RecordWriterOptions options_;
   std::vector<RecordTopic> topics_;
@@ -82,6 +87,7 @@ class RecordWriter {
   std::int64_t last_flush_ns_ = 0;
   bool unflushed_ = false;
   bool closed_ = false;
+  std::uint64_t unwritten_ = 0;
 };
 
 }  // namespace mwd::recorder

@@ -4,11 +4,17 @@
 //
 // The thread takes batches (up to batch_size, or what arrived within flush_interval of the
 // first) and writes each in one transaction. When a write fails (SQLITE_BUSY, disk full, I/O
-// error) it logs the error (rate-limited), counts it, backs off and retries the SAME batch:
-// nothing is dropped and the order of enqueue() calls is the order of the rows. While the store
-// keeps failing, the queue grows (stats().pending says how far behind it is).
+// error) it logs the error (rate-limited), counts it, backs off and retries the SAME batch, so
+// the order of enqueue() calls is the order of the rows. While the store keeps failing, the
+// backlog grows (stats().pending says how far behind it is), up to max_backlog attitudes.
 //
-// The one exception is shutdown: the destructor keeps retrying for shutdown_retry_limit, then
+// Beyond that the oldest attitudes waiting are shed, one per attitude enqueued, counted
+// (stats().shed) and kept as sequence ranges per tool (shed_ranges()): the newest hour is what
+// the rig needs when the disk comes back, and a range shed from between written rows becomes
+// the store's sequence gap, exactly, once writing resumes. Survey stations are never shed: a
+// few per hour, each one a measurement that cannot be taken again.
+//
+// The other loss is shutdown: the destructor keeps retrying for shutdown_retry_limit, then
 // gives up and logs, as an error, how many attitudes were not written.
 
 #include <chrono>
@@ -37,13 +43,18 @@ struct LogWriterConfig {
   std::chrono::milliseconds max_retry_backoff{2000};      // ... up to this
   std::chrono::milliseconds error_log_interval{5000};     // at most one error log line per interval
   std::chrono::milliseconds shutdown_retry_limit{30000};  // the destructor's patience
+  // Attitudes held (queued and in the batch being written) while the store fails; raised to
+  // batch_size if below. About 210 bytes each (sizeof(AttitudeMsg), short ids): the default is
+  // some 210 MB, 55 minutes of 3 tools at 100 Hz.
+  std::size_t max_backlog = 1'000'000;
 };
 
 struct LogWriterStats {
   std::uint64_t enqueued = 0;
   std::uint64_t written = 0;
   std::uint64_t write_errors = 0;  // failed write attempts (each retried)
-  std::uint64_t pending = 0;       // enqueued - written
+  std::uint64_t shed = 0;          // attitudes dropped, oldest first, over max_backlog
+  std::uint64_t pending = 0;       // enqueued - written - shed
 };
 
 class LogWriter {
@@ -56,7 +67,8 @@ class LogWriter {
   LogWriter(const LogWriter&) = delete;
   LogWriter& operator=(const LogWriter&) = delete;
 
-  // O(1): copies the message into the queue. Never blocks on SQLite, never drops. Thread-safe.
+  // O(1): copies the message into the queue; sheds the oldest waiting attitude when the backlog
+  // is full. Never blocks on SQLite. Thread-safe.
   void enqueue(const messages::AttitudeMsg& attitude);
   // The same for a survey station (written after the attitudes queued before it; a station
   // delivered twice is kept once by the store).
@@ -66,6 +78,9 @@ class LogWriter {
   // The store's open sequence gaps as of the last write, per tool that has any (a gap that opens,
   // shrinks or goes is also logged: a warning when sequences go missing, info when filled).
   std::map<std::string, messages::SequenceTrack> sequence_gaps() const;
+  // What was shed, per tool: the ranges of sequences as they were taken out of the backlog
+  // (in each track's gaps; first and last only).
+  std::map<std::string, messages::SequenceTrack> shed_ranges() const;
 
   // Waits until everything enqueued before the call is written (however long that takes).
   void flush();
@@ -86,6 +101,11 @@ class LogWriter {
   void take_gaps();
   // Rate-limited: the first failure of a run, then at most one line per error_log_interval.
   void report_failure(const core::Status& status, std::uint64_t consecutive, std::uint64_t pending);
+  // Drops the oldest attitude waiting, counting it and its range (the lock held).
+  void shed_oldest();
+  // The attitudes shed since the last report, with every range so far, as one error line; at
+  // most one per error_log_interval unless forced (the writer thread, lock not held).
+  void report_shed(bool force);
 
   std::unique_ptr<LogStore> store_;  // used by the writer thread only
   const LogWriterConfig config_;
@@ -99,13 +119,18 @@ class LogWriter {
   std::uint64_t enqueued_ = 0;
   std::uint64_t written_ = 0;
   std::uint64_t write_errors_ = 0;
-  std::uint64_t flush_target_ = 0;  // a flush() waits until written_ reaches it
+  std::uint64_t shed_ = 0;
+  std::size_t in_flight_ = 0;        // attitudes of the batch being written
+  std::uint64_t flush_target_ = 0;  // a flush() waits until written_ + shed_ reaches it
   std::map<std::string, messages::SequenceTrack> gaps_;  // tools with gaps only
+  std::map<std::string, messages::SequenceTrack> shed_ranges_;
   bool stop_ = false;
   // Touched by the writer thread only.
   std::chrono::steady_clock::time_point last_error_log_{};
   std::uint64_t errors_since_log_ = 0;
   std::uint64_t gap_revision_ = 0;
+  std::uint64_t shed_reported_ = 0;  // read under the lock, written by the writer thread
+  std::chrono::steady_clock::time_point last_shed_log_{};
 
   std::thread thread_;  // last: starts after everything above is initialized
 };

@@ -11,6 +11,13 @@
 // (kInvalidArgument: unknown schema id, more than 65535 ids), write (kInvalidArgument: unknown
 // channel; kIoError: the disk write failed), flush/close (kIoError). After a kIoError the writer
 // stays in that failed state and every later call returns the same error.
+//
+// A full disk: a file writer holds the space of the next chunk and of the summary ahead of the
+// end (fallocate, KEEP_SIZE; released at close), so ENOSPC refuses a chunk before any of it is
+// written. close() after any failure still ends the file well: the data section at the last
+// whole record, then the summary of what the file holds (or, if even that cannot be written,
+// the file cut back to its last whole chunk, which a Reader reads unindexed); it returns the
+// failure, saying which. messages_in_file() is then what the file holds.
 
 #include <cstdint>
 #include <map>
@@ -69,7 +76,8 @@ class Writer {  // movable, not copyable
   // File size so far (for splitting by size): everything handed to the file, not the records of
   // the open chunk (at most chunk_size bytes before compression).
   std::uint64_t bytes_written() const;
-  std::uint64_t message_count() const;
+  std::uint64_t message_count() const;  // written, the open chunk's included
+  std::uint64_t messages_in_file() const;  // in chunks written whole
 
   struct Impl;
 
