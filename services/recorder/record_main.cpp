@@ -1,6 +1,7 @@
 // mwd-record: records rig topics from the DDS bus to MCAP files (schema omgidl + IDL text,
 // message encoding cdr, the payload as received), flushing a chunk at least every second so
 // that a recorder killed without warning leaves its complete chunks readable.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -147,10 +148,9 @@ int main(int argc, char** argv) {
   log->info("total: received {}, written {}, dropped {}, lost {}, rejected {}, queue high water {}",
             received, written, dropped, lost, rejected, queue.high_water());
   for (const std::string& file : queue.writer().files()) log->info("file: {}", file);
-  if (!finished.ok()) return fail(kExitFailure, finished.message());
-  if (dropped > 0 || written != received) {
-    return fail(kExitFailure,
-                std::to_string(received - written) + " received sample(s) not written");
-  }
+  const std::string not_written =
+      std::to_string(received - std::min(received, written)) + " received sample(s) not written";
+  if (!finished.ok()) return fail(kExitFailure, finished.message() + "; " + not_written);
+  if (dropped > 0 || written != received) return fail(kExitFailure, not_written);
   return service::kExitOk;
 }

@@ -4,6 +4,7 @@
 // line keeps its frames and the gateway's health counts the failed writes and the growing
 // backlog; once freed, every attitude is logged exactly once, or, when the backlog overflowed,
 // exactly what the gateway reports as shed is missing, and those are the store's gaps.
+#include <iostream>
 #include <mutex>
 #include <regex>
 #include <set>
@@ -120,6 +121,11 @@ class RigDiskTest : public RigTest {
         << counter << " never reached " << at_least << "\n"
         << gateway.err();
     // THEN while the disk is full the line keeps its frames, and the writes keep failing
+    std::cout << "disk full: " << line.frames().size() - frames_when_failing
+              << " frames on the line after the first failed write, log_write_errors="
+              << health("log_write_errors").value_or(0)
+              << " log_pending=" << health("log_pending").value_or(0)
+              << " log_shed=" << health("log_shed").value_or(0) << "\n";
     EXPECT_GT(line.frames().size(), frames_when_failing + 50);
     EXPECT_GT(health("log_write_errors").value_or(0), 1u);
     EXPECT_EQ(line.stats().bad_bytes, 0u);
@@ -244,7 +250,9 @@ TEST_F(RigDiskTest, an_overflowing_backlog_leaves_exactly_the_shed_ranges_as_gap
     EXPECT_EQ(*s.rbegin(), kSamples - 1) << tool;
   }
   EXPECT_EQ(std::to_string(missing), word(report, "log_shed"));
-  EXPECT_LE(max_pending_while_failing(), 300u);
+  std::cout << "shed " << missing << ": " << shed_ranges << "\n";
+  // (survey stations wait in the backlog too, beside the attitudes, never shed)
+  EXPECT_LE(max_pending_while_failing(), 300u + std::stoull(word(report, "survey_stations")));
   EXPECT_NE(err.find("backlog of 300 attitudes full"), std::string::npos) << err;
 }
 

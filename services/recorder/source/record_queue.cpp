@@ -104,7 +104,8 @@ core::Status RecordQueue::finish() {
   const std::lock_guard<std::mutex> lock(mutex_);
   dropped_ += failed;
   if (first_failure_.ok() && !failure.ok()) first_failure_ = failure;
-  if (first_failure_.ok() && !closed.ok()) first_failure_ = closed;
+  // A failed close says the first failure and how the file ended: the fuller account.
+  if (!closed.ok()) first_failure_ = closed;
   return first_failure_;
 }
 

@@ -31,7 +31,8 @@ class RecordQueue final : public SampleSink {
   void on_sample(ReceivedSample&& sample) override;
 
   // Writes everything queued, then closes the file (summary and all). Call once receiving
-  // has stopped; returns the close status (or the first write failure).
+  // has stopped; returns the close status if it failed (it names the first failure and how the
+  // file ended), else the first write failure.
   core::Status finish();
 
   // Whether a write or flush has failed (the file takes nothing more: time to stop).
