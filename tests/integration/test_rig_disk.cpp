@@ -84,9 +84,9 @@ class RigDiskTest : public RigTest {
   // Starts the rig with the store on fs; returns the gateway.
   ChildProcess& start_rig(const SmallFs& fs, LegacyLine& line, std::vector<std::string> extra) {
     write_file("scenario.yaml", noise_free_scenario(kTwoTools, 100.0));
-    std::vector<std::string> args{"--device",    line.device(),          "--tool-id",
-                                  "tool-1",      "--log-store",          fs.file("log.sqlite"),
-                                  "--log-level", "info",                 "--health-interval-ms",
+    std::vector<std::string> args{"--device",    line.device(), "--tool-id",
+                                  "tool-1",      "--log-store", fs.file("log.sqlite"),
+                                  "--log-level", "info",        "--health-interval-ms",
                                   "200"};
     args.insert(args.end(), extra.begin(), extra.end());
     auto& gateway = start("gateway", "mwd-gateway", args);

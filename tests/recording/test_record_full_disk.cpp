@@ -46,8 +46,7 @@ TEST_F(RecordFullDiskTest, a_recorder_that_fills_its_disk_closes_a_valid_file_an
   stop = true;
   publisher.join();
   // THEN it exited 1 saying the disk is full and the file is closed with its summary
-  ASSERT_TRUE(code.has_value()) << "the recorder did not stop on the full disk\n"
-                                << recorder.err();
+  ASSERT_TRUE(code.has_value()) << "the recorder did not stop on the full disk\n" << recorder.err();
   EXPECT_EQ(*code, 1) << recorder.err();
   const std::string err = recorder.err();
   EXPECT_NE(err.find("No space left on device"), std::string::npos) << err;

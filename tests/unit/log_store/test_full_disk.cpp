@@ -204,11 +204,10 @@ TEST(LogStoreFullDisk, a_checkpoint_that_fails_on_a_full_disk_leaves_the_store_r
   const int rc =
       sqlite3_wal_checkpoint_v2(db, nullptr, SQLITE_CHECKPOINT_TRUNCATE, &wal_frames, &copied);
   // THEN it fails as a full disk, the main file keeps its size, and every row reads
-  EXPECT_EQ(rc & 0xff, SQLITE_FULL) << sqlite3_errstr(rc) << " frames " << wal_frames << " copied "
-                                    << copied << " main " << main_size << " -> "
-                                    << std::filesystem::file_size(path) << " wal "
-                                    << std::filesystem::file_size(path + "-wal") << " free "
-                                    << fs.available_bytes();
+  EXPECT_EQ(rc & 0xff, SQLITE_FULL)
+      << sqlite3_errstr(rc) << " frames " << wal_frames << " copied " << copied << " main "
+      << main_size << " -> " << std::filesystem::file_size(path) << " wal "
+      << std::filesystem::file_size(path + "-wal") << " free " << fs.available_bytes();
   sqlite3_close(db);
   EXPECT_EQ(std::filesystem::file_size(path), main_size);
   EXPECT_EQ(*store->count(), 2000u);
@@ -325,9 +324,9 @@ TEST_F(LogWriterFullDisk, a_full_backlog_sheds_the_oldest_attitudes_and_exactly_
     EXPECT_EQ(next[tool] - 1 - g.last, (config.max_backlog - tools.size()) / tools.size()) << tool;
     RawDb raw(path);
     // every sequence but the shed ones, once
-    EXPECT_EQ(raw.scalar("SELECT count(DISTINCT sequence) FROM attitude WHERE tool_id = '" + tool +
-                         "'"),
-              std::to_string(next[tool] - g.size()));
+    EXPECT_EQ(
+        raw.scalar("SELECT count(DISTINCT sequence) FROM attitude WHERE tool_id = '" + tool + "'"),
+        std::to_string(next[tool] - g.size()));
     EXPECT_EQ(raw.scalar("SELECT count(*) FROM attitude WHERE tool_id = '" + tool +
                          "' AND sequence BETWEEN " + std::to_string(g.first) + " AND " +
                          std::to_string(g.last)),

@@ -46,7 +46,7 @@ struct Writer::Impl {
   // Disk space held beyond the end (fallocate, KEEP_SIZE) for the next chunk and the summary, so
   // that a full disk refuses a chunk before it is begun and the summary still fits after it.
   std::uint64_t reserved_end = 0;
-  bool can_reserve = true;  // false on a file system without fallocate
+  bool can_reserve = true;                            // false on a file system without fallocate
   std::uint64_t schema_bytes = 0, channel_bytes = 0;  // their records, repeated in the summary
 
   std::uint64_t offset = 0;  // bytes handed to the file
@@ -130,7 +130,8 @@ struct Writer::Impl {
   // An upper bound of DataEnd, the summary (with one more chunk index), summary offsets, footer.
   std::uint64_t tail_bound() const {
     const std::uint64_t per_chunk_index = 9 + 8 * 4 + 4 + 10 * channels.size() + 8 + 4 +
-                                          std::strlen(compression_name(options.compression)) + 8 + 8;
+                                          std::strlen(compression_name(options.compression)) + 8 +
+                                          8;
     return 13 + schema_bytes + channel_bytes + (9 + 46 + 10 * channels.size()) +
            (chunk_indexes.size() + 1) * per_chunk_index + 4 * 26 + 37 + 64;
   }
@@ -187,7 +188,8 @@ struct Writer::Impl {
     e.string(compression);
     e.u64(compressed_size);
     std::uint64_t index_bytes = 0;
-    for (const auto& [channel_id, pairs] : chunk_index) index_bytes += 9 + 2 + 4 + 16 * pairs.size();
+    for (const auto& [channel_id, pairs] : chunk_index)
+      index_bytes += 9 + 2 + 4 + 16 * pairs.size();
     s = reserve(scratch.size() + compressed_size + index_bytes);
     if (s.ok()) s = emit(scratch);
     if (s.ok()) s = emit(compressed, compressed_size);

@@ -120,7 +120,7 @@ class LogWriter {
   std::uint64_t written_ = 0;
   std::uint64_t write_errors_ = 0;
   std::uint64_t shed_ = 0;
-  std::size_t in_flight_ = 0;        // attitudes of the batch being written
+  std::size_t in_flight_ = 0;       // attitudes of the batch being written
   std::uint64_t flush_target_ = 0;  // a flush() waits until written_ + shed_ reaches it
   std::map<std::string, messages::SequenceTrack> gaps_;  // tools with gaps only
   std::map<std::string, messages::SequenceTrack> shed_ranges_;

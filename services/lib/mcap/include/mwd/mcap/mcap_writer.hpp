@@ -76,7 +76,7 @@ class Writer {  // movable, not copyable
   // File size so far (for splitting by size): everything handed to the file, not the records of
   // the open chunk (at most chunk_size bytes before compression).
   std::uint64_t bytes_written() const;
-  std::uint64_t message_count() const;  // written, the open chunk's included
+  std::uint64_t message_count() const;     // written, the open chunk's included
   std::uint64_t messages_in_file() const;  // in chunks written whole
 
   struct Impl;
