@@ -1,4 +1,5 @@
 // mwd-gateway: attitude from the bus to the legacy 7-byte serial line and to the log store.
+#include <memory>
 #include <optional>
 #include <string>
 
@@ -126,10 +127,23 @@ int main(int argc, char** argv) {
     }
   }
   auto store = log_store::LogStore::open(config.log_store);
-  if (!store.ok()) {
+  std::unique_ptr<log_store::LogWriter> writer;
+  if (store.ok()) {
+    writer = std::make_unique<log_store::LogWriter>(std::move(store).value(), config.log_writer,
+                                                    *logger);
+  } else if (log_store::file_system_full(config.log_store.path)) {
+    // A full disk is no reason to leave the line dark: frame, hold the backlog, open later.
+    (*logger)->error(
+        "log store: {}: its file system is full; framing the line, holding up to {} attitudes "
+        "and opening the store when there is space",
+        store.status().message(), config.log_writer.max_backlog);
+    writer = std::make_unique<log_store::LogWriter>(
+        [store_config = config.log_store] { return log_store::LogStore::open(store_config); },
+        config.log_store.path, config.log_writer, *logger);
+  } else {
     return fail("log store: " + store.status().message(), service::kExitUnavailable);
   }
-  log_store::LogWriter log_writer(std::move(store).value(), config.log_writer, *logger);
+  log_store::LogWriter& log_writer = *writer;
 
   auto bus = transport::make_fastdds_bus(bus_config);
   if (!bus.ok()) {

@@ -256,5 +256,37 @@ TEST_F(RigDiskTest, an_overflowing_backlog_leaves_exactly_the_shed_ranges_as_gap
   EXPECT_NE(err.find("backlog of 300 attitudes full"), std::string::npos) << err;
 }
 
+TEST_F(RigDiskTest, a_gateway_started_on_a_full_disk_frames_the_line_and_logs_everything_later) {
+  // GIVEN the disk full before the rig starts (the store cannot even be created)
+  SmallFs fs(16 << 20);
+  ASSERT_TRUE(fs.ok()) << fs.error();
+  ASSERT_GT(fs.fill(), 0u);
+  LegacyLine line;
+  ASSERT_TRUE(line.ok());
+  // WHEN the rig runs: the gateway starts all the same, and frames
+  auto& gateway = start_rig(fs, line, {});
+  ASSERT_TRUE(eventually([&] { return line.frames().size() >= 200; }, 20s)) << gateway.err();
+  EXPECT_GT(health("log_write_errors").value_or(0), 0u) << gateway.err();
+  EXPECT_GT(health("log_pending").value_or(0), 200u) << gateway.err();
+  EXPECT_NE(gateway.err().find("its file system is full; framing the line"), std::string::npos);
+  // AND when the space comes back, the store opens and gets the backlog and the rest
+  fs.free_space();
+  ASSERT_TRUE(eventually([&] { return store_count(fs) >= 2 * kSamples; }, 40s))
+      << store_count(fs) << "\n"
+      << gateway.err();
+  ASSERT_EQ(gateway.stop(), 0) << gateway.err();
+  // THEN every attitude is logged once, with no gap
+  std::string gaps;
+  const auto sequences = logged(fs, gaps);
+  ASSERT_EQ(sequences.size(), 2u);
+  for (const auto& [tool, s] : sequences) {
+    EXPECT_EQ(s.size(), kSamples) << tool;
+    EXPECT_EQ(*s.begin(), 0u) << tool;
+    EXPECT_EQ(*s.rbegin(), kSamples - 1) << tool;
+  }
+  EXPECT_EQ(gaps, "");
+  EXPECT_EQ(word(gateway.err(), "log_shed"), "0");
+}
+
 }  // namespace
 }  // namespace mwd::test

@@ -340,5 +340,39 @@ TEST_F(LogWriterFullDisk, a_full_backlog_sheds_the_oldest_attitudes_and_exactly_
   EXPECT_EQ(integrity(path), "ok");
 }
 
+TEST_F(LogWriterFullDisk, a_store_that_cannot_be_opened_on_a_full_disk_is_opened_once_freed) {
+  // GIVEN a disk full before the store exists, and a writer that opens the store itself
+  SmallFs fs(kFsBytes);
+  ASSERT_TRUE(fs.ok()) << fs.error();
+  const std::string path = fs.file("log.db");
+  fs.fill();
+  LogStoreConfig store_config;
+  store_config.path = path;
+  ASSERT_FALSE(LogStore::open(store_config).ok());
+  EXPECT_TRUE(file_system_full(path));
+  LogWriterConfig config;
+  config.retry_backoff = 10ms;
+  config.max_retry_backoff = 50ms;
+  {
+    LogWriter writer([&] { return LogStore::open(store_config); }, path, config, logger_);
+    // WHEN attitudes come while it cannot open, then the space comes back
+    for (std::uint64_t s = 0; s < 300; ++s) {
+      writer.enqueue(make_attitude("tool-1", s, static_cast<std::int64_t>(s) * 10'000'000));
+    }
+    ASSERT_TRUE(eventually([&] { return writer.stats().write_errors >= 2; }, 20s));
+    EXPECT_EQ(writer.stats().pending, 300u);
+    fs.free_space();
+    EXPECT_FALSE(file_system_full(path));
+    writer.flush();
+    // THEN it opened the store and wrote everything held, once
+    EXPECT_EQ(writer.stats().written, 300u);
+    EXPECT_EQ(writer.stats().shed, 0u);
+  }
+  EXPECT_EQ(lines_with("log store " + path + ": opened"), 1u);
+  RawDb raw(path);
+  EXPECT_EQ(raw.scalar("SELECT count(DISTINCT sequence) FROM attitude"), "300");
+  EXPECT_EQ(raw.scalar("SELECT count(*) FROM sequence_gap"), "0");
+}
+
 }  // namespace
 }  // namespace mwd::log_store

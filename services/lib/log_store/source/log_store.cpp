@@ -1,6 +1,7 @@
 #include "mwd/log_store/log_store.hpp"
 
 #include <sqlite3.h>
+#include <sys/statvfs.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -53,6 +54,14 @@ core::Status open_failure(const std::string& path, int rc, sqlite3* db) {
 }
 
 }  // namespace
+
+bool file_system_full(const std::string& path) {
+  const std::filesystem::path file(path);
+  const std::string dir = file.has_parent_path() ? file.parent_path().string() : ".";
+  struct statvfs st {};
+  if (::statvfs(dir.c_str(), &st) != 0) return false;
+  return static_cast<std::uint64_t>(st.f_bavail) * st.f_frsize < (64U << 10);
+}
 
 LogStore::LogStore(sqlite3* db, std::string path, bool read_only)
     : db_(db), path_(std::move(path)), read_only_(read_only) {}

@@ -8,26 +8,57 @@
 
 namespace mwd::log_store {
 
+namespace {
+
+LogWriterConfig checked(LogWriterConfig config) {
+  config.batch_size = std::max<std::size_t>(config.batch_size, 1);
+  // The batch being retried is never shed: the cap must leave room for it.
+  config.max_backlog = std::max(config.max_backlog, config.batch_size);
+  return config;
+}
+
+}  // namespace
+
+LogWriter::LogWriter(StoreOpener open, std::string path, LogWriterConfig config,
+                     std::shared_ptr<spdlog::logger> logger)
+    : opener_(std::move(open)),
+      path_(std::move(path)),
+      config_(checked(std::move(config))),
+      logger_(logger ? std::move(logger) : spdlog::default_logger()),
+      thread_([this] { run(); }) {}
+
 LogWriter::LogWriter(std::unique_ptr<LogStore> store, LogWriterConfig config,
                      std::shared_ptr<spdlog::logger> logger)
     : store_(std::move(store)),
-      config_([&config] {
-        config.batch_size = std::max<std::size_t>(config.batch_size, 1);
-        // The batch being retried is never shed: the cap must leave room for it.
-        config.max_backlog = std::max(config.max_backlog, config.batch_size);
-        return config;
-      }()),
+      path_(store_->path()),
+      config_(checked(std::move(config))),
       logger_(logger ? std::move(logger) : spdlog::default_logger()),
       thread_([this] { run(); }) {
+  take_initial_gaps();
+}
+
+void LogWriter::take_initial_gaps() {
   // The gaps the store already had (the thread only looks at them after a write).
-  std::lock_guard<std::mutex> lock(mutex_);
+  std::map<std::string, messages::SequenceTrack> gaps;
   for (const auto& [tool, track] : store_->gap_tracker().tracks()) {
-    if (!track.gaps.empty()) gaps_.emplace(tool, track);
+    if (!track.gaps.empty()) gaps.emplace(tool, track);
   }
-  if (!gaps_.empty()) {
-    logger_->warn("log store {}: sequences missing: {}", store_->path(),
-                  messages::SequenceGaps::describe_tracks(gaps_, 20));
+  if (!gaps.empty()) {
+    logger_->warn("log store {}: sequences missing: {}", path_,
+                  messages::SequenceGaps::describe_tracks(gaps, 20));
   }
+  std::lock_guard<std::mutex> lock(mutex_);
+  gaps_ = std::move(gaps);
+}
+
+core::Status LogWriter::open_store() {
+  auto opened = opener_();
+  if (!opened.ok()) return opened.status();
+  store_ = std::move(opened).value();
+  gap_revision_ = store_->gap_revision();
+  logger_->info("log store {}: opened", path_);
+  take_initial_gaps();
+  return {};
 }
 
 LogWriter::~LogWriter() {
@@ -126,7 +157,7 @@ void LogWriter::take_gaps() {
   for (const auto& [tool, track] : now) {
     for (const messages::SequenceGap& gap : track.gaps) {
       if (!holds(was, tool, gap)) {
-        logger_->warn("log store {}: {} missing", store_->path(), range_text(tool, gap));
+        logger_->warn("log store {}: {} missing", path_, range_text(tool, gap));
       }
     }
   }
@@ -134,7 +165,7 @@ void LogWriter::take_gaps() {
     for (const messages::SequenceGap& gap : track.gaps) {
       if (!holds(now, tool, gap)) {
         logger_->info("log store {}: {} no longer missing as such (filled, wholly or in part)",
-                      store_->path(), range_text(tool, gap));
+                      path_, range_text(tool, gap));
       }
     }
   }
@@ -182,6 +213,12 @@ void LogWriter::take_batch(std::unique_lock<std::mutex>& lock, Batch& batch) {
 }
 
 core::Status LogWriter::write(Batch& batch, std::unique_lock<std::mutex>& lock) {
+  if (!store_) {
+    lock.unlock();
+    core::Status opened = open_store();
+    lock.lock();
+    if (!opened.ok()) return opened;
+  }
   if (!batch.attitudes.empty()) {
     lock.unlock();
     core::Status status = store_->append(batch.attitudes);
@@ -228,7 +265,7 @@ void LogWriter::run() {
     if (status.ok()) {
       if (consecutive_failures > 0) {
         lock.unlock();
-        logger_->info("log store {}: writing again after {} failed attempts", store_->path(),
+        logger_->info("log store {}: writing again after {} failed attempts", path_,
                       consecutive_failures);
         // Everything shed in the run, now that the store will show it as gaps.
         report_shed(true);
@@ -261,7 +298,7 @@ void LogWriter::run() {
       logger_->error(
           "log store {}: giving up at shutdown after {} failed attempts; {} "
           "rows (attitudes and survey stations) were not written: {}",
-          store_->path(), consecutive_failures, pending, status.message());
+          path_, consecutive_failures, pending, status.message());
       return;
     }
     std::this_thread::sleep_for(backoff);
@@ -278,7 +315,7 @@ void LogWriter::report_failure(const core::Status& status, std::uint64_t consecu
   logger_->error(
       "log store {}: write failed, retrying ({} failures since the last report, {} "
       "rows pending): {}",
-      store_->path(), errors_since_log_, pending, status.message());
+      path_, errors_since_log_, pending, status.message());
   errors_since_log_ = 0;
   last_error_log_ = now;
 }
@@ -299,7 +336,7 @@ void LogWriter::report_shed(bool force) {
   logger_->error(
       "log store {}: backlog of {} attitudes full: {} of the oldest waiting shed since the last "
       "report, {} in all: {}",
-      store_->path(), config_.max_backlog, shed - shed_reported_, shed,
+      path_, config_.max_backlog, shed - shed_reported_, shed,
       messages::SequenceGaps::describe_tracks(ranges, 20));
   shed_reported_ = shed;
   last_shed_log_ = std::chrono::steady_clock::now();

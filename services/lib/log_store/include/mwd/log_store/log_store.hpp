@@ -89,6 +89,11 @@ struct ToolSummary {
   std::int64_t t_last_ns = 0;
 };
 
+// Whether the file system that holds `path` has (almost) no space left: under 64 KiB, less
+// than opening a store takes (its -shm file alone is 32 KiB). What tells a store that cannot
+// be opened for now from one that cannot be used at all.
+bool file_system_full(const std::string& path);
+
 class LogStore {
  public:
   // Opens (creating when absent, unless read-only) and migrates to kLatestSchemaVersion;

@@ -22,6 +22,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <deque>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -59,8 +60,15 @@ struct LogWriterStats {
 
 class LogWriter {
  public:
+  using StoreOpener = std::function<core::Result<std::unique_ptr<LogStore>>()>;
+
   // store must not be null. logger may be null (spdlog's default logger is used).
   LogWriter(std::unique_ptr<LogStore> store, LogWriterConfig config,
+            std::shared_ptr<spdlog::logger> logger);
+  // A store that cannot be opened yet (its disk is full at start): the writer thread calls open
+  // until it succeeds, each failure counted and retried as a failed write, while the backlog
+  // holds what arrives. path names the store in the log.
+  LogWriter(StoreOpener open, std::string path, LogWriterConfig config,
             std::shared_ptr<spdlog::logger> logger);
   // Flushes everything still queued, retrying (see shutdown_retry_limit), then closes the store.
   ~LogWriter();
@@ -89,6 +97,9 @@ class LogWriter {
 
  private:
   void run();
+  // The writer thread's first step with a deferred store; then the gaps it already has.
+  core::Status open_store();
+  void take_initial_gaps();
   struct Batch {
     std::vector<messages::AttitudeMsg> attitudes;
     std::deque<messages::SurveyStationMsg> stations;
@@ -107,7 +118,9 @@ class LogWriter {
   // most one per error_log_interval unless forced (the writer thread, lock not held).
   void report_shed(bool force);
 
-  std::unique_ptr<LogStore> store_;  // used by the writer thread only
+  std::unique_ptr<LogStore> store_;  // used by the writer thread only (null until opened)
+  StoreOpener opener_;
+  const std::string path_;
   const LogWriterConfig config_;
   std::shared_ptr<spdlog::logger> logger_;
 
