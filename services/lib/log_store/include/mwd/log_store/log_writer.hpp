@@ -9,8 +9,8 @@
 // backlog grows (stats().pending says how far behind it is), up to max_backlog attitudes.
 //
 // Beyond that the oldest attitudes waiting are shed, one per attitude enqueued, counted
-// (stats().shed) and kept as sequence ranges per tool (shed_ranges()): the newest hour is what
-// the rig needs when the disk comes back, and a range shed from between written rows becomes
+// (stats().shed) and kept as sequence ranges per tool (shed_ranges()): the newest attitudes are
+// what the rig needs when the disk comes back, and a range shed from between written rows becomes
 // the store's sequence gap, exactly, once writing resumes. Survey stations are never shed: a
 // few per hour, each one a measurement that cannot be taken again.
 //
@@ -45,15 +45,15 @@ struct LogWriterConfig {
   std::chrono::milliseconds error_log_interval{5000};     // at most one error log line per interval
   std::chrono::milliseconds shutdown_retry_limit{30000};  // the destructor's patience
   // Attitudes held (queued and in the batch being written) while the store fails; raised to
-  // batch_size if below. About 210 bytes each (sizeof(AttitudeMsg), short ids): the default is
-  // some 210 MB, 55 minutes of 3 tools at 100 Hz.
+  // batch_size if below. About 220 bytes each in the queue (sizeof(AttitudeMsg) is 208 with
+  // short ids): the default is some 220 MB, 55 minutes of 3 tools at 100 Hz.
   std::size_t max_backlog = 1'000'000;
 };
 
 struct LogWriterStats {
   std::uint64_t enqueued = 0;
   std::uint64_t written = 0;
-  std::uint64_t write_errors = 0;  // failed write attempts (each retried)
+  std::uint64_t write_errors = 0;  // failed write (or deferred open) attempts, each retried
   std::uint64_t shed = 0;          // attitudes dropped, oldest first, over max_backlog
   std::uint64_t pending = 0;       // enqueued - written - shed
 };
