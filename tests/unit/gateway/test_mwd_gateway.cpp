@@ -87,6 +87,10 @@ TEST_F(MwdGatewayTest, bad_config_values_exit_non_zero_with_the_key) {
         Case{"serial: {tool_id: t}\nlog_store: {path: x}\nbogus: 1\n", "bogus"},
         Case{"serial: {device: /dev/null, tool_id: ''}\nlog_store: {path: x}\n", "tool id"},
         Case{"serial: {device: /dev/null}\n", "log store"},
+        Case{"serial: {device: /dev/null}\nlog_store: {path: x, max_backlog: 0}\n",
+             "log_store.max_backlog: must be at least 1"},
+        Case{"serial: {device: /dev/null}\nlog_store: {path: x, max_backlog: 100}\n",
+             "max_backlog / --log-max-backlog (100) is below log_store.batch_size (256)"},
         Case{"bus: {domain_id: 999}\n", "domain_id"}}) {
     const std::string config = write_file("bad.yaml", c.yaml);
     const auto result = test::run_process({MWD_GATEWAY_BIN, "--config", config});
