@@ -265,9 +265,10 @@ struct Writer::Impl {
     failure = {};
     const Status tail = finish();
     if (!tail.ok()) (void)::ftruncate(fd, static_cast<off_t>(good_offset));
-    std::string note = tail.ok() ? "; the file is closed with its summary"
-                                 : "; the file ends at its last whole chunk, without a summary";
-    note += " and " + std::to_string(messages) + " messages";
+    const std::string held = "holding " + std::to_string(messages) + " messages";
+    std::string note =
+        tail.ok() ? "; the file is closed with its summary, " + held
+                  : "; the file ends at its last whole chunk, " + held + ", without a summary";
     if (lost > 0) note += " (" + std::to_string(lost) + " of the last chunk not written)";
     return Status(first.code(), first.message() + note);
   }
