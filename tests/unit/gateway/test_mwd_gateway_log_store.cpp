@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 #include <sqlite3.h>
+#include <sys/stat.h>
 
 #include <cerrno>
 #include <cstring>
@@ -44,10 +45,20 @@ class GatewayLogStoreStartTest : public ::testing::Test {
     pty_.emplace(std::move(pty).value());
   }
 
-  // Runs the gateway on the store and checks the one line: file and reason in it.
-  void expect_refused(const std::string& store, const std::string& reason) {
-    const auto result = test::run_process({MWD_GATEWAY_BIN, "--device", pty_->slave_path(),
-                                           "--tool-id", "tool-1", "--log-store", store});
+  // Runs the gateway on the store (as `user` when given: setpriv) and checks the one line: file
+  // and reason in it.
+  void expect_refused(const std::string& store, const std::string& reason,
+                      const std::string& user = {}) {
+    std::vector<std::string> argv;
+    if (!user.empty()) {
+      argv = {"/usr/bin/setpriv", "--reuid=" + user, "--regid=nogroup", "--clear-groups", "--"};
+    }
+    for (const std::string& a :
+         {std::string(MWD_GATEWAY_BIN), std::string("--device"), pty_->slave_path(),
+          std::string("--tool-id"), std::string("tool-1"), std::string("--log-store"), store}) {
+      argv.push_back(a);
+    }
+    const auto result = test::run_process(argv);
     EXPECT_EQ(result.exit_code, 3) << result.err;
     const std::vector<std::string> errors = error_lines(result.err);
     ASSERT_EQ(errors.size(), 1u) << result.err;
@@ -88,6 +99,18 @@ TEST_F(GatewayLogStoreStartTest, a_store_on_a_read_only_file_system_is_refused_n
   // THEN the existing file and a new one are both refused, with the reason
   expect_refused(fs.file("log.sqlite"), "Read-only file system");
   expect_refused(fs.file("new.sqlite"), "Read-only file system");
+}
+
+TEST_F(GatewayLogStoreStartTest, a_store_its_user_may_not_write_is_refused_naming_it) {
+  // GIVEN a gateway run as nobody (as a service user would be), a store owned by root (0644)
+  // in a directory nobody may not write (0755)
+  ASSERT_EQ(::chmod(dir_.path().c_str(), 0755), 0);
+  ASSERT_EQ(::chmod(pty_->slave_path().c_str(), 0666), 0);
+  const std::string path = dir_.file("root.sqlite");
+  make_store(path, 10);
+  // THEN the existing file and a new one are refused, each with its reason
+  expect_refused(path, "the file is not writable (Permission denied)", "nobody");
+  expect_refused(dir_.file("new.sqlite"), "is not writable (Permission denied)", "nobody");
 }
 
 TEST_F(GatewayLogStoreStartTest, a_directory_at_the_store_path_is_refused_naming_it) {
