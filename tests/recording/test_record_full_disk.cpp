@@ -2,6 +2,7 @@
 // the failure and exits 1 on its own, and the file it leaves opens indexed and undamaged with
 // every message of the chunks it wrote, per-channel sequences 0..n-1 without a hole.
 #include <atomic>
+#include <filesystem>
 #include <thread>
 
 #include "mwd/test/small_fs.hpp"
@@ -67,6 +68,17 @@ TEST_F(RecordFullDiskTest, a_recorder_that_fills_its_disk_closes_a_valid_file_an
     ASSERT_EQ(messages[i].topic, "mwd/attitude");
   }
   EXPECT_LT(messages.size(), published);
+}
+
+TEST_F(RecordFullDiskTest, a_recorder_started_on_a_full_disk_exits_1_and_leaves_no_file) {
+  SmallFs fs(512 << 10);
+  ASSERT_TRUE(fs.ok()) << fs.error();
+  fs.fill();
+  const std::string file = fs.file("rec.mcap");
+  auto& recorder = start("record", "mwd-record", {"--output", file, "--topic", "mwd/attitude"});
+  EXPECT_EQ(recorder.wait_for_exit(30s), 1) << recorder.err();
+  EXPECT_NE(recorder.err().find("No space left on device"), std::string::npos) << recorder.err();
+  EXPECT_FALSE(std::filesystem::exists(file));
 }
 
 }  // namespace

@@ -103,5 +103,17 @@ TEST(McapFullDisk, a_file_on_a_disk_that_fills_closes_indexed_with_every_whole_c
   EXPECT_LE(static_cast<std::uint64_t>(st.st_blocks) * 512, (size + 4095) / 4096 * 4096);
 }
 
+TEST(McapFullDisk, a_file_that_cannot_be_begun_on_a_full_disk_is_refused_and_not_left) {
+  test::SmallFs fs(1 << 20);
+  ASSERT_TRUE(fs.ok()) << fs.error();
+  fs.fill();
+  const std::string path = fs.file("rec.mcap");
+  auto writer = Writer::open(path, WriterOptions{});
+  ASSERT_FALSE(writer.ok());
+  EXPECT_NE(writer.status().message().find("No space left on device"), std::string::npos)
+      << writer.status().message();
+  EXPECT_FALSE(std::filesystem::exists(path));
+}
+
 }  // namespace
 }  // namespace mwd::mcap

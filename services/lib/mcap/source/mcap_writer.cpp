@@ -446,6 +446,9 @@ Result<Writer> Writer::start(std::unique_ptr<Impl> impl) {
   if (s.ok()) s = impl->emit(bytes);
   if (!s.ok()) {
     std::fclose(impl->file);
+    // Nothing of a file is in it: leave no empty file behind (a recorder restarted on a full
+    // disk would leave one per attempt).
+    if (impl->fd >= 0) std::remove(impl->path.c_str());
     return s;
   }
   impl->mark_good();
