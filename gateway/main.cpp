@@ -1,4 +1,5 @@
 // mwd-gateway: attitude from the bus to the legacy 7-byte serial line and to the log store.
+#include <memory>
 #include <optional>
 #include <string>
 
@@ -35,7 +36,7 @@ int main(int argc, char** argv) {
     return service_app.fail(code, message);
   };
   std::optional<std::string> header, tool_id, log_store_path;
-  std::optional<long long> min_interval_ms, health_interval_ms, max_age_ms;
+  std::optional<long long> min_interval_ms, health_interval_ms, max_age_ms, log_max_backlog;
   serial::SerialLineFlags line_flags;
   serial::add_serial_line_flags(app, line_flags);
   app.add_option("--header", header, "frame header byte, e.g. 0xFF (serial.header)");
@@ -48,6 +49,10 @@ int main(int argc, char** argv) {
                  "attitudes older than this on arrival are logged, not framed (0: no limit)")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--log-store", log_store_path, "SQLite log store file (log_store.path)");
+  app.add_option("--log-max-backlog", log_max_backlog,
+                 "attitudes held while the log store fails; beyond, the oldest are shed "
+                 "(log_store.max_backlog; default 1000000)")
+      ->check(CLI::PositiveNumber);
   std::optional<std::string> wits_device;
   std::optional<int> wits_tcp_port;
   app.add_option("--wits-device", wits_device,
@@ -95,6 +100,7 @@ int main(int argc, char** argv) {
   if (min_interval_ms) config.gateway.min_interval = std::chrono::milliseconds{*min_interval_ms};
   if (max_age_ms) config.gateway.max_age = std::chrono::milliseconds{*max_age_ms};
   if (log_store_path) config.log_store.path = *log_store_path;
+  if (log_max_backlog) config.log_writer.max_backlog = static_cast<std::size_t>(*log_max_backlog);
   if (wits_device) {
     config.wits.enabled = true;
     config.wits.line.device = *wits_device;
@@ -121,10 +127,23 @@ int main(int argc, char** argv) {
     }
   }
   auto store = log_store::LogStore::open(config.log_store);
-  if (!store.ok()) {
+  std::unique_ptr<log_store::LogWriter> writer;
+  if (store.ok()) {
+    writer = std::make_unique<log_store::LogWriter>(std::move(store).value(), config.log_writer,
+                                                    *logger);
+  } else if (log_store::file_system_full(config.log_store.path)) {
+    // A full disk is no reason to leave the line dark: frame, hold the backlog, open later.
+    (*logger)->error(
+        "log store: {}: its file system is full; framing the line, holding up to {} attitudes "
+        "and opening the store when there is space",
+        store.status().message(), config.log_writer.max_backlog);
+    writer = std::make_unique<log_store::LogWriter>(
+        [store_config = config.log_store] { return log_store::LogStore::open(store_config); },
+        config.log_store.path, config.log_writer, *logger);
+  } else {
     return fail("log store: " + store.status().message(), service::kExitUnavailable);
   }
-  log_store::LogWriter log_writer(std::move(store).value(), config.log_writer, *logger);
+  log_store::LogWriter& log_writer = *writer;
 
   auto bus = transport::make_fastdds_bus(bus_config);
   if (!bus.ok()) {
