@@ -59,10 +59,16 @@
            what it missed at once (at 30 % loss the 3 s default stalls the stream). -->
       <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
     </data_writer>
+    <!-- Readers that must lose nothing (the solver's raw samples, the gateway's attitudes and
+         stations) keep every sample until taken (KEEP_ALL, 1000 per instance). A KEEP_LAST
+         reader that falls behind, a process frozen for seconds, refills from the writer's
+         history out of order and silently drops, as acknowledged, every repaired sample older
+         than its oldest: after an 8 s freeze at 10 tools x 100 Hz the gateway logged about 600 of
+         the 1000 solutions a second and never caught up. KEEP_ALL refuses instead of dropping, and the writer resends. -->
     <data_reader profile_name="mwd/raw_sample.reader">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>100</depth></historyQos>
-        <resourceLimitsQos><max_instances>1000</max_instances><max_samples_per_instance>100</max_samples_per_instance><max_samples>100000</max_samples></resourceLimitsQos>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
+        <resourceLimitsQos><max_instances>1000</max_instances><max_samples_per_instance>1000</max_samples_per_instance><max_samples>1000000</max_samples></resourceLimitsQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
@@ -88,8 +94,8 @@
     </data_writer>
     <data_reader profile_name="mwd/attitude.reader">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>100</depth></historyQos>
-        <resourceLimitsQos><max_instances>1000</max_instances><max_samples_per_instance>100</max_samples_per_instance><max_samples>100000</max_samples></resourceLimitsQos>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
+        <resourceLimitsQos><max_instances>1000</max_instances><max_samples_per_instance>1000</max_samples_per_instance><max_samples>1000000</max_samples></resourceLimitsQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
@@ -108,8 +114,8 @@
     </data_reader>
     <data_reader profile_name="mwd/attitude.history.reader">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>500</depth></historyQos>
-        <resourceLimitsQos><max_instances>1000</max_instances><max_samples_per_instance>500</max_samples_per_instance><max_samples>500000</max_samples></resourceLimitsQos>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
+        <resourceLimitsQos><max_instances>1000</max_instances><max_samples_per_instance>1000</max_samples_per_instance><max_samples>1000000</max_samples></resourceLimitsQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
@@ -156,8 +162,8 @@
     </data_writer>
     <data_reader profile_name="mwd/survey_station.reader">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>100</depth></historyQos>
-        <resourceLimitsQos><max_instances>1000</max_instances><max_samples_per_instance>100</max_samples_per_instance><max_samples>100000</max_samples></resourceLimitsQos>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
+        <resourceLimitsQos><max_instances>1000</max_instances><max_samples_per_instance>1000</max_samples_per_instance><max_samples>1000000</max_samples></resourceLimitsQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
@@ -300,8 +306,8 @@
     </data_writer>
     <data_reader profile_name="mwd/attitude.exclusive.reader">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>100</depth></historyQos>
-        <resourceLimitsQos><max_instances>1000</max_instances><max_samples_per_instance>100</max_samples_per_instance><max_samples>100000</max_samples></resourceLimitsQos>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
+        <resourceLimitsQos><max_instances>1000</max_instances><max_samples_per_instance>1000</max_samples_per_instance><max_samples>1000000</max_samples></resourceLimitsQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
@@ -332,8 +338,8 @@
     </data_reader>
     <data_reader profile_name="mwd/attitude.exclusive.history.reader">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>500</depth></historyQos>
-        <resourceLimitsQos><max_instances>1000</max_instances><max_samples_per_instance>500</max_samples_per_instance><max_samples>500000</max_samples></resourceLimitsQos>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
+        <resourceLimitsQos><max_instances>1000</max_instances><max_samples_per_instance>1000</max_samples_per_instance><max_samples>1000000</max_samples></resourceLimitsQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
@@ -381,8 +387,8 @@
     </data_writer>
     <data_reader profile_name="mwd/survey_station.exclusive.reader">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>100</depth></historyQos>
-        <resourceLimitsQos><max_instances>1000</max_instances><max_samples_per_instance>100</max_samples_per_instance><max_samples>100000</max_samples></resourceLimitsQos>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
+        <resourceLimitsQos><max_instances>1000</max_instances><max_samples_per_instance>1000</max_samples_per_instance><max_samples>1000000</max_samples></resourceLimitsQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>

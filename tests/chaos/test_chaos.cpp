@@ -119,6 +119,40 @@ class ChaosTest : public RigTest {
   int generation_[kServices] = {};
   std::set<std::string> shm_seen_;
   std::set<AttitudeKey> lost_for_good_;  // given up on after a kill; the final check names them
+
+  // After an outage of the gateway longer than the kept history, with the acquisition stopped:
+  // the log misses one range of sequences per tool, and every other solution the observer
+  // received is logged once (waited for: the kept history arrives first). Stops the gateway
+  // and the solver; returns the missing sequences of each tool.
+  std::map<std::string, std::vector<std::uint64_t>> expect_one_gap_per_tool(std::size_t tools) {
+    const auto observed = observer_.attitude_keys();
+    std::map<std::string, std::vector<std::uint64_t>> missing;
+    const auto one_gap_each = [&] {
+      missing.clear();
+      for (const auto& [tool, seq, t] : missing_from_log(path("log.sqlite"), observed)) {
+        missing[tool].push_back(seq);
+      }
+      if (missing.size() != tools) return false;
+      for (const auto& [tool, seqs] : missing) {
+        if (seqs.back() - seqs.front() + 1 != seqs.size()) return false;
+      }
+      return true;
+    };
+    eventually(one_gap_each, 60s, 500ms);
+    EXPECT_EQ(services_[kGateway]->stop(), 0) << services_[kGateway]->err();
+    EXPECT_EQ(services_[kSolver]->stop(), 0);
+    const std::set<AttitudeKey> lost = missing_from_log(path("log.sqlite"), observed);
+    EXPECT_TRUE(one_gap_each()) << lost.size() << " missing:"
+                                << describe_keys(
+                                       std::vector<AttitudeKey>(lost.begin(), lost.end()));
+    const LoggedAttitudes logged = read_logged(path("log.sqlite"));
+    for (const auto& [key, n] : logged.count) EXPECT_EQ(n, 1) << std::get<0>(key);
+    for (const auto& [tool, seqs] : missing) {
+      std::cout << "gap of " << tool << ": " << seqs.front() << "-" << seqs.back() << " ("
+                << seqs.size() << " solutions)" << std::endl;
+    }
+    return missing;
+  }
 };
 
 TEST_F(ChaosTest, sigkill_of_any_service_loses_and_duplicates_nothing) {
@@ -497,32 +531,75 @@ TEST_F(ChaosTest, gateway_down_longer_than_the_kept_history_leaves_one_gap_per_t
   std::this_thread::sleep_for(1s);
   // THEN what it missed is one range per tool, the oldest part of the outage: everything
   // before it and after it is logged once (waited for: the kept history arrives first)
-  const auto observed = observer_.attitude_keys();
-  std::map<std::string, std::vector<std::uint64_t>> missing;
-  const auto one_gap_each = [&] {
-    missing.clear();
-    for (const auto& [tool, seq, t] : missing_from_log(path("log.sqlite"), observed)) {
-      missing[tool].push_back(seq);
-    }
-    if (missing.size() != 3) return false;
-    for (const auto& [tool, seqs] : missing) {
-      if (seqs.back() - seqs.front() + 1 != seqs.size()) return false;
-    }
-    return true;
-  };
-  eventually(one_gap_each, 60s, 500ms);
-  EXPECT_EQ(services_[kGateway]->stop(), 0) << services_[kGateway]->err();
-  EXPECT_EQ(services_[kSolver]->stop(), 0);
-  const std::set<AttitudeKey> lost = missing_from_log(path("log.sqlite"), observed);
-  ASSERT_TRUE(one_gap_each()) << "the missing sequences:"
-                              << describe_keys(std::vector<AttitudeKey>(lost.begin(), lost.end()));
-  const LoggedAttitudes logged = read_logged(path("log.sqlite"));
-  for (const auto& [key, n] : logged.count) EXPECT_EQ(n, 1) << std::get<0>(key);
+  const auto missing = expect_one_gap_per_tool(3);
   for (const auto& [tool, seqs] : missing) {
     // The gap starts after what was committed before the kill.
     EXPECT_GT(seqs.front(), committed_at_kill[tool]) << tool;
-    std::cout << "gap of " << tool << ": " << seqs.front() << "-" << seqs.back() << " ("
-              << seqs.size() << " solutions)" << std::endl;
+  }
+}
+
+TEST_F(ChaosTest, a_gateway_frozen_longer_than_the_kept_history_catches_up_and_reports_its_gaps) {
+  // GIVEN the rig with 10 tools at 100 Hz (the solver keeps 500 solutions per tool: 5 s)
+  constexpr unsigned kTools = 10;
+  line_.emplace();
+  ASSERT_TRUE(line_->ok());
+  write_file("scenario.yaml", scenario(kTools));
+  ASSERT_EQ(observer_.start(domain_id_, loopback_qos()), "");
+  for (Service s : {kGateway, kSolver}) services_[s] = &start_service(s);
+  std::this_thread::sleep_for(1500ms);
+  services_[kAcquisition] = &start_service(kAcquisition);
+  ASSERT_TRUE(eventually([&] { return log_count("log.sqlite") >= 2000; }, 60s, 200ms))
+      << services_[kGateway]->err() << services_[kSolver]->err();
+  // WHEN the gateway is frozen for 8 s (SIGSTOP: a process starved by swap or a stuck disk,
+  // alive to its peers' sockets but answering nothing), then runs on for 12 s
+  services_[kGateway]->send(SIGSTOP);
+  std::this_thread::sleep_for(8s);
+  services_[kGateway]->send(SIGCONT);
+  const std::int64_t thawed_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                     std::chrono::system_clock::now().time_since_epoch())
+                                     .count();
+  std::this_thread::sleep_for(12s);
+  EXPECT_EQ(services_[kAcquisition]->stop(), 0);
+  std::this_thread::sleep_for(1s);
+  const auto observed = observer_.attitude_keys();
+  eventually([&] { return missing_from_log(path("log.sqlite"), observed).size() < 5000; }, 30s,
+             500ms);
+  std::this_thread::sleep_for(2s);  // the last repairs
+  EXPECT_EQ(services_[kGateway]->stop(), 0) << services_[kGateway]->err();
+  EXPECT_EQ(services_[kSolver]->stop(), 0);
+
+  // THEN it lost only solutions older than the solver's kept history when it woke, each
+  // reported exactly as a gap of the store; it caught up within 4 s of waking and logged
+  // everything sampled after that once (a reader that cannot catch up fails here)
+  const std::set<AttitudeKey> missing = missing_from_log(path("log.sqlite"), observed);
+  std::map<std::string, std::set<std::uint64_t>> missing_by_tool;
+  std::size_t after_catch_up = 0;
+  for (const auto& [tool, seq, t] : missing) {
+    missing_by_tool[tool].insert(seq);
+    if (t > thawed_ns + 4'000'000'000) ++after_catch_up;
+  }
+  EXPECT_EQ(after_catch_up, 0u) << "sampled more than 4 s after the thaw and not logged:"
+                                << describe_keys(
+                                       std::vector<AttitudeKey>(missing.begin(), missing.end()));
+  EXPECT_FALSE(missing.empty()) << "the freeze lost nothing: it proves nothing";
+  const LoggedAttitudes logged = read_logged(path("log.sqlite"));
+  for (const auto& [key, n] : logged.count) EXPECT_EQ(n, 1) << std::get<0>(key);
+  log_store::LogStoreConfig config;
+  config.path = path("log.sqlite");
+  config.read_only = true;
+  auto store = log_store::LogStore::open(config);
+  ASSERT_TRUE(store.ok());
+  for (unsigned i = 1; i <= kTools; ++i) {
+    const std::string tool = "tool-" + std::to_string(i);
+    auto gaps = store.value()->sequence_gaps(tool);
+    ASSERT_TRUE(gaps.ok()) << gaps.status().message();
+    std::set<std::uint64_t> reported;
+    for (const auto& g : *gaps) {
+      for (std::uint64_t s = g.gap.first; s <= g.gap.last; ++s) reported.insert(s);
+    }
+    EXPECT_EQ(reported, missing_by_tool[tool]) << tool;
+    std::cout << tool << ": " << missing_by_tool[tool].size() << " missing in " << gaps->size()
+              << " gaps" << std::endl;
   }
 }
 

@@ -24,24 +24,26 @@ struct Expected {
   bool writer;
   dds::ReliabilityQosPolicyKind reliability;
   dds::DurabilityQosPolicyKind durability;
-  int depth;  // KEEP_LAST depth, per instance
+  int depth;  // KEEP_LAST depth, per instance; kKeepAll: KEEP_ALL with room for 1000 per instance
 };
 
 constexpr auto kReliable = dds::RELIABLE_RELIABILITY_QOS;
 constexpr auto kVolatile = dds::VOLATILE_DURABILITY_QOS;
 constexpr auto kTransientLocal = dds::TRANSIENT_LOCAL_DURABILITY_QOS;
+// The readers that must lose nothing: a KEEP_LAST reader drops repaired samples when behind.
+constexpr int kKeepAll = 0;
 
 constexpr Expected kExpected[] = {
     {"mwd/raw_sample.writer", true, kReliable, kVolatile, 100},
-    {"mwd/raw_sample.reader", false, kReliable, kVolatile, 100},
+    {"mwd/raw_sample.reader", false, kReliable, kVolatile, kKeepAll},
     {"mwd/attitude.writer", true, kReliable, kTransientLocal, 500},
-    {"mwd/attitude.reader", false, kReliable, kVolatile, 100},
+    {"mwd/attitude.reader", false, kReliable, kVolatile, kKeepAll},
     {"mwd/attitude.latest.reader", false, kReliable, kTransientLocal, 1},
-    {"mwd/attitude.history.reader", false, kReliable, kTransientLocal, 500},
+    {"mwd/attitude.history.reader", false, kReliable, kTransientLocal, kKeepAll},
     {"mwd/mag_calibration.writer", true, kReliable, kTransientLocal, 1},
     {"mwd/mag_calibration.reader", false, kReliable, kTransientLocal, 1},
     {"mwd/survey_station.writer", true, kReliable, kTransientLocal, 100},
-    {"mwd/survey_station.reader", false, kReliable, kTransientLocal, 100},
+    {"mwd/survey_station.reader", false, kReliable, kTransientLocal, kKeepAll},
     {"mwd/service_health.writer", true, kReliable, kVolatile, 5},
     {"mwd/service_health.reader", false, kReliable, kVolatile, 5},
     {"mwd/rig_depth.writer", true, kReliable, kTransientLocal, 1},
@@ -97,11 +99,17 @@ TEST_F(FastDdsProfilesTest, endpoint_profiles_carry_the_designed_qos) {
                 XMLP_ret::XML_OK);
       EXPECT_EQ(attributes.qos.m_reliability.kind, e.reliability);
       EXPECT_EQ(attributes.qos.m_durability.kind, e.durability);
-      EXPECT_EQ(attributes.topic.historyQos.kind, dds::KEEP_LAST_HISTORY_QOS);
-      EXPECT_EQ(attributes.topic.historyQos.depth, e.depth);
       // Every topic is keyed by tool: Fast DDS's default of 10 instances would refuse tools.
       EXPECT_EQ(attributes.topic.resourceLimitsQos.max_instances, 1000);
-      EXPECT_EQ(attributes.topic.resourceLimitsQos.max_samples_per_instance, e.depth);
+      if (e.depth == kKeepAll) {
+        EXPECT_EQ(attributes.topic.historyQos.kind, dds::KEEP_ALL_HISTORY_QOS);
+        EXPECT_EQ(attributes.topic.resourceLimitsQos.max_samples_per_instance, 1000);
+        EXPECT_EQ(attributes.topic.resourceLimitsQos.max_samples, 1000000);
+      } else {
+        EXPECT_EQ(attributes.topic.historyQos.kind, dds::KEEP_LAST_HISTORY_QOS);
+        EXPECT_EQ(attributes.topic.historyQos.depth, e.depth);
+        EXPECT_EQ(attributes.topic.resourceLimitsQos.max_samples_per_instance, e.depth);
+      }
     }
   }
 }
