@@ -5,7 +5,7 @@ add_library(mwd_gateway
   source/gateway_config.cpp
   source/gateway_service.cpp
   source/line_pacer.cpp
-  source/owner_catch_up.cpp
+  source/history_catch_up.cpp
   source/wits_output.cpp
   source/wits_sink.cpp
 )

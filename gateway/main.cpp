@@ -62,9 +62,6 @@ int main(int argc, char** argv) {
   // The file first, then the flags over it.
   gateway::GatewayAppConfig config;
   transport::FastDdsBusConfig& bus_config = bus_options.config();
-  // On joining, the solver's kept history of each tool: a restarted gateway logs what it
-  // missed (the log store keeps a solution delivered twice once). A file may name another.
-  bus_config.reader_profiles[transport::kAttitudeTopic] = "mwd/attitude.history.reader";
   const std::string& config_path = service_app.config_path();
   if (auto s = service_app.load_config([&](const YAML::Node& root) -> core::Status {
         if (auto st = gateway::read_gateway_config(root, config, config_path); !st.ok()) return st;
@@ -105,9 +102,6 @@ int main(int argc, char** argv) {
   }
   if (health_interval_ms) config.health_interval = std::chrono::milliseconds{*health_interval_ms};
   if (auto s = gateway::check_gateway_config(config); !s.ok()) return fail(s.message());
-  // A hot-standby solver: what the reader dropped while the dead owner still counted as alive
-  // is in the new owner's history.
-  config.gateway.catch_up_owner_changes = bus_config.exclusive_ownership;
 
   auto logger = service_app.make_logger(config.log_level);
   if (!logger.ok()) return fail(logger.status().message());

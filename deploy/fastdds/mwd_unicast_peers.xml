@@ -16,6 +16,9 @@
       <transport_descriptor>
         <transport_id>mwd_udpv4</transport_id>
         <type>UDPv4</type>
+        <!-- a tick of 100 tools is 100 datagrams at once: the OS default (208 KiB) holds two ticks -->
+        <sendBufferSize>4194304</sendBufferSize>
+        <receiveBufferSize>4194304</receiveBufferSize>
         <maxInitialPeersRange>8</maxInitialPeersRange>
       </transport_descriptor>
     </transport_descriptors>
@@ -70,16 +73,40 @@
       </qos>
     </data_reader>
 
-    <!-- mwd/attitude: the writer keeps its recent history TRANSIENT_LOCAL, so a late gateway
-         can get the latest solution of each tool; ordinary readers stay VOLATILE (live data
-         only), the ".latest" reader asks for what the writer kept. -->
+    <!-- mwd/attitude: the live solutions. The writer keeps 100 per tool (what reliable
+         delivery repairs from, 1 s at 100 Hz) TRANSIENT_LOCAL, so a late reader can get the
+         latest solution of each tool (".latest"); ordinary readers stay VOLATILE. The deep
+         history is on mwd/attitude_history: a writer's cost grows with what it keeps for a
+         matched reader (its heartbeat walks the whole history every 100 ms; its per-reader
+         state grows with what is unacknowledged), and 500 x 100 tools here lost 86 % of the
+         samples at 100 tools x 100 Hz over UDP (docs/BENCHMARKS.md). -->
     <data_writer profile_name="mwd/attitude.writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>100</depth></historyQos>
+        <resourceLimitsQos><max_instances>1000</max_instances><max_samples_per_instance>100</max_samples_per_instance><max_samples>100000</max_samples></resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <!-- sent by Fast DDS's own thread, many solutions a datagram: the solver's receive
+             thread does not make two send calls per solution (one per reader) -->
+        <publishMode><kind>ASYNCHRONOUS</kind></publishMode>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+      <!-- A heartbeat every 100 ms, not Fast DDS's 3 s: a reader on a lossy link asks for
+           what it missed at once (at 30 % loss the 3 s default stalls the stream). -->
+      <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
+    </data_writer>
+    <!-- mwd/attitude_history: the same solutions, 500 per tool, read only to catch up. -->
+    <data_writer profile_name="mwd/attitude_history.writer">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>500</depth></historyQos>
         <resourceLimitsQos><max_instances>1000</max_instances><max_samples_per_instance>500</max_samples_per_instance><max_samples>500000</max_samples></resourceLimitsQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
+        <!-- sent by Fast DDS's own thread, many solutions a datagram: the solver's receive
+             thread does not make two send calls per solution (one per reader) -->
+        <publishMode><kind>ASYNCHRONOUS</kind></publishMode>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
       <!-- A heartbeat every 100 ms, not Fast DDS's 3 s: a reader on a lossy link asks for
@@ -106,7 +133,7 @@
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
     </data_reader>
-    <data_reader profile_name="mwd/attitude.history.reader">
+    <data_reader profile_name="mwd/attitude_history.reader">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>500</depth></historyQos>
         <resourceLimitsQos><max_instances>1000</max_instances><max_samples_per_instance>500</max_samples_per_instance><max_samples>500000</max_samples></resourceLimitsQos>
@@ -283,11 +310,34 @@
          it but lives. -->
     <data_writer profile_name="mwd/attitude.exclusive.writer">
       <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>100</depth></historyQos>
+        <resourceLimitsQos><max_instances>1000</max_instances><max_samples_per_instance>100</max_samples_per_instance><max_samples>100000</max_samples></resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <!-- sent by Fast DDS's own thread, many solutions a datagram: the solver's receive
+             thread does not make two send calls per solution (one per reader) -->
+        <publishMode><kind>ASYNCHRONOUS</kind></publishMode>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <ownership><kind>EXCLUSIVE</kind></ownership>
+        <liveliness>
+          <kind>MANUAL_BY_TOPIC</kind>
+          <lease_duration><sec>0</sec><nanosec>50000000</nanosec></lease_duration>
+          <announcement_period><sec>0</sec><nanosec>10000000</nanosec></announcement_period>
+        </liveliness>
+        <deadline><period><sec>0</sec><nanosec>500000000</nanosec></period></deadline>
+      </qos>
+    </data_writer>
+    <data_writer profile_name="mwd/attitude_history.exclusive.writer">
+      <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>500</depth></historyQos>
         <resourceLimitsQos><max_instances>1000</max_instances><max_samples_per_instance>500</max_samples_per_instance><max_samples>500000</max_samples></resourceLimitsQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
+        <!-- sent by Fast DDS's own thread, many solutions a datagram: the solver's receive
+             thread does not make two send calls per solution (one per reader) -->
+        <publishMode><kind>ASYNCHRONOUS</kind></publishMode>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <ownership><kind>EXCLUSIVE</kind></ownership>
         <liveliness>
@@ -330,7 +380,7 @@
         <deadline><period><sec>0</sec><nanosec>500000000</nanosec></period></deadline>
       </qos>
     </data_reader>
-    <data_reader profile_name="mwd/attitude.exclusive.history.reader">
+    <data_reader profile_name="mwd/attitude_history.exclusive.reader">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>500</depth></historyQos>
         <resourceLimitsQos><max_instances>1000</max_instances><max_samples_per_instance>500</max_samples_per_instance><max_samples>500000</max_samples></resourceLimitsQos>

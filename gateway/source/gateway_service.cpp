@@ -68,16 +68,18 @@ core::Status GatewayService::start() {
 
   started_ = true;
   writer_ = std::thread([this] { run_writer(); });
-  if (config_.catch_up_owner_changes) {
+  if (config_.catch_up) {
     // Only to the log store: the line and WITS carry the live attitudes, not history.
-    catch_up_ = std::make_unique<OwnerCatchUp>(
+    HistoryCatchUp::Options options;
+    options.hold = config_.catch_up_hold;
+    catch_up_ = std::make_unique<HistoryCatchUp>(
         bus_,
         [this](const transport::AttitudeMsg& attitude, const transport::ReceiveInfo&) {
           if (!runtime::check_tool_id(attitude.tool_id).ok()) return;
           ++history_attitudes_;
           log_writer_.enqueue(attitude);
         },
-        config_.catch_up_hold, logger_);
+        options, logger_);
   }
   auto subscription = bus_.subscribe<transport::AttitudeMsg>(
       [this](const transport::AttitudeMsg& attitude, const transport::ReceiveInfo& info) {
@@ -115,6 +117,7 @@ void GatewayService::stop() {
   if (catch_up_) {
     // Its counters outlive it, for the health published after stop().
     owner_changes_at_stop_ = catch_up_->owner_changes();
+    live_gaps_at_stop_ = catch_up_->live_gaps();
     catch_ups_at_stop_ = catch_up_->catch_ups();
     catch_up_.reset();
   }
@@ -134,7 +137,7 @@ void GatewayService::on_attitude(const transport::AttitudeMsg& attitude,
   ++attitudes_received_;
   if (refuse_tool_id(attitude.tool_id, "an attitude")) return;
   log_writer_.enqueue(attitude);
-  if (catch_up_) catch_up_->observe(attitude.tool_id, info.writer);
+  if (catch_up_) catch_up_->observe(attitude.tool_id, info.writer, attitude.sequence);
   if (attitude.qc & ~kQcGeometryMask) ++qc_flagged_;
 
   if (attitude.tool_id != config_.tool_id) {
@@ -300,8 +303,10 @@ GatewayStats GatewayService::stats() const {
   stats.invalid_tool_ids = invalid_tool_ids_.load();
   stats.owner_changes = owner_changes_at_stop_.load();
   stats.catch_ups = catch_ups_at_stop_.load();
+  stats.live_gaps = live_gaps_at_stop_.load();
   if (catch_up_) {
     stats.owner_changes = catch_up_->owner_changes();
+    stats.live_gaps = catch_up_->live_gaps();
     stats.catch_ups = catch_up_->catch_ups();
   }
   stats.history_attitudes = history_attitudes_.load();
@@ -323,7 +328,7 @@ std::string GatewayService::stats_text() const {
          " survey_stations=" + std::to_string(s.survey_stations) +
          " invalid_tool_ids=" + std::to_string(s.invalid_tool_ids) +
          " owner_changes=" + std::to_string(s.owner_changes) +
-         " catch_ups=" + std::to_string(s.catch_ups) +
+         " live_gaps=" + std::to_string(s.live_gaps) + " catch_ups=" + std::to_string(s.catch_ups) +
          " history_attitudes=" + std::to_string(s.history_attitudes) +
          " log_enqueued=" + std::to_string(log.enqueued) +
          " log_written=" + std::to_string(log.written) +

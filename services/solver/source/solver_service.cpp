@@ -40,6 +40,9 @@ core::Status SolverService::start() {
   auto attitude = bus_.writer<transport::AttitudeMsg>();
   if (!attitude.ok()) return attitude.status();
   attitude_writer_ = std::move(attitude).value();
+  auto history = bus_.attitude_history_writer();
+  if (!history.ok()) return history.status();
+  history_writer_ = std::move(history).value();
   auto survey = bus_.writer<transport::SurveyStationMsg>();
   if (!survey.ok()) return survey.status();
   survey_writer_ = std::move(survey).value();
@@ -118,7 +121,8 @@ std::string SolverService::health_detail() const {
       << " survey_stations=" << c.survey_stations
       << " calibrations_applied=" << c.calibrations_applied
       << " calibrations_refused=" << c.calibrations_refused
-      << " publish_errors=" << c.publish_errors << " invalid_tool_ids=" << c.invalid_tool_ids
+      << " publish_errors=" << c.publish_errors << " history_errors=" << c.history_errors
+      << " invalid_tool_ids=" << c.invalid_tool_ids
       << " reference=" << (reference_.ok() ? reference_->describe() : "invalid")
       << " reference_unavailable=" << c.reference_unavailable
       << " reference_evaluations=" << c.reference_evaluations
@@ -263,6 +267,14 @@ void SolverService::on_raw_sample(const transport::RawSampleMsg& sample) {
     add_unpublished(sample.tool_id, sample.sequence);
     logger_->error("tool '{}' sequence {}: attitude not published: {}", sample.tool_id,
                    sample.sequence, status.message());
+  }
+  // Then into the kept history, after the live write so that it adds nothing to the latency.
+  if (const core::Status status = history_writer_->write(*attitude); !status.ok()) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (++counters_.history_errors <= kHistoryErrorsLogged) {
+      logger_->error("tool '{}' sequence {}: attitude not kept in the history: {}", sample.tool_id,
+                     sample.sequence, status.message());
+    }
   }
   if (station) {
     if (const core::Status status = survey_writer_->write(*station); !status.ok()) {

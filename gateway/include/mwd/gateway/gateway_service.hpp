@@ -35,8 +35,8 @@
 
 #include "mwd/core/legacy_frame.hpp"
 #include "mwd/gateway/frame_policy.hpp"
+#include "mwd/gateway/history_catch_up.hpp"
 #include "mwd/gateway/latest_value.hpp"
-#include "mwd/gateway/owner_catch_up.hpp"
 #include "mwd/gateway/wits_output.hpp"
 #include "mwd/log_store/log_writer.hpp"
 #include "mwd/serial/serial_config.hpp"
@@ -59,9 +59,10 @@ struct GatewayConfig {
   std::chrono::milliseconds reopen_backoff_initial{100};
   std::chrono::milliseconds reopen_backoff_max{5000};
   std::string service_name = "mwd-gateway";
-  // A rig with a hot-standby solver (exclusive ownership): when a tool's attitudes come from
-  // another solver, read that solver's kept history for `catch_up_hold` (owner_catch_up.hpp).
-  bool catch_up_owner_changes = false;
+  // Read the solver's kept history into the log store at start, on a jump in a tool's
+  // sequence and when a tool's attitudes come from another writer, for `catch_up_hold` after
+  // the history reader matched (history_catch_up.hpp).
+  bool catch_up = true;
   std::chrono::milliseconds catch_up_hold{3000};
 };
 
@@ -79,7 +80,8 @@ struct GatewayStats {
   std::uint64_t survey_stations = 0;    // survey stations received (all logged)
   std::uint64_t invalid_tool_ids = 0;   // attitudes and stations refused for their tool id
   std::uint64_t owner_changes = 0;      // a tool's attitudes from another writer (solver)
-  std::uint64_t catch_ups = 0;          // the new owner's history read (owner_catch_up.hpp)
+  std::uint64_t live_gaps = 0;          // a tool's live sequence jumped
+  std::uint64_t catch_ups = 0;          // the kept history read (history_catch_up.hpp)
   std::uint64_t history_attitudes = 0;  // attitudes those catch-ups gave the log store
 };
 
@@ -134,9 +136,10 @@ class GatewayService {
   std::unique_ptr<transport::Writer<transport::ServiceHealthMsg>> health_writer_;
   std::unique_ptr<transport::Subscription> subscription_;
   std::unique_ptr<transport::Subscription> station_subscription_;
-  std::unique_ptr<OwnerCatchUp> catch_up_;
+  std::unique_ptr<HistoryCatchUp> catch_up_;
   std::atomic<std::uint64_t> history_attitudes_{0};
   std::atomic<std::uint64_t> owner_changes_at_stop_{0};
+  std::atomic<std::uint64_t> live_gaps_at_stop_{0};
   std::atomic<std::uint64_t> catch_ups_at_stop_{0};
   WitsOutput* wits_ = nullptr;
 

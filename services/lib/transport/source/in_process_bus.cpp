@@ -110,6 +110,8 @@ void InProcessBus::carry(std::shared_ptr<InProcessTopic<Msg>>& topic) {
 
 InProcessBus::InProcessBus() : MessageBus("the in-process bus") {
   std::apply([this](auto&... topic) { (carry(topic), ...); }, topics_);
+  attitude_history_ = std::make_shared<InProcessTopic<AttitudeMsg>>();
+  add_attitude_history(*attitude_history_, *attitude_history_);
 }
 
 InProcessBus::~InProcessBus() = default;

@@ -301,6 +301,15 @@ class FastDdsSubscription final : public Subscription {
   ReaderListener<Msg>& listener() { return listener_; }
   void set_reader(dds::DataReader* reader) { reader_ = reader; }
 
+  int matched_writers() const override {
+    dds::SubscriptionMatchedStatus status;
+    if (reader_ == nullptr ||
+        reader_->get_subscription_matched_status(status) != ReturnCode_t::RETCODE_OK) {
+      return 0;
+    }
+    return status.current_count;
+  }
+
  private:
   std::shared_ptr<BusState> state_;
   ReaderListener<Msg> listener_;
@@ -311,10 +320,13 @@ class FastDdsSubscription final : public Subscription {
 template <typename Msg>
 class FastDdsTopicEndpoints final : public Publisher<Msg>, public Subscriber<Msg> {
  public:
-  explicit FastDdsTopicEndpoints(std::shared_ptr<BusState> state) : state_(std::move(state)) {}
+  // topic: the message's own, or another of the same type (the attitude history).
+  explicit FastDdsTopicEndpoints(std::shared_ptr<BusState> state,
+                                 std::string topic = fastdds::TopicTraits<Msg>::kTopic)
+      : state_(std::move(state)), topic_(std::move(topic)) {}
 
   core::Result<std::unique_ptr<Writer<Msg>>> make_writer() override {
-    const std::string topic = fastdds::TopicTraits<Msg>::kTopic;
+    const std::string& topic = topic_;
     const std::string profile =
         endpoint_profile(state_->config, state_->config.writer_profiles, topic, ".writer");
     dds::DataWriterQos qos;
@@ -348,7 +360,7 @@ class FastDdsTopicEndpoints final : public Publisher<Msg>, public Subscriber<Msg
   }
 
   core::Result<std::unique_ptr<Subscription>> subscribe(Handler<Msg> handler) override {
-    const std::string topic = fastdds::TopicTraits<Msg>::kTopic;
+    const std::string& topic = topic_;
     const std::string profile =
         endpoint_profile(state_->config, state_->config.reader_profiles, topic, ".reader");
     dds::DataReaderQos qos;
@@ -371,6 +383,7 @@ class FastDdsTopicEndpoints final : public Publisher<Msg>, public Subscriber<Msg
 
  private:
   std::shared_ptr<BusState> state_;
+  std::string topic_;
 };
 
 // Carries every rig topic both ways.
@@ -378,6 +391,9 @@ class FastDdsBus final : public MessageBus {
  public:
   explicit FastDdsBus(const std::shared_ptr<BusState>& state) : MessageBus("the Fast DDS bus") {
     std::apply([&](auto&... topic) { (carry(topic, state), ...); }, topics_);
+    attitude_history_ =
+        std::make_unique<FastDdsTopicEndpoints<AttitudeMsg>>(state, kAttitudeHistoryTopic);
+    add_attitude_history(*attitude_history_, *attitude_history_);
   }
 
  private:
@@ -392,12 +408,13 @@ class FastDdsBus final : public MessageBus {
   }
 
   messages::ForEachMessage<TopicSlot> topics_;
+  TopicSlot<AttitudeMsg> attitude_history_;
 };
 
 template <typename Msg>
-core::Status add_topic(BusState& state) {
+core::Status add_topic(BusState& state,
+                       const std::string& topic = fastdds::TopicTraits<Msg>::kTopic) {
   dds::TypeSupport type(new typename fastdds::TopicTraits<Msg>::PubSubType());
-  const std::string topic = fastdds::TopicTraits<Msg>::kTopic;
   if (type.register_type(state.participant) != ReturnCode_t::RETCODE_OK) {
     return {core::StatusCode::kIoError, "Fast DDS refused type " + type.get_type_name()};
   }
@@ -428,7 +445,8 @@ core::Status check_overrides(const std::map<std::string, std::string>& overrides
 }  // namespace
 
 bool is_owned_topic(const std::string& topic) {
-  return topic == messages::kAttitudeTopic || topic == messages::kSurveyStationTopic;
+  return topic == messages::kAttitudeTopic || topic == messages::kAttitudeHistoryTopic ||
+         topic == messages::kSurveyStationTopic;
 }
 
 std::string endpoint_profile(const FastDdsBusConfig& config,
@@ -505,7 +523,8 @@ core::Result<std::unique_ptr<MessageBus>> make_fastdds_bus(const FastDdsBusConfi
   }
   for (auto status : {add_topic<RawSampleMsg>(*state), add_topic<AttitudeMsg>(*state),
                       add_topic<MagCalibrationMsg>(*state), add_topic<SurveyStationMsg>(*state),
-                      add_topic<ServiceHealthMsg>(*state), add_topic<RigDepthMsg>(*state)}) {
+                      add_topic<ServiceHealthMsg>(*state), add_topic<RigDepthMsg>(*state),
+                      add_topic<AttitudeMsg>(*state, kAttitudeHistoryTopic)}) {
     if (!status.ok()) return status;
   }
   return std::unique_ptr<MessageBus>(std::make_unique<FastDdsBus>(state));

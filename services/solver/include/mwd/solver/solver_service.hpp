@@ -72,6 +72,9 @@ struct SolverCounters {
   std::uint64_t calibrations_applied = 0;
   std::uint64_t calibrations_refused = 0;
   std::uint64_t publish_errors = 0;
+  // Attitudes published live but refused by the kept-history writer (a catching-up reader
+  // would not find them there).
+  std::uint64_t history_errors = 0;
   // Samples and calibrations refused for their tool id (empty, too long, not printable ASCII).
   std::uint64_t invalid_tool_ids = 0;
   // Samples dated where the reference model has no value (flagged reference_unavailable).
@@ -117,6 +120,7 @@ class SolverService {
   // refuses; true when refused. Called with mutex_ held.
   bool refuse_tool_id(const std::string& tool_id, const char* what);
   static constexpr std::uint64_t kInvalidToolIdsLogged = 10;
+  static constexpr std::uint64_t kHistoryErrorsLogged = 10;
   void publish_health();
   void health_loop();
   // With mutex_ held: a raw sample's sequence into raw_gaps_ (counted, logged); an attitude that
@@ -132,6 +136,9 @@ class SolverService {
   core::Result<common::SiteReference> reference_;
 
   std::unique_ptr<transport::Writer<transport::AttitudeMsg>> attitude_writer_;
+  // The same attitudes, kept deep on a topic of their own (kAttitudeHistoryTopic): only a
+  // catching-up reader matches it, so the live topic stays light.
+  std::unique_ptr<transport::Writer<transport::AttitudeMsg>> history_writer_;
   std::unique_ptr<transport::Writer<transport::SurveyStationMsg>> survey_writer_;
   std::unique_ptr<transport::Writer<transport::ServiceHealthMsg>> health_writer_;
   std::unique_ptr<transport::Subscription> calibration_subscription_;

@@ -16,6 +16,11 @@ inline constexpr const char* kCalibrationTopic = "mwd/mag_calibration";
 inline constexpr const char* kSurveyStationTopic = "mwd/survey_station";
 inline constexpr const char* kHealthTopic = "mwd/service_health";
 inline constexpr const char* kRigDepthTopic = "mwd/rig_depth";
+// The solver's kept attitude history: the same attitudes as kAttitudeTopic, on a topic of its
+// own that only a catching-up reader matches (a restarted gateway, an owner change, a gap), so
+// the deep history costs the live topic nothing. Not a rig topic of its own: it is not in
+// kAllTopics (nothing records it; the recorder has the live attitudes).
+inline constexpr const char* kAttitudeHistoryTopic = "mwd/attitude_history";
 
 // Every rig topic, in a fixed order: raw sample, attitude, calibration, survey station, health,
 // rig depth.

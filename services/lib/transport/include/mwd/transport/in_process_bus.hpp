@@ -2,7 +2,8 @@
 // A MessageBus inside one process, for unit tests of the services: it carries every topic both
 // ways. Writes are delivered synchronously, on the writer's thread, to every subscription of the
 // topic. Late subscribers get the last calibration of each tool and the last depth of each well
-// (as the durable DDS topics would).
+// (as the durable DDS topics would). The attitude history is a second attitude topic, live only
+// (nothing kept).
 
 #include <memory>
 
@@ -26,6 +27,7 @@ class InProcessBus final : public MessageBus {
   template <typename Msg>
   using TopicSlot = std::shared_ptr<InProcessTopic<Msg>>;
   messages::ForEachMessage<TopicSlot> topics_;
+  TopicSlot<AttitudeMsg> attitude_history_;
 };
 
 }  // namespace mwd::transport

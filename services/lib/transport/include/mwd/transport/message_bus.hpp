@@ -61,6 +61,9 @@ using Handler = std::function<void(const Msg&, const ReceiveInfo&)>;
 class Subscription {
  public:
   virtual ~Subscription() = default;
+  // Writers this subscription is matched with now; -1 where the backend cannot tell (it
+  // delivers from the start). A durable reader gets the kept history once it has matched.
+  virtual int matched_writers() const { return -1; }
 };
 
 // One topic a backend can write: it makes writers of it. Fails with a Status that says why (a
@@ -81,6 +84,7 @@ class Subscriber {
 };
 
 // The topic names, for code that still names them through the transport.
+using messages::kAttitudeHistoryTopic;
 using messages::kAttitudeTopic;
 using messages::kCalibrationTopic;
 using messages::kHealthTopic;
@@ -122,6 +126,19 @@ class MessageBus {
     return subscriber->subscribe(std::move(handler));
   }
 
+  // The solver's kept attitude history (kAttitudeHistoryTopic): the solver writes every
+  // attitude there too; a reader subscribes only to catch up, and drops the subscription after.
+  bool carries_attitude_history() const { return history_publisher_ != nullptr; }
+  base::Result<std::unique_ptr<Writer<AttitudeMsg>>> attitude_history_writer() {
+    if (history_publisher_ == nullptr) return not_carried(kAttitudeHistoryTopic, "write");
+    return history_publisher_->make_writer();
+  }
+  base::Result<std::unique_ptr<Subscription>> subscribe_attitude_history(
+      Handler<AttitudeMsg> handler) {
+    if (history_subscriber_ == nullptr) return not_carried(kAttitudeHistoryTopic, "read");
+    return history_subscriber_->subscribe(std::move(handler));
+  }
+
  protected:
   explicit MessageBus(std::string name) : name_(std::move(name)) {}
 
@@ -134,6 +151,11 @@ class MessageBus {
   template <typename Msg>
   void add_subscriber(Subscriber<Msg>& subscriber) {
     std::get<Subscriber<Msg>*>(subscribers_) = &subscriber;
+  }
+  void add_attitude_history(Publisher<AttitudeMsg>& publisher,
+                            Subscriber<AttitudeMsg>& subscriber) {
+    history_publisher_ = &publisher;
+    history_subscriber_ = &subscriber;
   }
 
  private:
@@ -150,6 +172,8 @@ class MessageBus {
   std::string name_;
   messages::ForEachMessage<PublisherSlot> publishers_{};
   messages::ForEachMessage<SubscriberSlot> subscribers_{};
+  Publisher<AttitudeMsg>* history_publisher_ = nullptr;
+  Subscriber<AttitudeMsg>* history_subscriber_ = nullptr;
 };
 
 }  // namespace mwd::transport
