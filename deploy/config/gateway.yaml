@@ -5,7 +5,8 @@ log_level: info
 bus:
   domain_id: 0
   # qos_file: deploy/fastdds/mwd_single_host.xml   # default: the same profiles, built in
-  # reader_profiles: {mwd/attitude: mwd/attitude.history.reader}   # the gateway's default
+  # reader_profiles: {mwd/attitude: mwd/attitude.reader}   # the gateway's default (live only:
+  #   it reads the solver's kept history, mwd/attitude_history, only to catch up)
 health_interval_ms: 1000
 serial:
   device: /dev/ttyUSB0        # required (or --device)

@@ -74,6 +74,9 @@ cat <<'EOF'
       <transport_descriptor>
         <transport_id>mwd_udpv4</transport_id>
         <type>UDPv4</type>
+        <!-- a tick of 100 tools is 100 datagrams at once: the OS default (208 KiB) holds two ticks -->
+        <sendBufferSize>4194304</sendBufferSize>
+        <receiveBufferSize>4194304</receiveBufferSize>
         <maxInitialPeersRange>8</maxInitialPeersRange>
       </transport_descriptor>
     </transport_descriptors>

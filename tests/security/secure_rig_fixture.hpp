@@ -18,11 +18,11 @@ inline std::string one_tool(const std::string& id, double inclination_deg) {
          ", azimuth_deg: 120, toolface_deg: 40, hold_s: 60}]\n";
 }
 
-// The gateway reads the solver's kept attitude history on joining, so a solution published
-// before its secured reader matched still reaches the log store.
+// The gateway reads the solver's kept attitude history when it starts (and on a gap), so a
+// solution published before its secured reader matched still reaches the log store.
 inline std::string gateway_config(const std::string& more_bus_keys) {
-  return "bus:\n  reader_profiles: {mwd/attitude: mwd/attitude.history.reader}" + more_bus_keys +
-         "\n";
+  return more_bus_keys.empty() ? std::string("log_level: info\n")
+                               : "log_level: info\nbus:" + more_bus_keys + "\n";
 }
 
 class SecureRigTest : public RigTest {

@@ -53,8 +53,7 @@ class SecureHostsTest : public HostsRigTest {
                noise_free_scenario("  - id: " + std::string(kTool) +
                                    "\n    program: [{inclination_deg: 30, azimuth_deg: 120, "
                                    "toolface_deg: 40, hold_s: 60}]\n"));
-    write_file(label + "-gateway.yaml",
-               "bus:\n  reader_profiles: {mwd/attitude: mwd/attitude.history.reader}\n");
+    write_file(label + "-gateway.yaml", "log_level: info\n");
     const std::string log = label + ".sqlite";
     auto& gateway = start_service(
         "office", label + "-gateway", "mwd-gateway",

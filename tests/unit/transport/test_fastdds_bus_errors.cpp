@@ -91,17 +91,17 @@ TEST(EndpointProfileTest, exclusive_ownership_names_the_exclusive_profiles_of_th
   FastDdsBusConfig exclusive;
   exclusive.exclusive_ownership = true;
   const std::map<std::string, std::string> none;
-  const std::map<std::string, std::string> history{{"mwd/attitude", "mwd/attitude.history.reader"}};
+  const std::map<std::string, std::string> history{{"mwd/attitude", "mwd/attitude.latest.reader"}};
   const std::map<std::string, std::string> site{{"mwd/attitude", "site.attitude.reader"}};
   // A shared rig: the profiles as they were.
   EXPECT_EQ(endpoint_profile(shared, none, "mwd/attitude", ".writer"), "mwd/attitude.writer");
   EXPECT_EQ(endpoint_profile(shared, history, "mwd/attitude", ".reader"),
-            "mwd/attitude.history.reader");
+            "mwd/attitude.latest.reader");
   // An exclusive rig: the solver's topics, overrides included; other topics unchanged.
   EXPECT_EQ(endpoint_profile(exclusive, none, "mwd/attitude", ".writer"),
             "mwd/attitude.exclusive.writer");
   EXPECT_EQ(endpoint_profile(exclusive, history, "mwd/attitude", ".reader"),
-            "mwd/attitude.exclusive.history.reader");
+            "mwd/attitude.exclusive.latest.reader");
   EXPECT_EQ(endpoint_profile(exclusive, none, "mwd/survey_station", ".recorder.reader"),
             "mwd/survey_station.exclusive.recorder.reader");
   EXPECT_EQ(endpoint_profile(exclusive, none, "mwd/raw_sample", ".reader"),

@@ -3,8 +3,10 @@
 // test loopback file); each in its own process, because Fast DDS keeps one set of profile names per
 // process.
 #include <iterator>
+#include <memory>
 #include <string>
 
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastrtps/xmlparser/XMLProfileManager.h>
 #include <gtest/gtest.h>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
@@ -34,10 +36,11 @@ constexpr auto kTransientLocal = dds::TRANSIENT_LOCAL_DURABILITY_QOS;
 constexpr Expected kExpected[] = {
     {"mwd/raw_sample.writer", true, kReliable, kVolatile, 100},
     {"mwd/raw_sample.reader", false, kReliable, kVolatile, 100},
-    {"mwd/attitude.writer", true, kReliable, kTransientLocal, 500},
+    {"mwd/attitude.writer", true, kReliable, kTransientLocal, 100},
     {"mwd/attitude.reader", false, kReliable, kVolatile, 100},
     {"mwd/attitude.latest.reader", false, kReliable, kTransientLocal, 1},
-    {"mwd/attitude.history.reader", false, kReliable, kTransientLocal, 500},
+    {"mwd/attitude_history.writer", true, kReliable, kTransientLocal, 500},
+    {"mwd/attitude_history.reader", false, kReliable, kTransientLocal, 500},
     {"mwd/mag_calibration.writer", true, kReliable, kTransientLocal, 1},
     {"mwd/mag_calibration.reader", false, kReliable, kTransientLocal, 1},
     {"mwd/survey_station.writer", true, kReliable, kTransientLocal, 100},
@@ -142,7 +145,8 @@ void expect_exclusive_twin(const Attributes& plain, const Attributes& exclusive)
 }
 
 TEST_F(FastDdsProfilesTest, exclusive_profiles_are_the_plain_ones_with_ownership_and_liveliness) {
-  for (const char* profile : {"mwd/attitude.writer", "mwd/survey_station.writer"}) {
+  for (const char* profile :
+       {"mwd/attitude.writer", "mwd/attitude_history.writer", "mwd/survey_station.writer"}) {
     SCOPED_TRACE(profile);
     FastDdsBusConfig config;
     config.exclusive_ownership = true;
@@ -158,7 +162,7 @@ TEST_F(FastDdsProfilesTest, exclusive_profiles_are_the_plain_ones_with_ownership
     EXPECT_LT(exclusive.qos.m_liveliness.announcement_period.to_ns(), 50'000'000);
   }
   for (const char* profile : {"mwd/attitude.reader", "mwd/attitude.latest.reader",
-                              "mwd/attitude.history.reader", "mwd/attitude.recorder.reader",
+                              "mwd/attitude_history.reader", "mwd/attitude.recorder.reader",
                               "mwd/survey_station.reader", "mwd/survey_station.recorder.reader"}) {
     SCOPED_TRACE(profile);
     FastDdsBusConfig config;
@@ -185,6 +189,40 @@ TEST_F(FastDdsProfilesTest, every_topic_has_its_default_writer_and_reader_profil
               XMLP_ret::XML_OK)
         << topic.reader_profile;
   }
+}
+
+// The live attitude path stays light at 100 tools x 100 Hz over UDP: the deep history is on a
+// topic of its own, the solutions leave on Fast DDS's thread (many a datagram), and the UDP
+// sockets hold more than the OS default's two ticks of 100 tools (docs/BENCHMARKS.md).
+TEST_F(FastDdsProfilesTest, live_attitudes_are_light_and_the_deep_history_is_apart) {
+  for (const char* suffix : {"writer", "exclusive.writer"}) {
+    SCOPED_TRACE(suffix);
+    eprosima::fastrtps::PublisherAttributes live, history;
+    ASSERT_EQ(XMLProfileManager::fillPublisherAttributes(std::string("mwd/attitude.") + suffix,
+                                                         live, false),
+              XMLP_ret::XML_OK);
+    ASSERT_EQ(XMLProfileManager::fillPublisherAttributes(
+                  std::string("mwd/attitude_history.") + suffix, history, false),
+              XMLP_ret::XML_OK);
+    EXPECT_EQ(live.topic.historyQos.depth, 100);
+    EXPECT_EQ(history.topic.historyQos.depth, 500);
+    EXPECT_EQ(history.topic.resourceLimitsQos.max_samples, 500000);
+    EXPECT_EQ(live.qos.m_publishMode.kind, dds::ASYNCHRONOUS_PUBLISH_MODE);
+    EXPECT_EQ(history.qos.m_publishMode.kind, dds::ASYNCHRONOUS_PUBLISH_MODE);
+  }
+  eprosima::fastrtps::ParticipantAttributes participant;
+  ASSERT_EQ(XMLProfileManager::fillParticipantAttributes("mwd_participant", participant, false),
+            XMLP_ret::XML_OK);
+  int udp = 0;
+  for (const auto& descriptor : participant.rtps.userTransports) {
+    const auto transport =
+        std::dynamic_pointer_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(descriptor);
+    if (!transport) continue;  // shared memory
+    ++udp;
+    EXPECT_EQ(transport->sendBufferSize, 4194304U);
+    EXPECT_EQ(transport->receiveBufferSize, 4194304U);
+  }
+  EXPECT_EQ(udp, 1);
 }
 
 TEST_F(FastDdsProfilesTest, participant_uses_only_its_own_transports) {
