@@ -136,14 +136,19 @@ core::Result<RunResult> run_path(const Context& ctx, PathKind path, int tools, i
       });
   if (!made_subscription.ok()) return made_subscription.status();
   std::unique_ptr<mwd::transport::Subscription> subscription = std::move(made_subscription).value();
-  // On every way out the services stop before this tool's endpoints go. Fast DDS 2.9 deletes a
-  // writer's changes one at a time under the lock its periodic heartbeat takes, and a heartbeat
-  // to a reader still matched walks the writer's whole history: with 100 tools the raw-sample
-  // writer's deletion was starved for minutes, and the tool did not end on SIGTERM.
-  struct StopServicesFirst {
+  // On every way out: this tool's reader, then the services, then this tool's writer. Fast DDS
+  // 2.9 deletes a writer's changes one at a time under the lock its periodic heartbeat takes,
+  // and a heartbeat to a reader still matched walks the writer's whole history: with 100 tools a
+  // writer deleted while the other side's reader was still there was starved for minutes (the
+  // tool did not end on SIGTERM, a service had to be killed).
+  struct StopInOrder {
+    std::unique_ptr<mwd::transport::Subscription>& subscription;
     Services& services;
-    ~StopServicesFirst() { (void)services.stop_all(nullptr); }
-  } stop_services_first{services};
+    ~StopInOrder() {
+      subscription.reset();
+      (void)services.stop_all(nullptr);
+    }
+  } stop_in_order{subscription, services};
 
   std::vector<mwd::bench::ToolSimulator> simulators;
   std::vector<std::string> tool_ids;
@@ -253,11 +258,10 @@ core::Result<RunResult> run_path(const Context& ctx, PathKind path, int tools, i
     result.memory[kTool] = *own;
   }
 
-  // Tear down: the services (their readers unmatch this tool's writer), then this tool's
-  // endpoints, then the frame reader and the pty.
+  // Tear down as above (StopInOrder), then the frame reader and the pty.
   ledger_ptr.store(nullptr);
-  const Status stopped = services.stop_all(&result.shutdown_lines);
   subscription.reset();
+  const Status stopped = services.stop_all(&result.shutdown_lines);
   writer.reset();
   bus.reset();
   frame_reader.reset();
