@@ -64,6 +64,7 @@ TEST_F(PkiTest, least_privilege_in_the_permissions_of_the_acquisition_and_the_ga
   const std::string gateway = ChildProcess::read_file(at("mwd-gateway/permissions.xml"));
   EXPECT_NE(
       gateway.find("<subscribe>\n          <topics>\n            <topic>mwd/attitude</topic>\n"
+                   "            <topic>mwd/attitude_history</topic>\n"
                    "            <topic>mwd/survey_station</topic>\n          </topics>"),
       std::string::npos)
       << gateway;
