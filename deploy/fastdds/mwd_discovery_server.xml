@@ -109,9 +109,8 @@
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
-        <!-- sent by Fast DDS's own thread, many solutions a datagram: the solver's receive
-             thread does not make two send calls per solution (one per reader) -->
-        <publishMode><kind>ASYNCHRONOUS</kind></publishMode>
+        <!-- synchronous: with no reader matched (steady state) a write is a copy into the
+             history and no system call; the live writer's thread would cost a wake-up each -->
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
       <!-- A heartbeat every 100 ms, not Fast DDS's 3 s: a reader on a lossy link asks for
@@ -340,9 +339,8 @@
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
-        <!-- sent by Fast DDS's own thread, many solutions a datagram: the solver's receive
-             thread does not make two send calls per solution (one per reader) -->
-        <publishMode><kind>ASYNCHRONOUS</kind></publishMode>
+        <!-- synchronous: with no reader matched (steady state) a write is a copy into the
+             history and no system call; the live writer's thread would cost a wake-up each -->
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <ownership><kind>EXCLUSIVE</kind></ownership>
         <liveliness>

@@ -192,8 +192,9 @@ TEST_F(FastDdsProfilesTest, every_topic_has_its_default_writer_and_reader_profil
 }
 
 // The live attitude path stays light at 100 tools x 100 Hz over UDP: the deep history is on a
-// topic of its own, the solutions leave on Fast DDS's thread (many a datagram), and the UDP
-// sockets hold more than the OS default's two ticks of 100 tools (docs/BENCHMARKS.md).
+// topic of its own (written synchronously: unread, a write makes no system call), the live
+// solutions leave on Fast DDS's thread (many a datagram), and the UDP sockets hold more than the
+// OS default's two ticks of 100 tools (docs/BENCHMARKS.md).
 TEST_F(FastDdsProfilesTest, live_attitudes_are_light_and_the_deep_history_is_apart) {
   for (const char* suffix : {"writer", "exclusive.writer"}) {
     SCOPED_TRACE(suffix);
@@ -208,7 +209,7 @@ TEST_F(FastDdsProfilesTest, live_attitudes_are_light_and_the_deep_history_is_apa
     EXPECT_EQ(history.topic.historyQos.depth, 500);
     EXPECT_EQ(history.topic.resourceLimitsQos.max_samples, 500000);
     EXPECT_EQ(live.qos.m_publishMode.kind, dds::ASYNCHRONOUS_PUBLISH_MODE);
-    EXPECT_EQ(history.qos.m_publishMode.kind, dds::ASYNCHRONOUS_PUBLISH_MODE);
+    EXPECT_EQ(history.qos.m_publishMode.kind, dds::SYNCHRONOUS_PUBLISH_MODE);
   }
   eprosima::fastrtps::ParticipantAttributes participant;
   ASSERT_EQ(XMLProfileManager::fillParticipantAttributes("mwd_participant", participant, false),
