@@ -22,3 +22,6 @@ endif()
 # WITS level 0 output: the records, the heartbeat, the item map, a TCP client and a pty.
 mwd_add_unit_test(test_wits_output SOURCES test_wits_output.cpp LIBS mwd::gateway LABEL unit)
 target_link_libraries(test_wits_output PRIVATE util)
+# When the gateway reads the solver's kept attitude history (history_catch_up.hpp).
+mwd_add_unit_test(test_history_catch_up SOURCES test_history_catch_up.cpp LIBS mwd::gateway
+  LABEL unit)
