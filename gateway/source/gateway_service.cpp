@@ -137,7 +137,9 @@ void GatewayService::on_attitude(const transport::AttitudeMsg& attitude,
   ++attitudes_received_;
   if (refuse_tool_id(attitude.tool_id, "an attitude")) return;
   log_writer_.enqueue(attitude);
-  if (catch_up_) catch_up_->observe(attitude.tool_id, info.writer, attitude.sequence);
+  if (catch_up_) {
+    catch_up_->observe(attitude.tool_id, info.writer, attitude.sequence, info.source_timestamp_ns);
+  }
   if (attitude.qc & ~kQcGeometryMask) ++qc_flagged_;
 
   if (attitude.tool_id != config_.tool_id) {

@@ -23,12 +23,13 @@ HistoryCatchUp::~HistoryCatchUp() {
 }
 
 bool HistoryCatchUp::observe(const std::string& tool_id, const transport::WriterId& writer,
-                             std::uint64_t sequence) {
+                             std::uint64_t sequence, std::int64_t source_timestamp_ns) {
   std::unique_lock<std::mutex> seen_lock(seen_mutex_);
   const bool unseen_writer = writers_.size() < kMaxWriters && writers_.insert(writer).second;
   auto it = tools_.find(tool_id);
   if (it == tools_.end()) {
-    if (tools_.size() < kMaxTools) tools_.emplace(tool_id, Seen{writer, sequence});
+    if (tools_.size() < kMaxTools)
+      tools_.emplace(tool_id, Seen{writer, sequence, source_timestamp_ns});
     seen_lock.unlock();
     // A writer seen before: this reader has had its attitudes since before this tool's first
     // one (or the start's catch-up had them). A new one (a solver that joined later) may have
@@ -40,6 +41,7 @@ bool HistoryCatchUp::observe(const std::string& tool_id, const transport::Writer
   const bool gap = !new_writer && sequence > seen.sequence + 1;
   seen.writer = writer;
   seen.sequence = sequence;  // a smaller one: the tool's numbering started again
+  seen.source_ns = source_timestamp_ns;
   seen_lock.unlock();
   if (new_writer) {
     ++owner_changes_;
@@ -75,7 +77,7 @@ void HistoryCatchUp::on_history(const transport::AttitudeMsg& attitude,
   {
     const std::lock_guard<std::mutex> lock(seen_mutex_);
     const auto it = tools_.find(attitude.tool_id);
-    if (it != tools_.end() && attitude.sequence >= it->second.sequence) {
+    if (it != tools_.end() && info.source_timestamp_ns >= it->second.source_ns) {
       caught_up = caught_up_.insert(info.writer).second;
     }
   }

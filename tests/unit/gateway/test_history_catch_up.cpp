@@ -76,26 +76,27 @@ TEST_F(HistoryCatchUpTest, reads_the_history_at_start_and_hands_it_to_the_handle
 
 TEST_F(HistoryCatchUpTest, a_sequence_jump_reads_it_again_consecutive_sequences_do_not) {
   EXPECT_TRUE(settled(1));
-  EXPECT_TRUE(catch_up_->observe("tool-1", writer_of(1), 10));  // a writer not seen: read
+  EXPECT_TRUE(catch_up_->observe("tool-1", writer_of(1), 10, 10));  // a writer not seen: read
   EXPECT_TRUE(settled(2));
-  EXPECT_FALSE(catch_up_->observe("tool-1", writer_of(1), 11));
-  EXPECT_FALSE(catch_up_->observe("tool-1", writer_of(1), 12));
+  EXPECT_FALSE(catch_up_->observe("tool-1", writer_of(1), 11, 11));
+  EXPECT_FALSE(catch_up_->observe("tool-1", writer_of(1), 12, 12));
   EXPECT_TRUE(settled(2));
-  EXPECT_TRUE(catch_up_->observe("tool-1", writer_of(1), 15));  // 13 and 14 missed
+  EXPECT_TRUE(catch_up_->observe("tool-1", writer_of(1), 15, 15));  // 13 and 14 missed
   EXPECT_TRUE(settled(3));
   EXPECT_EQ(catch_up_->live_gaps(), 1U);
-  EXPECT_FALSE(catch_up_->observe("tool-1", writer_of(1), 0));  // its numbering starts again
-  EXPECT_FALSE(catch_up_->observe("tool-1", writer_of(1), 1));
+  EXPECT_FALSE(catch_up_->observe("tool-1", writer_of(1), 0, 0));  // its numbering starts again
+  EXPECT_FALSE(catch_up_->observe("tool-1", writer_of(1), 1, 1));
   EXPECT_TRUE(settled(3));
 }
 
 TEST_F(HistoryCatchUpTest, a_new_writer_reads_it_a_new_tool_of_a_known_writer_does_not) {
   EXPECT_TRUE(settled(1));
-  EXPECT_TRUE(catch_up_->observe("tool-1", writer_of(1), 10));
+  EXPECT_TRUE(catch_up_->observe("tool-1", writer_of(1), 10, 10));
   EXPECT_TRUE(settled(2));
-  EXPECT_FALSE(catch_up_->observe("tool-2", writer_of(1), 3));  // the same solver's
+  EXPECT_FALSE(catch_up_->observe("tool-2", writer_of(1), 3, 3));  // the same solver's
   EXPECT_TRUE(settled(2));
-  EXPECT_TRUE(catch_up_->observe("tool-1", writer_of(2), 11));  // another solver: an owner change
+  EXPECT_TRUE(
+      catch_up_->observe("tool-1", writer_of(2), 11, 11));  // another solver: an owner change
   EXPECT_TRUE(settled(3));
   EXPECT_EQ(catch_up_->owner_changes(), 1U);
   EXPECT_EQ(catch_up_->live_gaps(), 0U);

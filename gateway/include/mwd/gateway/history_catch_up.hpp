@@ -21,10 +21,12 @@
 // observe() is called from the attitude callback. A thread subscribes with `handler`, waits
 // until the subscription has matched a writer (at most `match_timeout`), and keeps it until
 // every matched writer has caught up, at most `hold`: a writer has when the history gives a
-// sample of a tool no older than the newest live one of that tool (a writer delivers in order,
-// so all it kept before that sample has arrived). Then it drops it, and the live path is back to
-// one reader. A request during a catch-up makes another one after it, except for a tool first
-// seen then (that catch-up covers it).
+// sample of a tool written no earlier than the newest live one of that tool (the solver writes
+// each solution live, then to its history, on one clock; a writer delivers in order, so all it
+// kept before that sample has arrived). Source times, not sequences: a restarted acquisition
+// numbers from 0 again, and the history still holds the higher numbers of before. Then it drops it,
+// and the live path is back to one reader. A request during a catch-up makes another one after it,
+// except for a tool first seen then (that catch-up covers it).
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -60,7 +62,7 @@ class HistoryCatchUp {
   // A live attitude of this tool; true when it asked for a catch-up. Tools beyond kMaxTools are
   // not followed.
   bool observe(const std::string& tool_id, const transport::WriterId& writer,
-               std::uint64_t sequence);
+               std::uint64_t sequence, std::int64_t source_timestamp_ns);
 
   std::uint64_t owner_changes() const { return owner_changes_.load(); }
   std::uint64_t live_gaps() const { return live_gaps_.load(); }
@@ -73,6 +75,7 @@ class HistoryCatchUp {
   struct Seen {
     transport::WriterId writer;
     std::uint64_t sequence;
+    std::int64_t source_ns;  // the newest live one's writing time
   };
   bool request(bool unless_active);
   void on_history(const transport::AttitudeMsg& attitude, const transport::ReceiveInfo& info);
