@@ -76,6 +76,7 @@ void HistoryCatchUp::on_history(const transport::AttitudeMsg& attitude,
   bool caught_up = false;
   {
     const std::lock_guard<std::mutex> lock(seen_mutex_);
+    if (!history_since_) history_since_ = std::chrono::steady_clock::now();
     const auto it = tools_.find(attitude.tool_id);
     if (it != tools_.end() && info.source_timestamp_ns >= it->second.source_ns) {
       caught_up = caught_up_.insert(info.writer).second;
@@ -96,6 +97,7 @@ void HistoryCatchUp::run() {
     {
       const std::lock_guard<std::mutex> seen_lock(seen_mutex_);
       caught_up_.clear();
+      history_since_.reset();
     }
     auto subscribed = bus_.subscribe_attitude_history(
         [this](const transport::AttitudeMsg& attitude, const transport::ReceiveInfo& info) {
@@ -121,8 +123,15 @@ void HistoryCatchUp::run() {
       const std::lock_guard<std::mutex> seen_lock(seen_mutex_);
       return writers > 0 && caught_up_.size() >= static_cast<std::size_t>(writers);
     };
-    const auto hold_until = std::chrono::steady_clock::now() + options_.hold;
-    while (!stop_ && !all_caught_up() && std::chrono::steady_clock::now() < hold_until) {
+    // The hold runs from the first sample of the history: the reader may count as matched
+    // seconds before the solver sends (a restarted gateway within the dead one's lease).
+    const auto no_history_until = std::chrono::steady_clock::now() + options_.match_timeout;
+    const auto held_long_enough = [&] {
+      const auto now = std::chrono::steady_clock::now();
+      const std::lock_guard<std::mutex> seen_lock(seen_mutex_);
+      return history_since_ ? now >= *history_since_ + options_.hold : now >= no_history_until;
+    };
+    while (!stop_ && !all_caught_up() && !held_long_enough()) {
       wake_.wait_for(lock, std::chrono::milliseconds(20), [this] { return stop_; });
     }
     lock.unlock();

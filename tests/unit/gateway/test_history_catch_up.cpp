@@ -42,7 +42,10 @@ class HistoryCatchUpTest : public ::testing::Test {
     ASSERT_TRUE(history.ok()) << history.status().message();
     history_ = std::move(history).value();
     HistoryCatchUp::Options options;
-    options.hold = 100ms;  // the in-process bus cannot tell matching: each catch-up lasts this
+    // The in-process bus cannot tell matching and replays nothing: a catch-up lasts
+    // match_timeout, or hold after the first history sample.
+    options.hold = 100ms;
+    options.match_timeout = 100ms;
     catch_up_ = std::make_unique<HistoryCatchUp>(
         bus_, [this](const transport::AttitudeMsg&, const transport::ReceiveInfo&) { ++got_; },
         options, spdlog::null_logger_mt("catch-up-" + std::to_string(++instances_)));

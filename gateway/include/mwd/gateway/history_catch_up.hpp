@@ -20,7 +20,8 @@
 //
 // observe() is called from the attitude callback. A thread subscribes with `handler`, waits
 // until the subscription has matched a writer (at most `match_timeout`), and keeps it until
-// every matched writer has caught up, at most `hold`: a writer has when the history gives a
+// every matched writer has caught up, at most `hold` from the history's first sample (at most
+// `match_timeout` more when none comes): a writer has when the history gives a
 // sample of a tool written no earlier than the newest live one of that tool (the solver writes
 // each solution live, then to its history, on one clock; a writer delivers in order, so all it
 // kept before that sample has arrived). Source times, not sequences: a restarted acquisition
@@ -34,6 +35,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <string>
 #include <thread>
@@ -89,6 +91,7 @@ class HistoryCatchUp {
   std::map<std::string, Seen> tools_;
   std::set<transport::WriterId> writers_;    // every writer the live reader had attitudes from
   std::set<transport::WriterId> caught_up_;  // writers of this catch-up whose history is in
+  std::optional<std::chrono::steady_clock::time_point> history_since_;  // its first sample
   std::mutex mutex_;
   std::condition_variable wake_;
   bool requested_ = true;  // the start's catch-up
