@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
   std::optional<double> ref_latitude_deg, ref_longitude_deg, ref_height_m;
   std::vector<std::string> tools;
   std::optional<int> health_interval_ms;
+  std::optional<double> tool_idle_timeout_s;
   CLI::App& cli = app.cli();
   cli.add_option("--model", model, "exact | paper | paper-corrected | eq3");
   cli.add_option("--hemisphere", hemisphere, "upper | lower | from-dip");
@@ -45,7 +46,10 @@ int main(int argc, char** argv) {
   cli.add_option("--ref-latitude-deg", ref_latitude_deg, "the site's geodetic latitude");
   cli.add_option("--ref-longitude-deg", ref_longitude_deg, "the site's longitude, east positive");
   cli.add_option("--ref-height-m", ref_height_m, "the site's height above the WGS-84 ellipsoid");
-  cli.add_option("--tool", tools, "serve only these tools (repeatable; default: every tool)");
+  cli.add_option("--tool", tools,
+                 "serve only these tools, the rig's allow-list (repeatable; default: every tool)");
+  cli.add_option("--tool-idle-timeout-s", tool_idle_timeout_s,
+                 "release a tool after this long without a raw sample (default 600)");
   cli.add_option("--health-interval-ms", health_interval_ms, "health topic period")
       ->check(CLI::PositiveNumber);
   if (auto code = app.parse(argc, argv)) return *code;
@@ -89,6 +93,12 @@ int main(int argc, char** argv) {
   }
   if (convergence_deg) config.solver.reference.grid_convergence_deg = *convergence_deg;
   if (health_interval_ms) config.health_interval = std::chrono::milliseconds(*health_interval_ms);
+  if (tool_idle_timeout_s) {
+    if (auto s = solver::set_idle_timeout(*tool_idle_timeout_s, config, "--tool-idle-timeout-s");
+        !s.ok()) {
+      return app.fail(service::kExitUsage, s);
+    }
+  }
   if (!tools.empty()) config.tools = std::set<std::string>(tools.begin(), tools.end());
   if (auto s = solver::validate_solver_config(config); !s.ok()) {
     return app.fail(service::kExitUsage, s);

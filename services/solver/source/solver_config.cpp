@@ -28,12 +28,27 @@ Status read_optional_number(const YAML::Node& node, const std::string& key,
   return {};
 }
 
+}  // namespace
+
+Status set_idle_timeout(double seconds, SolverServiceConfig& config, const std::string& what) {
+  // A millisecond at least (a test's), a day at most: beyond that a rig's past tools pile up.
+  if (!(std::isfinite(seconds) && seconds >= 0.001 && seconds <= 86400.0)) {
+    return invalid(what + ": " + std::to_string(seconds) +
+                   " is not a time in seconds from 0.001 to 86400");
+  }
+  config.tool_idle_timeout =
+      std::chrono::milliseconds(static_cast<std::int64_t>(std::llround(seconds * 1000.0)));
+  return {};
+}
+
+namespace {
+
 Status read_solver_section(const YAML::Node& node, SolverServiceConfig& config,
                            const std::string& where) {
   if (Status s = runtime::reject_unknown_keys(
           node,
           {"model", "hemisphere", "toolface_switch_deg", "toolface_hysteresis_deg", "tools",
-           "health_interval_ms", "instance_name"},
+           "health_interval_ms", "instance_name", "tool_idle_timeout_s"},
           where);
       !s.ok()) {
     return s;
@@ -42,6 +57,7 @@ Status read_solver_section(const YAML::Node& node, SolverServiceConfig& config,
   std::string hemisphere(core::to_string(config.solver.hemisphere));
   std::vector<std::string> tools(config.tools.begin(), config.tools.end());
   long long health_ms = config.health_interval.count();
+  double idle_s = std::chrono::duration<double>(config.tool_idle_timeout).count();
   for (Status s :
        {read_optional(node, "model", model, where),
         read_optional(node, "hemisphere", hemisphere, where),
@@ -49,7 +65,8 @@ Status read_solver_section(const YAML::Node& node, SolverServiceConfig& config,
         read_optional(node, "toolface_hysteresis_deg", config.toolface_hysteresis_deg, where),
         read_optional(node, "tools", tools, where),
         read_optional(node, "health_interval_ms", health_ms, where),
-        read_optional(node, "instance_name", config.instance_name, where)}) {
+        read_optional(node, "instance_name", config.instance_name, where),
+        read_optional(node, "tool_idle_timeout_s", idle_s, where)}) {
     if (!s.ok()) return s;
   }
   auto parsed_model = core::parse_attitude_model(model);
@@ -62,6 +79,8 @@ Status read_solver_section(const YAML::Node& node, SolverServiceConfig& config,
   config.solver.hemisphere = *parsed_hemisphere;
   config.tools = std::set<std::string>(tools.begin(), tools.end());
   config.health_interval = std::chrono::milliseconds(health_ms);
+  if (Status s = set_idle_timeout(idle_s, config, where + ".tool_idle_timeout_s"); !s.ok())
+    return s;
   return {};
 }
 

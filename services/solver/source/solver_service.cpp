@@ -1,10 +1,12 @@
 #include "mwd/solver/solver_service.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
 #include <sstream>
 #include <utility>
+#include <vector>
 
 #include "mwd/core/qc_flags.hpp"
 #include "mwd/core/survey_station.hpp"
@@ -29,7 +31,8 @@ SolverService::SolverService(transport::MessageBus& bus, SolverServiceConfig con
       config_(std::move(config)),
       logger_(std::move(logger)),
       reference_(common::SiteReference::create(
-          {config_.solver.reference, config_.declination_typed}, config_.reference_site)) {}
+          {config_.solver.reference, config_.declination_typed}, config_.reference_site)),
+      calibrations_(config_.calibrations) {}
 
 SolverService::~SolverService() {
   stop();
@@ -48,9 +51,14 @@ core::Status SolverService::start() {
   health_writer_ = std::move(health).value();
 
   // Calibrations first, so that a durable calibration is in place before the first sample.
-  auto calibrations = bus_.subscribe<transport::MagCalibrationMsg>(
+  // With an allow-list, the bus filters below the handlers: the samples and calibrations of
+  // other tools never take an instance of the readers, so a flood of ids cannot fill them.
+  auto calibrations = subscribe_served<transport::MagCalibrationMsg>(
       [this](const transport::MagCalibrationMsg& msg, const transport::ReceiveInfo&) {
         on_calibration(msg);
+      },
+      [this](const std::string& tool_id) {
+        logger_->debug("calibration of '{}' ignored: tool not served", tool_id);
       });
   if (!calibrations.ok()) return calibrations.status();
   calibration_subscription_ = std::move(calibrations).value();
@@ -63,17 +71,21 @@ core::Status SolverService::start() {
       });
   if (!depth.ok()) return depth.status();
   depth_subscription_ = std::move(depth).value();
-  auto samples = bus_.subscribe<transport::RawSampleMsg>(
+  auto samples = subscribe_served<transport::RawSampleMsg>(
       [this](const transport::RawSampleMsg& msg, const transport::ReceiveInfo&) {
         on_raw_sample(msg);
-      });
+      },
+      [this](const std::string& tool_id) { on_refused_sample(tool_id); });
   if (!samples.ok()) return samples.status();
   sample_subscription_ = std::move(samples).value();
 
   health_thread_ = std::thread([this] { health_loop(); });
-  logger_->info("serving {} with model {}, reference {}",
-                config_.tools.empty() ? "every tool" : "the configured tools",
-                core::to_string(config_.solver.model), reference_->describe());
+  logger_->info("serving {} with model {}, reference {}; a tool idle for {} ms is released",
+                config_.tools.empty()
+                    ? std::string("every tool")
+                    : "the " + std::to_string(config_.tools.size()) + " allowed tools",
+                core::to_string(config_.solver.model), reference_->describe(),
+                config_.tool_idle_timeout.count());
   return {};
 }
 
@@ -109,13 +121,9 @@ SolverCounters SolverService::counters() const {
 std::string SolverService::health_detail() const {
   const SolverCounters c = counters();
   std::ostringstream out;
-  out << "tools=" <<
-      [&] {
-        const std::lock_guard<std::mutex> lock(mutex_);
-        return tools_.size();
-      }()
-      << " sequence_gaps=" << c.sequence_gaps << " out_of_order=" << c.out_of_order
-      << " survey_stations=" << c.survey_stations
+  out << "tools_active=" << active_tools() << " tools_released=" << c.tools_released
+      << " unknown_tools=" << c.unknown_tools << " sequence_gaps=" << c.sequence_gaps
+      << " out_of_order=" << c.out_of_order << " survey_stations=" << c.survey_stations
       << " calibrations_applied=" << c.calibrations_applied
       << " calibrations_refused=" << c.calibrations_refused
       << " publish_errors=" << c.publish_errors << " invalid_tool_ids=" << c.invalid_tool_ids
@@ -142,11 +150,73 @@ SolverService::ToolState& SolverService::tool_state(const std::string& tool_id) 
   auto it = tools_.find(tool_id);
   if (it == tools_.end()) {
     it = tools_.emplace(tool_id, ToolState(config_)).first;
-    const auto known = config_.calibrations.find(tool_id);
-    if (known != config_.calibrations.end()) it->second.calibration = known->second;
-    logger_->info("tool '{}': first sample", tool_id);
+    logger_->info("tool '{}': first sample, served ({} active)", tool_id, tools_.size());
   }
   return it->second;
+}
+
+std::size_t SolverService::active_tools() const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  return tools_.size();
+}
+
+std::size_t SolverService::release_idle_tools(std::chrono::steady_clock::time_point now) {
+  std::vector<std::string> released;
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    for (auto it = tools_.begin(); it != tools_.end();) {
+      if (now - it->second.last_sample < config_.tool_idle_timeout) {
+        ++it;
+        continue;
+      }
+      released.push_back(it->first);
+      // What the tool left in the sequence tracking goes with it: a tool back after the timeout
+      // starts a new track (a gap across the silence would be no link's fault).
+      raw_gaps_.forget(it->first);
+      unpublished_.erase(it->first);
+      it = tools_.erase(it);
+      ++counters_.tools_released;
+    }
+  }
+  // A sample arriving meanwhile serves the tool again from scratch; if its solution is written
+  // before the unregistration, readers get it and then see the instance go, and the next
+  // solution brings it back: nothing is lost.
+  for (const std::string& tool_id : released) {
+    unregister_tool(tool_id);
+    logger_->info("tool '{}': no sample for {} ms, released", tool_id,
+                  config_.tool_idle_timeout.count());
+  }
+  return released.size();
+}
+
+void SolverService::unregister_tool(const std::string& tool_id) {
+  transport::AttitudeMsg attitude;
+  attitude.tool_id = tool_id;
+  transport::SurveyStationMsg station;
+  station.tool_id = tool_id;
+  for (const core::Status& status : {attitude_writer_->unregister_instance(attitude),
+                                     survey_writer_->unregister_instance(station)}) {
+    if (status.ok()) continue;
+    const std::lock_guard<std::mutex> lock(mutex_);
+    ++counters_.publish_errors;
+    logger_->error("tool '{}': not released on the bus: {}", tool_id, status.message());
+  }
+}
+
+void SolverService::on_refused_sample(const std::string& tool_id) {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  ++counters_.samples_received;
+  if (refuse_tool_id(tool_id, "a raw sample")) return;
+  reject_unknown_tool(tool_id);
+}
+
+void SolverService::reject_unknown_tool(const std::string& tool_id) {
+  const std::uint64_t count = ++counters_.unknown_tools;
+  if (unknown_logged_.size() < kUnknownToolsLogged && unknown_logged_.insert(tool_id).second) {
+    logger_->warn("samples of tool '{}' dropped: not in the served tools (solver.tools)", tool_id);
+  } else if (count % kUnknownToolsLogEvery == 0) {
+    logger_->warn("{} samples of tools not served dropped so far", count);
+  }
 }
 
 bool SolverService::refuse_tool_id(const std::string& tool_id, const char* what) {
@@ -173,7 +243,7 @@ void SolverService::on_calibration(const transport::MagCalibrationMsg& msg) {
     logger_->debug("calibration of '{}' ignored: tool not served", msg.tool_id);
     return;
   }
-  tool_state(msg.tool_id).calibration = std::move(calibration).value();
+  calibrations_.insert_or_assign(msg.tool_id, std::move(calibration).value());
   ++counters_.calibrations_applied;
   logger_->info("tool '{}': calibration '{}' applied", msg.tool_id,
                 runtime::escape_for_log(msg.method));
@@ -187,20 +257,18 @@ void SolverService::on_raw_sample(const transport::RawSampleMsg& sample) {
     ++counters_.samples_received;
     if (refuse_tool_id(sample.tool_id, "a raw sample")) return;
     if (!config_.tools.empty() && config_.tools.count(sample.tool_id) == 0) {
-      ++counters_.unknown_tools;
-      if (unknown_logged_.insert(sample.tool_id).second) {
-        logger_->warn("samples of unknown tool '{}' dropped (not in the served tools)",
-                      sample.tool_id);
-      }
+      reject_unknown_tool(sample.tool_id);
       return;
     }
     ToolState& tool = tool_state(sample.tool_id);
+    tool.last_sample = std::chrono::steady_clock::now();
     track_raw_sequence(sample);
 
     // The sample's own gain converts counts when the tool has no calibration; a gain that is
     // unusable makes the field non-finite, which the core flags.
+    const auto known = calibrations_.find(sample.tool_id);
     const core::MagCalibration calibration =
-        tool.calibration ? *tool.calibration
+        known != calibrations_.end() ? known->second
         : usable_gain(sample.mag_counts_per_gauss)
             ? core::MagCalibration::from_gain(sample.mag_counts_per_gauss)
             : core::MagCalibration::from_gain(std::numeric_limits<double>::quiet_NaN());
@@ -337,13 +405,29 @@ void SolverService::publish_health() {
 }
 
 void SolverService::health_loop() {
+  // Idle tools are looked for a few times per timeout (at most every second), so one is
+  // released within a quarter of the timeout after it is due.
+  const auto sweep_period = std::clamp<std::chrono::steady_clock::duration>(
+      config_.tool_idle_timeout / 4, std::chrono::milliseconds(1), std::chrono::seconds(1));
+  auto next_health = std::chrono::steady_clock::now() + config_.health_interval;
+  auto next_sweep = std::chrono::steady_clock::now() + sweep_period;
   std::unique_lock<std::mutex> lock(health_mutex_);
   while (!stopping_) {
-    if (health_wakeup_.wait_for(lock, config_.health_interval, [this] { return stopping_; })) {
+    if (health_wakeup_.wait_until(lock, std::min(next_health, next_sweep),
+                                  [this] { return stopping_; })) {
       break;
     }
     lock.unlock();
-    publish_health();
+    const auto now = std::chrono::steady_clock::now();
+    if (now >= next_sweep) {
+      release_idle_tools(now);
+      next_sweep = now + sweep_period;
+    }
+    if (now >= next_health) {
+      publish_health();
+      next_health += config_.health_interval;
+      if (next_health < now) next_health = now + config_.health_interval;
+    }
     lock.lock();
   }
 }

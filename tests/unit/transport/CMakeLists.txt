@@ -26,13 +26,19 @@ mwd_add_unit_test(test_fastdds_ownership
   SOURCES test_fastdds_ownership.cpp asan_options.cpp
   LIBS mwd::transport_fastdds
   LABEL integration)
+# Instances at the profiles' limit: tools that come and go, a flood of keys against a key filter.
+mwd_add_unit_test(test_fastdds_instances
+  SOURCES test_fastdds_instances.cpp asan_options.cpp
+  LIBS mwd::transport_fastdds fastrtps
+  LABEL integration)
 mwd_add_unit_test(test_fastdds_bus_builtin
   SOURCES test_fastdds_bus_builtin.cpp asan_options.cpp
   LIBS mwd::transport_fastdds
   LABEL integration)
 
 foreach(_test test_transport_fastdds test_transport_fastdds_builtin_profiles test_fastdds_bus
-              test_fastdds_bus_builtin test_message_bus_contract test_fastdds_ownership)
+              test_fastdds_bus_builtin test_message_bus_contract test_fastdds_ownership
+              test_fastdds_instances)
   target_compile_definitions(${_test} PRIVATE
     MWD_QOS_TEST_FILE="${_mwd_qos_test_file}" MWD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()

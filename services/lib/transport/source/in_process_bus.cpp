@@ -66,6 +66,12 @@ class InProcessTopic final : public Publisher<Msg>,
       const std::lock_guard<std::recursive_mutex> lock(topic_->mutex_);
       return static_cast<int>(topic_->handlers_.size());
     }
+    // As a durable DDS topic: a late subscriber gets nothing of an unregistered instance.
+    base::Status unregister_instance(const Msg& key) override {
+      const std::lock_guard<std::recursive_mutex> lock(topic_->mutex_);
+      if constexpr (Durability<Msg>::kDurable) topic_->last_.erase(Durability<Msg>::key(key));
+      return {};
+    }
 
    private:
     std::shared_ptr<InProcessTopic> topic_;

@@ -21,9 +21,11 @@
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/ContentFilteredTopic.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
+#include "key_filter.hpp"
 #include "mwd/transport/fastdds_security.hpp"
 #include "mwd/transport/fastdds_topics.hpp"
 #include "mwd/transport/idl_convert.hpp"
@@ -148,6 +150,11 @@ struct BusState {
   std::string source;  // where the profiles came from, for errors
   std::shared_ptr<spdlog::logger> logger;
   std::atomic<std::uint64_t> rejected{0};
+  // Registered on the participant at the first filtered subscription (key_filter.hpp); after
+  // the participant in destruction order, as Fast DDS needs.
+  std::unique_ptr<fastdds::KeyFilterFactory> key_filters;
+  std::mutex key_filters_mutex;
+  std::uint64_t filtered_topics = 0;  // names them apart
 
   BusState() = default;
   BusState(const BusState&) = delete;
@@ -204,6 +211,19 @@ class FastDdsWriter final : public Writer<Msg> {
                                               fastdds::TopicTraits<Msg>::kTopic};
     }
     return {};
+  }
+
+  core::Status unregister_instance(const Msg& key) override {
+    typename fastdds::TopicTraits<Msg>::Idl sample;
+    if (auto status = fastdds::to_idl(key, sample); !status.ok()) return status;
+    const ReturnCode_t result = writer_->unregister_instance(&sample, dds::HANDLE_NIL);
+    // PRECONDITION_NOT_MET: this writer never wrote the instance (or released it already).
+    if (result == ReturnCode_t::RETCODE_OK ||
+        result == ReturnCode_t::RETCODE_PRECONDITION_NOT_MET) {
+      return {};
+    }
+    return {core::StatusCode::kIoError, std::string("Fast DDS did not unregister an instance of ") +
+                                            fastdds::TopicTraits<Msg>::kTopic};
   }
 
   bool wait_for_acknowledgments(std::chrono::milliseconds timeout) override {
@@ -285,14 +305,21 @@ class FastDdsSubscription final : public Subscription {
       : state_(std::move(state)), listener_(*state_, std::move(handler)) {}
 
   ~FastDdsSubscription() override {
-    if (reader_ == nullptr) return;
     // First no more deliveries (waiting for a running one), then the reader. Fast DDS calls
     // the listener under the reader's lock, which delete_datareader takes too.
     listener_.stop();
-    if (reader_->set_listener(nullptr) != ReturnCode_t::RETCODE_OK ||
-        state_->subscriber->delete_datareader(reader_) != ReturnCode_t::RETCODE_OK) {
+    if (reader_ != nullptr &&
+        (reader_->set_listener(nullptr) != ReturnCode_t::RETCODE_OK ||
+         state_->subscriber->delete_datareader(reader_) != ReturnCode_t::RETCODE_OK)) {
       state_->logger->error("Fast DDS could not delete a reader of {}",
                             fastdds::TopicTraits<Msg>::kTopic);
+    }
+    // The filter after its topic, which refers to it.
+    if (filtered_topic_ != nullptr && state_->participant->delete_contentfilteredtopic(
+                                          filtered_topic_) != ReturnCode_t::RETCODE_OK) {
+      state_->logger->error("Fast DDS could not delete the filtered topic of a reader of {}",
+                            fastdds::TopicTraits<Msg>::kTopic);
+      (void)filter_.release();  // still referred to: leaked rather than freed under it
     }
   }
   FastDdsSubscription(const FastDdsSubscription&) = delete;
@@ -300,10 +327,16 @@ class FastDdsSubscription final : public Subscription {
 
   ReaderListener<Msg>& listener() { return listener_; }
   void set_reader(dds::DataReader* reader) { reader_ = reader; }
+  void set_filter(std::unique_ptr<dds::IContentFilter> filter, dds::ContentFilteredTopic* topic) {
+    filter_ = std::move(filter);
+    filtered_topic_ = topic;
+  }
 
  private:
   std::shared_ptr<BusState> state_;
   ReaderListener<Msg> listener_;
+  std::unique_ptr<dds::IContentFilter> filter_;
+  dds::ContentFilteredTopic* filtered_topic_ = nullptr;
   dds::DataReader* reader_ = nullptr;
 };
 
@@ -348,6 +381,17 @@ class FastDdsTopicEndpoints final : public Publisher<Msg>, public Subscriber<Msg
   }
 
   core::Result<std::unique_ptr<Subscription>> subscribe(Handler<Msg> handler) override {
+    return make_subscription(std::move(handler), nullptr);
+  }
+
+  core::Result<std::unique_ptr<Subscription>> subscribe_filtered(Handler<Msg> handler,
+                                                                 KeyFilter filter) override {
+    return make_subscription(std::move(handler), &filter);
+  }
+
+ private:
+  core::Result<std::unique_ptr<Subscription>> make_subscription(Handler<Msg> handler,
+                                                                KeyFilter* filter) {
     const std::string topic = fastdds::TopicTraits<Msg>::kTopic;
     const std::string profile =
         endpoint_profile(state_->config, state_->config.reader_profiles, topic, ".reader");
@@ -358,9 +402,15 @@ class FastDdsTopicEndpoints final : public Publisher<Msg>, public Subscriber<Msg
                           "no data_reader profile '" + profile + "' in " + state_->source};
     }
     auto subscription = std::make_unique<FastDdsSubscription<Msg>>(state_, std::move(handler));
+    dds::TopicDescription* description = state_->topics.at(topic);
+    if (filter != nullptr) {
+      auto filtered = filtered_topic(*filter, *subscription);
+      if (!filtered.ok()) return filtered.status();
+      description = *filtered;
+    }
     // The listener is in place before the first sample (a durable topic's history) arrives.
-    dds::DataReader* reader = state_->subscriber->create_datareader(state_->topics.at(topic), qos,
-                                                                    &subscription->listener());
+    dds::DataReader* reader =
+        state_->subscriber->create_datareader(description, qos, &subscription->listener());
     if (reader == nullptr) {
       return core::Status{core::StatusCode::kIoError, "Fast DDS refused a reader of " + topic +
                                                           " with profile '" + profile + "'"};
@@ -369,7 +419,34 @@ class FastDdsTopicEndpoints final : public Publisher<Msg>, public Subscriber<Msg
     return std::unique_ptr<Subscription>(std::move(subscription));
   }
 
- private:
+  // The topic seen through `filter`, owned (with the filter) by the subscription.
+  core::Result<dds::TopicDescription*> filtered_topic(KeyFilter& filter,
+                                                      FastDdsSubscription<Msg>& subscription) {
+    const std::string topic = fastdds::TopicTraits<Msg>::kTopic;
+    auto content = std::make_unique<fastdds::KeyContentFilter<Msg>>(std::move(filter));
+    const std::lock_guard<std::mutex> lock(state_->key_filters_mutex);
+    if (!state_->key_filters) {
+      auto factory = std::make_unique<fastdds::KeyFilterFactory>();
+      if (state_->participant->register_content_filter_factory(
+              fastdds::kKeyFilterClass, factory.get()) != ReturnCode_t::RETCODE_OK) {
+        return core::Status{core::StatusCode::kIoError, "Fast DDS refused the key filter"};
+      }
+      state_->key_filters = std::move(factory);
+    }
+    // The name is also the expression: the factory hands this filter to this topic only.
+    const std::string name = topic + "/keys/" + std::to_string(++state_->filtered_topics);
+    state_->key_filters->expect(name, content.get());
+    dds::ContentFilteredTopic* filtered = state_->participant->create_contentfilteredtopic(
+        name, state_->topics.at(topic), name, {}, fastdds::kKeyFilterClass);
+    state_->key_filters->expect({}, nullptr);
+    if (filtered == nullptr) {
+      return core::Status{core::StatusCode::kIoError,
+                          "Fast DDS refused a filtered topic of " + topic};
+    }
+    subscription.set_filter(std::move(content), filtered);
+    return static_cast<dds::TopicDescription*>(filtered);
+  }
+
   std::shared_ptr<BusState> state_;
 };
 

@@ -2,7 +2,9 @@
 // The solver's YAML config (everything but `log_level` and `bus`, which every service shares):
 //
 //   solver:      {model, hemisphere, toolface_switch_deg, toolface_hysteresis_deg, tools,
-//                 health_interval_ms, instance_name}
+//                 health_interval_ms, instance_name, tool_idle_timeout_s}
+//                (tools: the allow-list, exact ids; tool_idle_timeout_s: 0.001 to 86400,
+//                default 600)
 //   reference:   {total_field_nT, dip_deg, declination_deg, grid_convergence_deg,
 //                 model, latitude_deg, longitude_deg, height_m}
 //                (with a model, total field, dip and declination come from it at each sample's
@@ -30,6 +32,10 @@ core::Status read_solver_config(const YAML::Node& root, SolverServiceConfig& con
 
 // The typed-in part of the reference (what overrides a model's values).
 common::TypedReference typed_reference(const SolverServiceConfig& config);
+
+// Sets config.tool_idle_timeout from seconds (0.001 to 86400; else kInvalidArgument naming
+// `what`): the key's and the flag's one check.
+core::Status set_idle_timeout(double seconds, SolverServiceConfig& config, const std::string& what);
 
 // Checks what no single key can: ranges and combinations. Also for values set by flags.
 core::Status validate_solver_config(const SolverServiceConfig& config);

@@ -7,12 +7,19 @@
 //
 // Every sample of a served tool gives exactly one attitude message, flagged when the reading
 // was invalid (its angles then undefined), so downstream logs hold every sample. Samples of a
-// tool that is not served are counted and dropped with a log line, and give no attitude.
+// tool that is not served (the allow-list `tools`) are counted and dropped, logged for the first
+// few, and give no attitude, no state and no instance.
+//
+// Tools come and go: a tool with no raw sample for tool_idle_timeout is released, its state
+// erased and its instances unregistered on the attitude and survey writers, so that neither this
+// process nor any reader holds what thousands of past tools left behind. A tool that comes back
+// is served from scratch (its calibration stays: calibrations are kept apart from tool state).
 
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -42,8 +49,12 @@ struct SolverServiceConfig {
   std::optional<common::ReferenceSite> reference_site;
   double toolface_hysteresis_deg = 0.25;
   SensorMounting mounting;
-  // The tools served; empty: every tool that appears.
+  // The tools served (the rig's allow-list); empty: every tool that appears.
   std::set<std::string> tools;
+  // A tool with no raw sample for this long is released (see above). Ten minutes: far longer
+  // than any pause of a working tool at 1-100 Hz and than the attitude writer's kept history
+  // (500 solutions), short enough that a rig changing tools all day holds only a few.
+  std::chrono::milliseconds tool_idle_timeout{std::chrono::minutes(10)};
   // Calibrations known at start (from files), per tool; a calibration from the bus replaces one.
   std::map<std::string, core::MagCalibration> calibrations;
   bool survey_enabled = true;
@@ -64,7 +75,8 @@ struct SolverCounters {
   std::uint64_t samples_rejected = 0;  // invalid readings: attitude published, angles undefined
   std::uint64_t solutions_published = 0;
   std::uint64_t qc_flagged = 0;         // solutions with a field, dip or hemisphere flag
-  std::uint64_t unknown_tools = 0;      // samples of tools not served
+  std::uint64_t unknown_tools = 0;      // samples of tools not served (not in the allow-list)
+  std::uint64_t tools_released = 0;     // tools released after tool_idle_timeout without samples
   std::uint64_t sequence_gaps = 0;      // samples skipped between consecutive sequence numbers
   std::uint64_t out_of_order = 0;       // a sequence number not above the tool's last one
   std::uint64_t sequence_restarts = 0;  // of those, a tool's numbering starting again
@@ -100,6 +112,10 @@ class SolverService {
   // One sample, as a subscription delivers it (public for tests that bypass the bus).
   void on_raw_sample(const transport::RawSampleMsg& sample);
   void on_calibration(const transport::MagCalibrationMsg& calibration);
+  // Releases the tools whose last raw sample is tool_idle_timeout or more before `now`; returns
+  // how many. The health thread calls it; public for tests that choose the time.
+  std::size_t release_idle_tools(std::chrono::steady_clock::time_point now);
+  std::size_t active_tools() const;
 
  private:
   struct ToolState {
@@ -108,8 +124,8 @@ class SolverService {
           detector(config.stillness) {}
     core::ToolfaceSelector selector;
     core::StaticSurveyDetector detector;
-    std::optional<core::MagCalibration> calibration;
     common::DailyReference reference;
+    std::chrono::steady_clock::time_point last_sample;
   };
 
   ToolState& tool_state(const std::string& tool_id);
@@ -117,6 +133,24 @@ class SolverService {
   // refuses; true when refused. Called with mutex_ held.
   bool refuse_tool_id(const std::string& tool_id, const char* what);
   static constexpr std::uint64_t kInvalidToolIdsLogged = 10;
+  // Counts a sample of a tool not served; logs the first kUnknownToolsLogged tools and then one
+  // line per kUnknownToolsLogEvery samples (no memory per tool: a flood of ids must not grow
+  // it). Called with mutex_ held.
+  void reject_unknown_tool(const std::string& tool_id);
+  static constexpr std::size_t kUnknownToolsLogged = 10;
+  static constexpr std::uint64_t kUnknownToolsLogEvery = 10000;
+  // A sample the bus's allow-list filter refused: counted as a sample of a tool not served.
+  void on_refused_sample(const std::string& tool_id);
+  // With an allow-list, the bus filters below the handler: other tools' samples never take an
+  // instance of the reader, so a flood of ids cannot fill its limit; `refused` sees each.
+  template <typename Msg>
+  core::Result<std::unique_ptr<transport::Subscription>> subscribe_served(
+      transport::Handler<Msg> handler, std::function<void(const std::string&)> refused) {
+    if (config_.tools.empty()) return bus_.subscribe<Msg>(std::move(handler));
+    return bus_.subscribe<Msg>(std::move(handler), {config_.tools, std::move(refused)});
+  }
+  // Unregisters a released tool's instances on the solver's keyed writers.
+  void unregister_tool(const std::string& tool_id);
   void publish_health();
   void health_loop();
   // With mutex_ held: a raw sample's sequence into raw_gaps_ (counted, logged); an attitude that
@@ -140,9 +174,11 @@ class SolverService {
 
   mutable std::mutex mutex_;  // guards tools_, counters_, unknown_logged_, the gaps below
   std::map<std::string, ToolState> tools_;
+  // Calibrations from the config and the bus, per served tool: they outlive a tool's release.
+  std::map<std::string, core::MagCalibration> calibrations_;
   messages::SequenceGaps raw_gaps_;  // raw sequences never received, per tool
   std::map<std::string, messages::SequenceTrack> unpublished_;  // attitudes not published
-  std::set<std::string> unknown_logged_;
+  std::set<std::string> unknown_logged_;                        // at most kUnknownToolsLogged
   SolverCounters counters_;
   std::optional<transport::RigDepthMsg> depth_;  // the newest of config_.well_id
 

@@ -18,6 +18,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <set>
 #include <string>
 #include <tuple>
 #include <utility>
@@ -47,6 +48,15 @@ class Writer {
   virtual bool wait_for_acknowledgments(std::chrono::milliseconds timeout) = 0;
   // This writer's identity, as its readers see it in ReceiveInfo::writer.
   virtual WriterId id() const { return {}; }
+  // This writer writes no more of the instance (tool) of `key`'s key field; the other fields do
+  // not matter. Readers learn that it is gone (Fast DDS: NOT_ALIVE_NO_WRITERS) and free it, and
+  // the writer frees what it kept of it, so a process that has served thousands of tools holds
+  // only those still active. An instance never written is nothing to release (ok). Fails
+  // (kIoError) when the backend could not take it. Default: a backend that keeps no instances.
+  virtual base::Status unregister_instance(const Msg& key) {
+    (void)key;
+    return {};
+  }
 };
 
 struct ReceiveInfo {
@@ -61,6 +71,28 @@ using Handler = std::function<void(const Msg&, const ReceiveInfo&)>;
 class Subscription {
  public:
   virtual ~Subscription() = default;
+};
+
+// The key of a message's instance: its tool, or the service of a health report, or the well of a
+// rig depth.
+template <typename Msg>
+const std::string& instance_key(const Msg& message) {
+  return message.tool_id;
+}
+inline const std::string& instance_key(const ServiceHealthMsg& message) {
+  return message.service;
+}
+inline const std::string& instance_key(const RigDepthMsg& message) {
+  return message.well_id;
+}
+
+// An allow-list of keys for a subscription: a sample of another key never reaches the handler
+// and (Fast DDS) never takes an instance of the reader, so a writer flooding keys cannot fill
+// the reader's instance limit and lock the allowed ones out. Each refused sample is passed to
+// `rejected` (its key), on a backend thread, so it can be counted; it must not block.
+struct KeyFilter {
+  std::set<std::string> accepted;
+  std::function<void(const std::string& key)> rejected;
 };
 
 // One topic a backend can write: it makes writers of it. Fails with a Status that says why (a
@@ -78,6 +110,19 @@ class Subscriber {
  public:
   virtual ~Subscriber() = default;
   virtual base::Result<std::unique_ptr<Subscription>> subscribe(Handler<Msg> handler) = 0;
+  // As subscribe, with only `filter.accepted` keys delivered. Default: filtered above the
+  // handler, for backends that keep no instances.
+  virtual base::Result<std::unique_ptr<Subscription>> subscribe_filtered(Handler<Msg> handler,
+                                                                         KeyFilter filter) {
+    return subscribe([handler = std::move(handler), filter = std::move(filter)](
+                         const Msg& message, const ReceiveInfo& info) {
+      if (filter.accepted.count(instance_key(message)) != 0) {
+        handler(message, info);
+      } else if (filter.rejected) {
+        filter.rejected(instance_key(message));
+      }
+    });
+  }
 };
 
 // The topic names, for code that still names them through the transport.
@@ -120,6 +165,12 @@ class MessageBus {
     Subscriber<Msg>* subscriber = std::get<Subscriber<Msg>*>(subscribers_);
     if (subscriber == nullptr) return not_carried(TopicOf<Msg>::kName, "read");
     return subscriber->subscribe(std::move(handler));
+  }
+  template <typename Msg>
+  base::Result<std::unique_ptr<Subscription>> subscribe(Handler<Msg> handler, KeyFilter filter) {
+    Subscriber<Msg>* subscriber = std::get<Subscriber<Msg>*>(subscribers_);
+    if (subscriber == nullptr) return not_carried(TopicOf<Msg>::kName, "read");
+    return subscriber->subscribe_filtered(std::move(handler), std::move(filter));
   }
 
  protected:

@@ -1,0 +1,254 @@
+// Fast DDS 2.9's instance resources between real participants (UDP on 127.0.0.1, the test
+// loopback profile): what a writer and a reader do at the profiles' max_instances when tools
+// come and go, and a key filter against a writer that floods keys.
+//
+// What Fast DDS 2.9 does (its DataWriterHistory, DataReaderHistory): a writer never frees an
+// instance it wrote, except once an unregistration of it is acknowledged by every reader; a
+// reader frees an instance whose writers are all gone once its samples are taken, and when full
+// reuses one that is not alive. A reader full of alive instances refuses new keys.
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <cstring>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <fastrtps/attributes/PublisherAttributes.h>
+#include <fastrtps/xmlparser/XMLProfileManager.h>
+#include <gtest/gtest.h>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+
+#include "bus_test_support.hpp"
+#include "mwd/transport/fastdds_bus.hpp"
+#include "test_messages.hpp"
+
+namespace mwd::transport {
+namespace {
+
+using test::Inbox;
+
+constexpr int kTestDomain = 61;
+constexpr auto kAckTimeout = std::chrono::seconds(20);
+constexpr std::uint64_t kSamplesPerTool = 10;
+
+// A writer no profile of the rig has: unlimited instances, KEEP_ALL, so that it can flood more
+// keys than any reader holds and every sample is delivered or acknowledged as irrelevant.
+constexpr const char* kFloodProfiles = R"(<?xml version="1.0" encoding="UTF-8" ?>
+<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles"><profiles>
+  <data_writer profile_name="test/raw_sample.flood.writer">
+    <topic>
+      <historyQos><kind>KEEP_ALL</kind></historyQos>
+      <resourceLimitsQos><max_instances>0</max_instances><max_samples_per_instance>0</max_samples_per_instance><max_samples>0</max_samples></resourceLimitsQos>
+    </topic>
+    <qos>
+      <reliability><kind>RELIABLE</kind></reliability>
+      <durability><kind>VOLATILE</kind></durability>
+    </qos>
+  </data_writer>
+</profiles></dds>)";
+
+class FastDdsInstancesTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    auto* factory = eprosima::fastdds::dds::DomainParticipantFactory::get_instance();
+    ASSERT_EQ(factory->load_XML_profiles_string(kFloodProfiles, std::strlen(kFloodProfiles)),
+              eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK);
+    // The buses' file, loaded once per process by name: max_instances reads it before a bus.
+    ASSERT_EQ(factory->load_XML_profiles_file(MWD_QOS_TEST_FILE),
+              eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK);
+  }
+
+  static std::unique_ptr<MessageBus> make_bus(const std::string& name,
+                                              FastDdsBusConfig config = {}) {
+    config.domain_id = kTestDomain;
+    config.qos_file = MWD_QOS_TEST_FILE;
+    config.participant_name = name;
+    auto bus = make_fastdds_bus(config);
+    EXPECT_TRUE(bus.ok()) << bus.status().message();
+    return bus.ok() ? std::move(bus).value() : nullptr;
+  }
+
+  // The profile's instance limit, as Fast DDS read it from the file the buses load.
+  static int max_instances(const std::string& writer_profile) {
+    eprosima::fastrtps::PublisherAttributes attributes;
+    EXPECT_EQ(eprosima::fastrtps::xmlparser::XMLProfileManager::fillPublisherAttributes(
+                  writer_profile, attributes, false),
+              eprosima::fastrtps::xmlparser::XMLP_ret::XML_OK);
+    return attributes.topic.resourceLimitsQos.max_instances;
+  }
+};
+
+std::string key(const std::string& prefix, int n) {
+  return prefix + std::to_string(n);
+}
+
+TEST_F(FastDdsInstancesTest, a_writer_that_never_unregisters_is_refused_past_max_instances) {
+  auto from = make_bus("instances-from");
+  ASSERT_TRUE(from);
+  auto writer = std::move(from->writer<AttitudeMsg>()).value();
+  const int limit = max_instances("mwd/attitude.writer");
+  ASSERT_GT(limit, 10);  // the rig's, not Fast DDS's default
+  for (int n = 0; n < limit; ++n) {
+    ASSERT_TRUE(writer->write(test::make_attitude(key("kept/", n), 1)).ok()) << n;
+  }
+  // One more tool: refused at once (KEEP_LAST does not wait for room).
+  EXPECT_FALSE(writer->write(test::make_attitude(key("kept/", limit), 1)).ok());
+  // Its first tool still writes: the instance exists.
+  EXPECT_TRUE(writer->write(test::make_attitude(key("kept/", 0), 2)).ok());
+}
+
+TEST_F(FastDdsInstancesTest, a_writer_with_no_reader_that_unregisters_writes_any_number_of_tools) {
+  auto from = make_bus("instances-alone");
+  ASSERT_TRUE(from);
+  auto writer = std::move(from->writer<AttitudeMsg>()).value();
+  const int tools = 3 * max_instances("mwd/attitude.writer");
+  for (int n = 0; n < tools; ++n) {
+    const AttitudeMsg message = test::make_attitude(key("alone/", n), 1);
+    ASSERT_TRUE(writer->write(message).ok()) << n;
+    ASSERT_TRUE(writer->unregister_instance(message).ok()) << n;
+  }
+  // An instance never written, or released already: nothing to release.
+  EXPECT_TRUE(writer->unregister_instance(test::make_attitude("alone/never", 1)).ok());
+  EXPECT_TRUE(writer->unregister_instance(test::make_attitude(key("alone/", 0), 1)).ok());
+}
+
+// Three times the limit of tools, each written ten times and unregistered, to a live reader, a
+// durable one (the gateway's history profile) and a KEEP_ALL one (the recorder's): the writer
+// keeps writing new tools and every reader gets every sample of every tool.
+//
+// Ten samples, not one or two: Fast DDS 2.9.1 does not free every unregistered instance when
+// many instances of five samples or fewer are acknowledged at once (measured: about half of
+// them stay, and the writer is full after some 2000 tools); with seven or more none stayed in
+// 3000. A tool of the rig sends thousands of samples before it goes.
+TEST_F(FastDdsInstancesTest, tools_that_come_and_go_pass_max_instances_on_writer_and_readers) {
+  const int limit = max_instances("mwd/attitude.writer");
+  const int tools = 3 * limit;
+  const std::string prefix = "coming/";
+  std::vector<std::unique_ptr<MessageBus>> readers;
+  std::vector<std::unique_ptr<Inbox<AttitudeMsg>>> inboxes;
+  std::vector<std::unique_ptr<Subscription>> subscriptions;
+  for (const std::string profile :
+       {"mwd/attitude.reader", "mwd/attitude.history.reader", "mwd/attitude.recorder.reader"}) {
+    FastDdsBusConfig config;
+    config.reader_profiles = {{kAttitudeTopic, profile}};
+    readers.push_back(make_bus("instances-" + profile, config));
+    ASSERT_TRUE(readers.back());
+    inboxes.push_back(std::make_unique<Inbox<AttitudeMsg>>(prefix));
+    subscriptions.push_back(
+        std::move(readers.back()->subscribe<AttitudeMsg>(inboxes.back()->handler())).value());
+  }
+  auto from = make_bus("instances-writer");
+  ASSERT_TRUE(from);
+  auto writer = std::move(from->writer<AttitudeMsg>()).value();
+  for (auto& inbox : inboxes) {
+    ASSERT_TRUE(
+        test::write_until_matched(*writer, *inbox, test::make_attitude(prefix + "probe", 0)));
+  }
+  ASSERT_TRUE(writer->unregister_instance(test::make_attitude(prefix + "probe", 0)).ok());
+
+  for (int n = 0; n < tools; ++n) {
+    for (std::uint64_t sample = 1; sample <= kSamplesPerTool; ++sample) {
+      ASSERT_TRUE(writer->write(test::make_attitude(key(prefix, n), sample)).ok()) << n;
+    }
+    ASSERT_TRUE(writer->unregister_instance(test::make_attitude(key(prefix, n), 0)).ok()) << n;
+    // The writer frees a tool once every reader has acknowledged its unregistration: a tenth of
+    // the limit in flight at most, however fast this loop runs.
+    if (n % (limit / 10) == 0) {
+      ASSERT_TRUE(writer->wait_for_acknowledgments(kAckTimeout)) << n;
+    }
+  }
+  ASSERT_TRUE(writer->wait_for_acknowledgments(kAckTimeout));
+
+  const auto expected = static_cast<std::size_t>(kSamplesPerTool) * static_cast<std::size_t>(tools);
+  for (std::size_t r = 0; r < inboxes.size(); ++r) {
+    SCOPED_TRACE(r);
+    ASSERT_TRUE(inboxes[r]->wait_until([&](const auto& all) {
+      std::size_t real = 0;
+      for (const auto& received : all) real += received.message.tool_id != prefix + "probe";
+      return real == expected;
+    }));
+    // Each tool's samples, once each.
+    std::vector<int> seen(static_cast<std::size_t>(tools), 0);
+    for (const auto& received : inboxes[r]->all()) {
+      if (received.message.tool_id == prefix + "probe") continue;
+      const int n = std::stoi(received.message.tool_id.substr(prefix.size()));
+      ++seen[static_cast<std::size_t>(n)];
+    }
+    for (int n = 0; n < tools; ++n) {
+      EXPECT_EQ(seen[static_cast<std::size_t>(n)], static_cast<int>(kSamplesPerTool)) << n;
+    }
+  }
+}
+
+// A writer floods five times a reader's instance limit of keys and never unregisters them,
+// while another writes the allowed tools: with a key filter the reader refuses every flooded
+// sample below its history (counted exactly, each acknowledged as irrelevant), keeps every
+// sample of the allowed tool, and a second allowed tool that starts after the flood is
+// delivered too (without the filter, the reader would be full of the flood's alive instances).
+TEST_F(FastDdsInstancesTest, a_key_filter_keeps_a_flood_of_keys_out_of_the_reader) {
+  const int limit = max_instances("mwd/raw_sample.writer");
+  const int flooded = 5 * limit;
+  const std::string prefix = "filtered/";
+  auto reader_bus = make_bus("instances-filtered");
+  ASSERT_TRUE(reader_bus);
+  Inbox<RawSampleMsg> inbox(prefix);
+  std::atomic<int> rejected{0};
+  std::atomic<int> rejected_allowed_prefix{0};
+  auto subscription = reader_bus->subscribe<RawSampleMsg>(
+      inbox.handler(),
+      KeyFilter{{prefix + "real-1", prefix + "real-2"}, [&](const std::string& tool) {
+                  ++rejected;
+                  if (tool.rfind(prefix + "real", 0) == 0) ++rejected_allowed_prefix;
+                }});
+  ASSERT_TRUE(subscription.ok()) << subscription.status().message();
+
+  auto real_bus = make_bus("instances-real");
+  FastDdsBusConfig flood_config;
+  flood_config.writer_profiles = {{kRawSampleTopic, "test/raw_sample.flood.writer"}};
+  auto flood_bus = make_bus("instances-flood", flood_config);
+  ASSERT_TRUE(real_bus && flood_bus);
+  auto real = std::move(real_bus->writer<RawSampleMsg>()).value();
+  auto flood = std::move(flood_bus->writer<RawSampleMsg>()).value();
+  const RawSampleMsg probe = test::make_raw_sample(prefix + "real-1", 0);
+  ASSERT_TRUE(test::write_until_matched(*real, inbox, probe));
+  // The flooder matched too: its first key is refused, and counted, before the flood starts.
+  ASSERT_TRUE(flood->write(test::make_raw_sample("flood/first", 0)).ok());
+  ASSERT_TRUE(flood->wait_for_acknowledgments(kAckTimeout));
+  ASSERT_EQ(rejected.load(), 1);
+
+  std::uint64_t sequence = 1;
+  for (int n = 0; n < flooded; ++n) {
+    ASSERT_TRUE(flood->write(test::make_raw_sample(key("flood/", n), 1)).ok()) << n;
+    if (n % 10 == 0) {
+      ASSERT_TRUE(real->write(test::make_raw_sample(prefix + "real-1", sequence++)).ok());
+    }
+    // The real tool's writer keeps its last 100 (KEEP_LAST): it waits as a paced tool would,
+    // so that the flood, not this loop's speed, is what the reader faces.
+    if (n % 500 == 0) {
+      ASSERT_TRUE(real->wait_for_acknowledgments(kAckTimeout)) << n;
+    }
+  }
+  ASSERT_TRUE(flood->wait_for_acknowledgments(kAckTimeout));
+  ASSERT_TRUE(real->write(test::make_raw_sample(prefix + "real-2", 1)).ok());
+  ASSERT_TRUE(real->wait_for_acknowledgments(kAckTimeout));
+
+  EXPECT_EQ(rejected.load(), 1 + flooded);
+  EXPECT_EQ(rejected_allowed_prefix.load(), 0);
+  ASSERT_TRUE(inbox.wait_for_key(prefix + "real-2"));
+  const auto all = inbox.all();
+  // Every real-1 sample once, in order (the probes apart).
+  std::vector<std::uint64_t> real_1;
+  for (const auto& received : all) {
+    if (received.message.tool_id == prefix + "real-1" &&
+        received.message.sequence != probe.sequence)
+      real_1.push_back(received.message.sequence);
+  }
+  ASSERT_EQ(real_1.size(), sequence - 1);
+  for (std::size_t i = 0; i < real_1.size(); ++i) {
+    EXPECT_EQ(real_1[i], test::make_raw_sample("", i + 1).sequence);
+  }
+}
+
+}  // namespace
+}  // namespace mwd::transport
