@@ -9,6 +9,15 @@ target_compile_definitions(test_rig PRIVATE
   MWD_BIN_DIR="$<TARGET_FILE_DIR:mwd-solver>" MWD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_rig ${MWD_RIG_EXECUTABLES})
 
+# Tools come and go: 5000 tool ids through the solver, a flood outside its allow-list.
+mwd_add_unit_test(test_rig_tools
+  SOURCES test_rig_tools.cpp
+  LIBS mwd::core mwd::log_store mwd::transport_fastdds fastrtps
+  LABEL integration)
+target_compile_definitions(test_rig_tools PRIVATE
+  MWD_BIN_DIR="$<TARGET_FILE_DIR:mwd-solver>" MWD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(test_rig_tools mwd-solver)
+
 # Every executable's command line: the one skeleton's flags and exit status.
 mwd_add_unit_test(test_executables_cli SOURCES test_executables_cli.cpp LABEL unit)
 target_compile_definitions(test_executables_cli PRIVATE MWD_BIN_DIR="$<TARGET_FILE_DIR:mwd-solver>")

@@ -214,6 +214,15 @@ class FastDdsWriter final : public Writer<Msg> {
   }
 
   core::Status unregister_instance(const Msg& key) override {
+    // Fast DDS 2.9.1 frees an instance when its unregistration is acknowledged by every reader,
+    // inside a walk over the history that the freeing shifts; on a VOLATILE writer the same
+    // walk removes what it takes for acknowledged, and other tools' samples not yet delivered
+    // were lost that way (seen in the rig tests). Only durable writers (the solver's) release.
+    if (writer_->get_qos().durability().kind == dds::VOLATILE_DURABILITY_QOS) {
+      return {core::StatusCode::kInvalidArgument,
+              std::string("a volatile writer of ") + fastdds::TopicTraits<Msg>::kTopic +
+                  " does not unregister: Fast DDS 2.9 would lose other instances' samples"};
+    }
     typename fastdds::TopicTraits<Msg>::Idl sample;
     if (auto status = fastdds::to_idl(key, sample); !status.ok()) return status;
     const ReturnCode_t result = writer_->unregister_instance(&sample, dds::HANDLE_NIL);

@@ -1,0 +1,386 @@
+// Tools come and go through the real mwd-solver: thousands of tool ids one after another (the
+// solver releases each after its idle timeout, its instances unregistered), and a writer
+// flooding tool ids outside the solver's allow-list. The test publishes raw samples and reads
+// attitudes and the solver's health through its own Fast DDS bus, as the gateway does.
+#include <atomic>
+#include <condition_variable>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <regex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+
+#include "mwd/core/sensor_simulator.hpp"
+#include "mwd/transport/fastdds_bus.hpp"
+#include "rig_fixture.hpp"
+
+namespace mwd::test {
+namespace {
+
+using namespace std::chrono_literals;
+
+// A writer no rig profile has: unlimited instances, KEEP_ALL, so that it floods any number of
+// keys and every sample is either delivered or acknowledged as irrelevant (the count is exact).
+constexpr const char* kFloodProfiles = R"(<?xml version="1.0" encoding="UTF-8" ?>
+<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles"><profiles>
+  <data_writer profile_name="test/raw_sample.flood.writer">
+    <topic>
+      <historyQos><kind>KEEP_ALL</kind></historyQos>
+      <resourceLimitsQos><max_instances>0</max_instances><max_samples_per_instance>0</max_samples_per_instance><max_samples>0</max_samples></resourceLimitsQos>
+    </topic>
+    <qos>
+      <reliability><kind>RELIABLE</kind></reliability>
+      <durability><kind>VOLATILE</kind></durability>
+    </qos>
+  </data_writer>
+</profiles></dds>)";
+
+transport::RawSampleMsg sample_of(const std::string& tool, std::uint64_t sequence) {
+  static const core::SimulatedSample s = [] {
+    core::SensorSimulator sim({}, {});
+    return sim.sample({30.0, 89.4, 132.1});
+  }();
+  transport::RawSampleMsg msg;
+  msg.tool_id = tool;
+  msg.sequence = sequence;
+  msg.t_sample_ns = static_cast<std::int64_t>(sequence) * 10'000'000;
+  msg.alpha_x_deg = s.inclinometer.alpha_x_deg;
+  msg.alpha_y_deg = s.inclinometer.alpha_y_deg;
+  msg.mag_counts = {s.mag_counts.x(), s.mag_counts.y(), s.mag_counts.z()};
+  return msg;
+}
+
+// kB from /proc/PID/status.
+long resident_kb(pid_t pid) {
+  std::ifstream status("/proc/" + std::to_string(pid) + "/status");
+  std::string line;
+  while (std::getline(status, line)) {
+    if (line.rfind("VmRSS:", 0) == 0) return std::stol(line.substr(6));
+  }
+  return -1;
+}
+
+// A number of the solver's health detail ("key=N").
+std::optional<std::uint64_t> detail_value(const std::string& detail, const std::string& key) {
+  const std::regex pattern("(^| )" + key + "=([0-9]+)");
+  std::smatch match;
+  if (!std::regex_search(detail, match, pattern)) return std::nullopt;
+  return std::stoull(match[2].str());
+}
+
+class RigToolsTest : public RigTest {
+ protected:
+  static void SetUpTestSuite() {
+    // Once per process: Fast DDS refuses a profile name defined twice.
+    auto* factory = eprosima::fastdds::dds::DomainParticipantFactory::get_instance();
+    ASSERT_EQ(factory->load_XML_profiles_string(kFloodProfiles, std::strlen(kFloodProfiles)),
+              eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK);
+  }
+
+  std::unique_ptr<transport::MessageBus> test_bus(const std::string& name,
+                                                  transport::FastDdsBusConfig config = {}) {
+    config.domain_id = domain_id_;
+    config.qos_file = loopback_qos();
+    config.participant_name = name;
+    auto bus = transport::make_fastdds_bus(config);
+    EXPECT_TRUE(bus.ok()) << bus.status().message();
+    return bus.ok() ? std::move(bus).value() : nullptr;
+  }
+
+  // Attitudes per tool (sequences in arrival order) and the solver's latest health detail.
+  void watch(transport::MessageBus& bus) {
+    attitudes_ =
+        std::move(bus.subscribe<transport::AttitudeMsg>([this](const transport::AttitudeMsg& m,
+                                                               const transport::ReceiveInfo&) {
+          const std::lock_guard<std::mutex> lock(mutex_);
+          sequences_[m.tool_id].push_back(m.sequence);
+          arrived_.notify_all();
+        })).value();
+    health_ =
+        std::move(bus.subscribe<transport::ServiceHealthMsg>(
+                      [this](const transport::ServiceHealthMsg& m, const transport::ReceiveInfo&) {
+                        if (m.service != "mwd-solver") return;
+                        const std::lock_guard<std::mutex> lock(mutex_);
+                        detail_ = m.detail;
+                        ++health_reports_;
+                        unknown_tools_ = m.unknown_tools;
+                      }))
+            .value();
+  }
+  std::size_t received(const std::string& tool) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    const auto it = sequences_.find(tool);
+    return it == sequences_.end() ? 0 : it->second.size();
+  }
+  // Waits for `count` solutions of `tool`, calling `meanwhile` at least every 50 ms.
+  template <typename Meanwhile>
+  bool wait_solutions(const std::string& tool, std::size_t count, Meanwhile meanwhile,
+                      std::chrono::seconds timeout = std::chrono::seconds(20)) {
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    std::unique_lock<std::mutex> lock(mutex_);
+    while (sequences_[tool].size() < count) {
+      if (std::chrono::steady_clock::now() >= deadline) return false;
+      if (!arrived_.wait_for(lock, std::chrono::milliseconds(50),
+                             [&] { return sequences_[tool].size() >= count; })) {
+        lock.unlock();
+        if (!meanwhile()) return false;
+        lock.lock();
+      }
+    }
+    return true;
+  }
+  std::vector<std::uint64_t> sequences(const std::string& tool) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    return sequences_[tool];
+  }
+  std::optional<std::uint64_t> health(const std::string& key) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (key == "unknown_tools" && !detail_.empty()) return unknown_tools_;
+    return detail_value(detail_, key);
+  }
+  std::uint64_t health_reports() {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    return health_reports_;
+  }
+  std::size_t tools_seen() {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    return sequences_.size();
+  }
+
+  // Every sequence 1..n once, in order: no solution missed, none twice.
+  static void expect_continuous(const std::vector<std::uint64_t>& got, std::uint64_t n,
+                                const std::string& tool) {
+    ASSERT_EQ(got.size(), n) << tool;
+    for (std::uint64_t i = 0; i < n; ++i) ASSERT_EQ(got[i], i + 1) << tool << " at " << i;
+  }
+
+  std::mutex mutex_;
+  std::condition_variable arrived_;
+  std::map<std::string, std::vector<std::uint64_t>> sequences_;
+  std::string detail_;
+  std::uint64_t unknown_tools_ = 0;
+  std::uint64_t health_reports_ = 0;
+  std::unique_ptr<transport::Subscription> attitudes_;
+  std::unique_ptr<transport::Subscription> health_;
+};
+
+// 5000 tool ids one after another, ten samples each then silent, beside two tools that stay:
+// five times every profile's instance limit. The solver releases each (its idle timeout 0.3 s),
+// serves a new tool at the end, never misses a solution of the two that stay, and its memory
+// after 5000 tools is that after 1000 (a state or instance kept per tool would show).
+TEST_F(RigToolsTest, five_thousand_tools_one_after_another_are_served_and_released) {
+  constexpr int kTools = 5000;
+  constexpr std::uint64_t kSamplesPerTool = 10;
+  constexpr int kAhead = 20;
+  constexpr int kToolsPerPublisher = 100;
+  auto& solver = start("solver", "mwd-solver",
+                       {"--health-interval-ms", "200", "--tool-idle-timeout-s", "0.3"});
+  auto bus = test_bus("rig-tools");
+  ASSERT_TRUE(bus);
+  watch(*bus);
+  auto writer = std::move(bus->writer<transport::RawSampleMsg>()).value();
+  // The solver matched once a first solution arrives; the two that stay then start from 1
+  // under ids of their own, so that every sequence from 1 is expected.
+  std::uint64_t probe = 0;
+  ASSERT_TRUE(eventually(
+      [&] { return writer->write(sample_of("probe", ++probe)).ok() && received("probe") > 0; }, 20s,
+      50ms))
+      << solver.err();
+  // They write every 20 ms, from their own thread, whatever the test waits for.
+  std::atomic<bool> staying{true};
+  std::atomic<std::uint64_t> stay{0};
+  std::atomic<bool> stay_failed{false};
+  std::thread stayer([&] {
+    while (staying) {
+      const std::uint64_t next = stay + 1;
+      for (const std::string id : {"stayed-1", "stayed-2"}) {
+        if (!writer->write(sample_of(id, next)).ok()) stay_failed = true;
+      }
+      stay = next;
+      std::this_thread::sleep_for(20ms);
+    }
+  });
+  const auto nothing = [] { return true; };
+
+  // The tools that come are written by publishers that come and go too, a hundred tools each
+  // (an acquisition restarted with new tools): a raw-sample writer has the profiles' instance
+  // limit, and a volatile writer cannot unregister in Fast DDS 2.9 (transport README). A
+  // publisher that goes lets the solver's reader free its tools.
+  std::vector<long> rss_kb;  // after each 1000 tools released
+  std::unique_ptr<transport::Writer<transport::RawSampleMsg>> publisher;
+  for (int n = 0; n < kTools && !HasFatalFailure(); ++n) {
+    if (n % kToolsPerPublisher == 0) {
+      if (publisher) {
+        ASSERT_TRUE(publisher->wait_for_acknowledgments(10s)) << n;
+      }
+      publisher = std::move(bus->writer<transport::RawSampleMsg>()).value();
+      // Volatile: what it writes before it matched the solver would be lost.
+      ASSERT_TRUE(eventually([&] { return publisher->matched_readers() > 0; }, 20s, 5ms)) << n;
+    }
+    const std::string tool = "come-" + std::to_string(n);
+    for (std::uint64_t s = 1; s <= kSamplesPerTool; ++s) {
+      ASSERT_TRUE(publisher->write(sample_of(tool, s)).ok()) << tool;
+    }
+    // Paced by the solver: at most kAhead tools ahead of its solutions. A reader keeps the
+    // last 100 samples of a tool (KEEP_LAST): a publisher far ahead of a busy solver would
+    // have the stayers' oldest unread samples replaced, which is no fault of coming and going.
+    if (n >= kAhead) {
+      const std::string behind = "come-" + std::to_string(n - kAhead);
+      ASSERT_TRUE(wait_solutions(behind, kSamplesPerTool, nothing)) << behind << solver.err();
+    }
+    if (n % 1000 == 999) {
+      // Released: those that came so far and the probe.
+      const auto released = static_cast<std::uint64_t>(n) + 2;
+      ASSERT_TRUE(eventually([&] { return health("tools_released").value_or(0) >= released; }, 20s))
+          << solver.err();
+      rss_kb.push_back(resident_kb(solver.pid()));
+    }
+  }
+  ASSERT_TRUE(publisher->wait_for_acknowledgments(10s));
+  publisher.reset();
+  const auto all_released = static_cast<std::uint64_t>(kTools) + 1;
+  EXPECT_EQ(health("tools_released"), all_released);
+
+  // A new tool is still served.
+  for (std::uint64_t s = 1; s <= kSamplesPerTool; ++s) {
+    ASSERT_TRUE(writer->write(sample_of("new-tool", s)).ok());
+  }
+  ASSERT_TRUE(wait_solutions("new-tool", kSamplesPerTool, nothing)) << solver.err();
+  staying = false;
+  stayer.join();
+  ASSERT_FALSE(stay_failed);
+  ASSERT_TRUE(writer->wait_for_acknowledgments(10s));
+  ASSERT_TRUE(wait_solutions("stayed-2", stay, nothing));
+  ASSERT_TRUE(wait_solutions("stayed-1", stay, nothing));
+
+  // Every transient tool's ten solutions, and every solution of the two that stayed.
+  for (int n = 0; n < kTools; ++n) {
+    const std::string tool = "come-" + std::to_string(n);
+    ASSERT_EQ(received(tool), kSamplesPerTool) << tool;
+  }
+  expect_continuous(sequences("stayed-1"), stay, "stayed-1");
+  expect_continuous(sequences("stayed-2"), stay, "stayed-2");
+  expect_continuous(sequences("new-tool"), kSamplesPerTool, "new-tool");
+  EXPECT_EQ(health("publish_errors"), 0U);
+  EXPECT_EQ(health("tools_active"), 3U);  // the two that stayed and the new one
+  EXPECT_EQ(solver.stop(), 0);
+  // The tools that stayed were never released: their first sample is logged once.
+  const std::string log = solver.err();
+  for (const std::string tool : {"stayed-1", "stayed-2"}) {
+    std::size_t count = 0;
+    const std::string line = "tool '" + tool + "': first sample";
+    for (auto at = log.find(line); at != std::string::npos; at = log.find(line, at + 1)) ++count;
+    EXPECT_EQ(count, 1U) << tool;
+  }
+
+  // Memory: a tool's state, its sequence track and its instances on the solver's writers and
+  // reader are kilobytes (the ten solutions its attitude writer keeps alone are ~4 kB); kept
+  // for 4000 tools they would add 16 MB or more. 8 MB is the margin above Fast DDS's bounded
+  // pools (a reader recycles at most max_instances dead instances) and the allocator's slack.
+  ASSERT_EQ(rss_kb.size(), 5U);
+  std::printf("mwd-solver VmRSS (kB) after 1000..5000 tools:");
+  for (const long kb : rss_kb) std::printf(" %ld", kb);
+  std::printf("\n");
+  ASSERT_GT(rss_kb.front(), 0);
+  EXPECT_LE(rss_kb.back(), rss_kb.front() + 8 * 1024);
+}
+
+// A writer floods 5000 tool ids outside the solver's allow-list (three times any reader's
+// instance limit, never unregistered) while the two allowed tools run: every solution of the
+// allowed tools is published, every flooded sample is counted as a tool not served (exactly:
+// the flooder is reliable and KEEP_ALL, and waits until the solver acknowledged each), no
+// state is made for one (tools_active stays 2) and the solver's memory does not grow with them.
+TEST_F(RigToolsTest, a_flood_of_tool_ids_outside_the_allow_list_is_counted_and_locks_no_tool_out) {
+  constexpr int kFlooded = 5000;
+  auto& solver = start("solver", "mwd-solver",
+                       {"--tool", "real-1", "--tool", "real-2", "--tool", "late-tool",
+                        "--health-interval-ms", "200"});
+  auto bus = test_bus("rig-tools");
+  transport::FastDdsBusConfig flood_config;
+  flood_config.writer_profiles = {{transport::kRawSampleTopic, "test/raw_sample.flood.writer"}};
+  auto flood_bus = test_bus("rig-tools-flood", flood_config);
+  ASSERT_TRUE(bus && flood_bus);
+  watch(*bus);
+  auto writer = std::move(bus->writer<transport::RawSampleMsg>()).value();
+  auto flood = std::move(flood_bus->writer<transport::RawSampleMsg>()).value();
+  std::uint64_t matching = 0;
+  ASSERT_TRUE(eventually(
+      [&] {
+        ++matching;
+        return writer->write(sample_of("real-1", matching)).ok() && received("real-1") > 0 &&
+               health("unknown_tools").has_value();
+      },
+      20s, 50ms))
+      << solver.err();
+  // The flooder has matched the solver once its first sample is counted.
+  ASSERT_TRUE(eventually(
+      [&] {
+        return flood->write(sample_of("flood-probe", 1)).ok() &&
+               health("unknown_tools").value_or(0) > 0;
+      },
+      20s, 100ms))
+      << solver.err();
+  ASSERT_TRUE(flood->wait_for_acknowledgments(10s));
+  // Its health after the acknowledgement has counted every probe.
+  const std::uint64_t after_ack = health_reports();
+  ASSERT_TRUE(eventually([&] { return health_reports() >= after_ack + 2; }, 10s));
+  const std::uint64_t probes = *health("unknown_tools");
+  const long rss_before = resident_kb(solver.pid());
+
+  // The allowed tools from 1 under ids of their own: real-2 runs through the flood; the flood
+  // goes out in bursts, a sample of real-2 between bursts.
+  std::uint64_t real = 0;
+  for (int n = 0; n < kFlooded; ++n) {
+    ASSERT_TRUE(flood->write(sample_of("flood-" + std::to_string(n), 1)).ok()) << n;
+    if (n % 10 == 9) {
+      ++real;
+      ASSERT_TRUE(writer->write(sample_of("real-2", real)).ok());
+    }
+    if (n % 500 == 499) {
+      ASSERT_TRUE(writer->wait_for_acknowledgments(10s)) << n;
+    }
+  }
+  ASSERT_TRUE(flood->wait_for_acknowledgments(20s));
+  // An allowed tool that starts after the flood is served: the flood took no instance of the
+  // solver's reader.
+  for (std::uint64_t s = 1; s <= 10; ++s)
+    ASSERT_TRUE(writer->write(sample_of("late-tool", s)).ok());
+  ASSERT_TRUE(writer->wait_for_acknowledgments(10s));
+  ASSERT_TRUE(
+      eventually([&] { return received("late-tool") == 10 && received("real-2") == real; }, 20s))
+      << solver.err();
+  const std::uint64_t expected = probes + static_cast<std::uint64_t>(kFlooded);
+  ASSERT_TRUE(eventually([&] { return health("unknown_tools").value_or(0) >= expected; }, 20s))
+      << solver.err();
+  const long rss_after = resident_kb(solver.pid());
+
+  EXPECT_EQ(health("unknown_tools"), expected);
+  EXPECT_EQ(health("tools_active"), 3U);  // real-1, real-2, late-tool
+  expect_continuous(sequences("real-2"), real, "real-2");
+  expect_continuous(sequences("late-tool"), 10, "late-tool");
+  EXPECT_EQ(tools_seen(), 3U);  // no attitude of a flooded id
+  EXPECT_EQ(solver.stop(), 0);
+  // The log names the first few flooded ids, not 5000.
+  std::size_t named = 0;
+  const std::string log = solver.err();
+  for (auto at = log.find("dropped: not in the served tools"); at != std::string::npos;
+       at = log.find("dropped: not in the served tools", at + 1)) {
+    ++named;
+  }
+  EXPECT_LE(named, 10U);
+  EXPECT_GT(named, 0U);
+  // A state or a reader instance per flooded id would be a kilobyte or more: 5 MB for 5000.
+  // 4 MB is the margin for Fast DDS's pools and the allocator's slack.
+  std::printf("mwd-solver VmRSS: %ld kB before the flood, %ld kB after %d flooded ids\n",
+              rss_before, rss_after, kFlooded);
+  ASSERT_GT(rss_before, 0);
+  EXPECT_LE(rss_after, rss_before + 4 * 1024);
+}
+
+}  // namespace
+}  // namespace mwd::test
