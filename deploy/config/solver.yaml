@@ -9,7 +9,9 @@ solver:
   hemisphere: from-dip        # upper | lower | from-dip (two-axis inclinometer)
   toolface_switch_deg: 2.0    # magnetic toolface below this inclination (the paper's)
   toolface_hysteresis_deg: 0.25
-  tools: []                   # empty: serve every tool on the bus
+  tools: []                   # the rig's allow-list, exact ids; empty: serve every tool on
+                              # the bus (other ids refused below the reader, counted)
+  tool_idle_timeout_s: 600    # a tool with no sample for this long is released (docs/RIG.md)
   health_interval_ms: 1000
 reference:                    # the site's geomagnetic reference (docs/FIELD.md)
   # A geomagnetic model at the site gives total field, dip and declination at each sample's

@@ -39,6 +39,19 @@ survey: {enabled: false, window_samples: 20}
   EXPECT_EQ(config.stillness.window_samples, 20u);
 }
 
+TEST(SolverConfigTest, reads_the_tool_idle_timeout_and_refuses_one_out_of_range) {
+  SolverServiceConfig config;
+  EXPECT_EQ(config.tool_idle_timeout, std::chrono::minutes(10));  // the documented default
+  ASSERT_TRUE(parse("solver: {tool_idle_timeout_s: 0.25}\n", config).ok());
+  EXPECT_EQ(config.tool_idle_timeout, std::chrono::milliseconds(250));
+  for (const std::string bad : {"0", "-1", "86401", ".nan"}) {
+    SolverServiceConfig refused;
+    const auto status = parse("solver: {tool_idle_timeout_s: " + bad + "}\n", refused);
+    EXPECT_FALSE(status.ok()) << bad;
+    EXPECT_NE(status.message().find("tool_idle_timeout_s"), std::string::npos) << status.message();
+  }
+}
+
 TEST(SolverConfigTest, rejects_unknown_key_naming_it) {
   SolverServiceConfig config;
   const auto status = parse("solver: {modle: exact}\n", config);

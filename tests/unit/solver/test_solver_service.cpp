@@ -216,6 +216,55 @@ TEST_F(SolverServiceTest, applies_a_durable_calibration_published_before_it_star
   EXPECT_EQ(service->counters().calibrations_applied, 1u);
 }
 
+TEST_F(SolverServiceTest, a_flood_of_tools_not_served_makes_no_state) {
+  // GIVEN a solver that serves tool-1 only
+  config_.tools = {"tool-1"};
+  auto service = start_service();
+  mwd::core::SensorSimulator sim({}, {});
+  const auto reading = sim.sample({30.0, 10.0, 0.0});
+  // WHEN 3000 other ids publish around tool-1's samples
+  for (std::uint64_t n = 0; n < 3000; ++n) {
+    publish(make_sample("stranger-" + std::to_string(n), 0, reading, 1300.0));
+    if (n % 100 == 0) publish(make_sample("tool-1", n / 100, reading, 1300.0));
+  }
+  // THEN each is counted, none is solved and none has state
+  EXPECT_EQ(service->counters().unknown_tools, 3000u);
+  EXPECT_EQ(attitudes_.messages.size(), 30u);
+  EXPECT_EQ(service->active_tools(), 1u);
+  EXPECT_NE(service->health_detail().find("tools_active=1 "), std::string::npos);
+}
+
+TEST_F(SolverServiceTest, an_idle_tool_is_released_and_served_again_from_scratch) {
+  // GIVEN a solver with a ten-second idle timeout and a calibration of tool-1 from the bus
+  config_.tool_idle_timeout = std::chrono::seconds(10);
+  mwd::core::SensorErrorModel errors;
+  errors.hard_iron_nT = {3000.0, -2000.0, 1500.0};
+  mwd::core::SensorSimulator sim({}, errors);
+  mwd::core::MagCalibration calibration = mwd::core::MagCalibration::from_gain(1300.0);
+  calibration.offset_counts = errors.hard_iron_nT * 1300.0 / 100000.0;
+  auto service = start_service();
+  service->on_calibration(mwd::solver::to_mag_calibration_msg(calibration, "tool-1", 1));
+  const auto reading = sim.sample({45.0, 200.0, 300.0});
+  publish(make_sample("tool-1", 1, reading, 1300.0));
+  publish(make_sample("tool-2", 1, reading, 1300.0));
+  const auto after_samples = std::chrono::steady_clock::now();
+  // WHEN the time passes the timeout for tool-1's and tool-2's last samples, less and more
+  EXPECT_EQ(service->release_idle_tools(after_samples + std::chrono::seconds(9)), 0u);
+  EXPECT_EQ(service->active_tools(), 2u);
+  EXPECT_EQ(service->release_idle_tools(after_samples + std::chrono::seconds(10)), 2u);
+  // THEN both are released and counted
+  EXPECT_EQ(service->active_tools(), 0u);
+  EXPECT_EQ(service->counters().tools_released, 2u);
+  EXPECT_NE(service->health_detail().find("tools_active=0 tools_released=2 "), std::string::npos);
+  // AND tool-1 back is served from scratch (a new sequence track: no gap across the silence)
+  // with its calibration, which a release keeps
+  publish(make_sample("tool-1", 500, reading, 1300.0));
+  ASSERT_EQ(attitudes_.messages.size(), 3u);
+  EXPECT_NEAR(attitudes_.messages[2].total_field_nT, 50000.0, 1e-6);
+  EXPECT_EQ(service->counters().sequence_gaps, 0u);
+  EXPECT_EQ(service->active_tools(), 1u);
+}
+
 TEST_F(SolverServiceTest, refuses_a_calibration_with_a_singular_matrix) {
   auto service = start_service();
   mwd::transport::MagCalibrationMsg bad;

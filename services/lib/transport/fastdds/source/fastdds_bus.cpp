@@ -181,24 +181,33 @@ struct BusState {
   }
 };
 
+// Fast DDS 2.9.1 keeps some instances for good although their unregistration was acknowledged
+// (about one in eight of the tools the rig tests release): a writer that released half its
+// max_instances is replaced by a fresh one (renew), which bounds what is kept and what the rig's
+// readers hold of it. The fresh one matches the old one's readers before it takes the writes;
+// the old one is retired, not deleted, until the next renewal, so that what it still has to
+// deliver (reliable: repaired on request) is never lost with it. With EXCLUSIVE ownership two
+// writers of one strength would contend for each tool: such a writer is not renewed.
 template <typename Msg>
 class FastDdsWriter final : public Writer<Msg> {
  public:
   FastDdsWriter(std::shared_ptr<BusState> state, dds::DataWriter* writer,
                 std::chrono::microseconds assert_period, std::uint32_t strength_after_warmup)
-      : state_(std::move(state)), writer_(writer) {
-    if (assert_period.count() > 0) {
-      liveliness_ =
-          std::make_unique<LivelinessTimer>(writer_, assert_period, strength_after_warmup,
-                                            state_->config.ownership_warmup, state_->logger);
+      : state_(std::move(state)),
+        writer_(writer),
+        assert_period_(assert_period),
+        strength_after_warmup_(strength_after_warmup) {
+    const dds::DataWriterQos qos = writer_->get_qos();
+    const int max_instances = qos.resource_limits().max_instances;
+    if (max_instances > 0 && qos.ownership().kind == dds::SHARED_OWNERSHIP_QOS) {
+      renew_after_ = static_cast<std::uint64_t>(max_instances) / 2;
     }
+    start_liveliness();
   }
   ~FastDdsWriter() override {
     liveliness_.reset();  // no more assertions before the writer goes
-    if (state_->publisher->delete_datawriter(writer_) != ReturnCode_t::RETCODE_OK) {
-      state_->logger->error("Fast DDS could not delete a writer of {}",
-                            fastdds::TopicTraits<Msg>::kTopic);
-    }
+    if (retired_ != nullptr) delete_writer(retired_);
+    delete_writer(writer_);
   }
   FastDdsWriter(const FastDdsWriter&) = delete;
   FastDdsWriter& operator=(const FastDdsWriter&) = delete;
@@ -206,6 +215,7 @@ class FastDdsWriter final : public Writer<Msg> {
   core::Status write(const Msg& message) override {
     typename fastdds::TopicTraits<Msg>::Idl sample;
     if (auto status = fastdds::to_idl(message, sample); !status.ok()) return status;
+    const std::lock_guard<std::mutex> lock(mutex_);
     if (!writer_->write(&sample)) {
       return {core::StatusCode::kIoError, std::string("Fast DDS did not take a sample of ") +
                                               fastdds::TopicTraits<Msg>::kTopic};
@@ -214,45 +224,117 @@ class FastDdsWriter final : public Writer<Msg> {
   }
 
   core::Status unregister_instance(const Msg& key) override {
-    // Fast DDS 2.9.1 frees an instance when its unregistration is acknowledged by every reader,
-    // inside a walk over the history that the freeing shifts; on a VOLATILE writer the same
-    // walk removes what it takes for acknowledged, and other tools' samples not yet delivered
-    // were lost that way (seen in the rig tests). Only durable writers (the solver's) release.
-    if (writer_->get_qos().durability().kind == dds::VOLATILE_DURABILITY_QOS) {
-      return {core::StatusCode::kInvalidArgument,
-              std::string("a volatile writer of ") + fastdds::TopicTraits<Msg>::kTopic +
-                  " does not unregister: Fast DDS 2.9 would lose other instances' samples"};
-    }
     typename fastdds::TopicTraits<Msg>::Idl sample;
     if (auto status = fastdds::to_idl(key, sample); !status.ok()) return status;
-    const ReturnCode_t result = writer_->unregister_instance(&sample, dds::HANDLE_NIL);
-    // PRECONDITION_NOT_MET: this writer never wrote the instance (or released it already).
-    if (result == ReturnCode_t::RETCODE_OK ||
-        result == ReturnCode_t::RETCODE_PRECONDITION_NOT_MET) {
-      return {};
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      // The same defect on a VOLATILE writer: the freeing shifts the history under the walk
+      // that removes what is acknowledged, and other tools' samples not yet delivered were lost
+      // (seen in the rig tests). Only durable writers (the solver's) release tools.
+      if (writer_->get_qos().durability().kind == dds::VOLATILE_DURABILITY_QOS) {
+        return {core::StatusCode::kInvalidArgument,
+                std::string("a volatile writer of ") + fastdds::TopicTraits<Msg>::kTopic +
+                    " does not unregister: Fast DDS 2.9 would lose other instances' samples"};
+      }
+      const ReturnCode_t result = writer_->unregister_instance(&sample, dds::HANDLE_NIL);
+      // PRECONDITION_NOT_MET: this writer never wrote the instance (or released it already).
+      if (result == ReturnCode_t::RETCODE_PRECONDITION_NOT_MET) return {};
+      if (result != ReturnCode_t::RETCODE_OK) {
+        return {core::StatusCode::kIoError,
+                std::string("Fast DDS did not unregister an instance of ") +
+                    fastdds::TopicTraits<Msg>::kTopic};
+      }
+      if (renew_after_ == 0 || ++unregistered_ < renew_after_) return {};
+      unregistered_ = 0;
     }
-    return {core::StatusCode::kIoError, std::string("Fast DDS did not unregister an instance of ") +
-                                            fastdds::TopicTraits<Msg>::kTopic};
+    renew();
+    return {};
   }
 
   bool wait_for_acknowledgments(std::chrono::milliseconds timeout) override {
-    const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(timeout).count();
-    const eprosima::fastrtps::Duration_t max_wait(static_cast<std::int32_t>(ns / 1000000000),
-                                                  static_cast<std::uint32_t>(ns % 1000000000));
-    return writer_->wait_for_acknowledgments(max_wait) == ReturnCode_t::RETCODE_OK;
+    const std::lock_guard<std::mutex> lock(mutex_);
+    return acknowledged(writer_, timeout);
   }
 
   int matched_readers() const override {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    return matched(writer_);
+  }
+
+  WriterId id() const override {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    return writer_id(writer_->guid());
+  }
+
+ private:
+  static bool acknowledged(dds::DataWriter* writer, std::chrono::milliseconds timeout) {
+    const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(timeout).count();
+    const eprosima::fastrtps::Duration_t max_wait(static_cast<std::int32_t>(ns / 1000000000),
+                                                  static_cast<std::uint32_t>(ns % 1000000000));
+    return writer->wait_for_acknowledgments(max_wait) == ReturnCode_t::RETCODE_OK;
+  }
+  static int matched(dds::DataWriter* writer) {
     dds::PublicationMatchedStatus status;
-    if (writer_->get_publication_matched_status(status) != ReturnCode_t::RETCODE_OK) return 0;
+    if (writer->get_publication_matched_status(status) != ReturnCode_t::RETCODE_OK) return 0;
     return status.current_count;
   }
 
-  WriterId id() const override { return writer_id(writer_->guid()); }
+  void start_liveliness() {
+    if (assert_period_.count() > 0) {
+      liveliness_ =
+          std::make_unique<LivelinessTimer>(writer_, assert_period_, strength_after_warmup_,
+                                            state_->config.ownership_warmup, state_->logger);
+    }
+  }
 
- private:
+  void delete_writer(dds::DataWriter* writer) {
+    if (state_->publisher->delete_datawriter(writer) != ReturnCode_t::RETCODE_OK) {
+      state_->logger->error("Fast DDS could not delete a writer of {}",
+                            fastdds::TopicTraits<Msg>::kTopic);
+    }
+  }
+
+  // Called by the releasing thread only, so writer_ changes nowhere else meanwhile.
+  void renew() {
+    const char* topic = fastdds::TopicTraits<Msg>::kTopic;
+    dds::DataWriter* old = nullptr;
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      old = writer_;
+    }
+    dds::DataWriter* fresh =
+        state_->publisher->create_datawriter(state_->topics.at(topic), old->get_qos());
+    if (fresh == nullptr) {
+      state_->logger->error("{}: Fast DDS refused a fresh writer; the old one stays", topic);
+      return;
+    }
+    // A volatile reader gets only what is written after it matched.
+    const int readers = matched(old);
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(2);
+    while (matched(fresh) < readers && std::chrono::steady_clock::now() < deadline) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      liveliness_.reset();
+      writer_ = fresh;
+      start_liveliness();
+    }
+    state_->logger->info("{}: writer renewed after {} tools released (Fast DDS 2.9 keeps some)",
+                         topic, renew_after_);
+    // The one retired before has had a renewal's time to deliver what it wrote.
+    if (retired_ != nullptr) delete_writer(retired_);
+    retired_ = old;
+  }
+
   std::shared_ptr<BusState> state_;
+  mutable std::mutex mutex_;  // guards writer_, which renew() replaces
   dds::DataWriter* writer_;
+  std::chrono::microseconds assert_period_;
+  std::uint32_t strength_after_warmup_;
+  std::uint64_t renew_after_ = 0;
+  std::uint64_t unregistered_ = 0;
+  dds::DataWriter* retired_ = nullptr;  // the previous writer, until the next renewal
   std::unique_ptr<LivelinessTimer> liveliness_;
 };
 

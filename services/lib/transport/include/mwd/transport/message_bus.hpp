@@ -52,7 +52,9 @@ class Writer {
   // not matter. Readers learn that it is gone (Fast DDS: NOT_ALIVE_NO_WRITERS) and free it, and
   // the writer frees what it kept of it, so a process that has served thousands of tools holds
   // only those still active. An instance never written is nothing to release (ok). Fails
-  // (kIoError) when the backend could not take it. Default: a backend that keeps no instances.
+  // (kIoError) when the backend could not take it; Fast DDS 2.9's volatile writers refuse
+  // (kInvalidArgument: it would lose other instances' samples, docs/RIG.md). Default: a backend
+  // that keeps no instances.
   virtual base::Status unregister_instance(const Msg& key) {
     (void)key;
     return {};
