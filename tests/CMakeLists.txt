@@ -1,10 +1,10 @@
 include(GoogleTest)
 
 # mwd_add_unit_test(<name> SOURCES <files...> LIBS <targets...> [LABEL unit|integration]
-#                   [FIXTURE <ctest fixture its tests require>]);
+#                   [FIXTURE <ctest fixture its tests require>] [TIMEOUT <seconds per test>]);
 # every test links mwd::test_support (tests/support).
 function(mwd_add_unit_test name)
-  cmake_parse_arguments(ARG "" "LABEL;FIXTURE" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "" "LABEL;FIXTURE;TIMEOUT" "SOURCES;LIBS" ${ARGN})
   if(NOT ARG_LABEL)
     set(ARG_LABEL unit)
   endif()
@@ -17,6 +17,9 @@ function(mwd_add_unit_test name)
   set(_fixture)
   if(ARG_FIXTURE)
     set(_fixture FIXTURES_REQUIRED ${ARG_FIXTURE})
+  endif()
+  if(ARG_TIMEOUT)
+    list(APPEND _fixture TIMEOUT ${ARG_TIMEOUT})
   endif()
   gtest_discover_tests(${name} PROPERTIES LABELS ${ARG_LABEL} ${_fixture} DISCOVERY_TIMEOUT 60)
 endfunction()

@@ -13,7 +13,7 @@ add_dependencies(test_rig ${MWD_RIG_EXECUTABLES})
 mwd_add_unit_test(test_rig_tools
   SOURCES test_rig_tools.cpp
   LIBS mwd::core mwd::log_store mwd::transport_fastdds fastrtps
-  LABEL integration)
+  LABEL integration TIMEOUT 120)
 target_compile_definitions(test_rig_tools PRIVATE
   MWD_BIN_DIR="$<TARGET_FILE_DIR:mwd-solver>" MWD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_rig_tools mwd-solver)

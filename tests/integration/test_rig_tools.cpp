@@ -184,7 +184,11 @@ TEST_F(RigToolsTest, five_thousand_tools_one_after_another_are_served_and_releas
   constexpr int kToolsPerPublisher = 100;
   auto& solver =
       start("solver", "mwd-solver", {"--health-interval-ms", "200", "--tool-idle-timeout-s", "1"});
-  auto bus = test_bus("rig-tools");
+  // The gateway's reader: durable, so it also gets what a renewed writer of the solver wrote
+  // before the reader matched it (docs/RIG.md).
+  transport::FastDdsBusConfig reader_config;
+  reader_config.reader_profiles = {{transport::kAttitudeTopic, "mwd/attitude.history.reader"}};
+  auto bus = test_bus("rig-tools", reader_config);
   ASSERT_TRUE(bus);
   watch(*bus);
   auto writer = std::move(bus->writer<transport::RawSampleMsg>()).value();
@@ -287,16 +291,13 @@ TEST_F(RigToolsTest, five_thousand_tools_one_after_another_are_served_and_releas
     EXPECT_EQ(count, 1U) << tool;
   }
 
-  // Memory: from 2000 tools on the solver holds what it ever will: the first renewal of its
-  // writers (after 500 tools released) leaves a retired one beside the fresh one, and a reader
-  // recycles at most max_instances dead instances. A tool's state, sequence track and
-  // instances are kilobytes (the ten solutions its attitude writer keeps alone are ~4 kB); kept
-  // for the 3000 tools from 2000 to 5000, even the 1.3 kB per tool that Fast DDS keeps without
-  // renewals (measured), they would add 3.9 MB or more. 3 MB is the margin for the allocator's
-  // slack.
+  // Memory: a tool's state, sequence track and instances are kilobytes (the ten solutions its
+  // attitude writer keeps alone are ~4 kB); kept for the 4000 tools from 1000 to 5000 they
+  // would add 16 MB, and even the 1.3 kB per tool that Fast DDS 2.9 kept of unregistered
+  // instances (measured) 5.2 MB. 3 MB is the margin for the allocator's slack.
   ASSERT_EQ(rss_kb.size(), static_cast<std::size_t>(kTools / 1000));
-  ASSERT_GT(rss_kb[1], 0);
-  EXPECT_LE(rss_kb.back(), rss_kb[1] + 3 * 1024);
+  ASSERT_GT(rss_kb.front(), 0);
+  EXPECT_LE(rss_kb.back(), rss_kb.front() + 3 * 1024);
 }
 
 // A writer floods 5000 tool ids outside the solver's allow-list (three times any reader's
@@ -366,6 +367,9 @@ TEST_F(RigToolsTest, a_flood_of_tool_ids_outside_the_allow_list_is_counted_and_l
   const std::uint64_t expected = probes + static_cast<std::uint64_t>(kFlooded);
   ASSERT_TRUE(eventually([&] { return health("unknown_tools").value_or(0) >= expected; }, 20s))
       << solver.err();
+  // A report made after that one has seen every sample before it.
+  const std::uint64_t reports = health_reports();
+  ASSERT_TRUE(eventually([&] { return health_reports() >= reports + 2; }, 10s));
   const long rss_after = resident_kb(solver.pid());
 
   EXPECT_EQ(health("unknown_tools"), expected);

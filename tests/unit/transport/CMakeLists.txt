@@ -30,7 +30,7 @@ mwd_add_unit_test(test_fastdds_ownership
 mwd_add_unit_test(test_fastdds_instances
   SOURCES test_fastdds_instances.cpp asan_options.cpp
   LIBS mwd::transport_fastdds fastrtps
-  LABEL integration)
+  LABEL integration TIMEOUT 120)
 mwd_add_unit_test(test_fastdds_bus_builtin
   SOURCES test_fastdds_bus_builtin.cpp asan_options.cpp
   LIBS mwd::transport_fastdds

@@ -12,6 +12,7 @@
 #include <cstring>
 #include <memory>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <fastrtps/attributes/PublisherAttributes.h>
@@ -113,14 +114,10 @@ TEST_F(FastDdsInstancesTest, a_writer_with_no_reader_that_unregisters_writes_any
   EXPECT_TRUE(writer->unregister_instance(test::make_attitude(key("alone/", 0), 1)).ok());
 }
 
-// Three times the limit of tools, each written ten times and unregistered, to a live reader, a
+// Three times the limit of tools, each written ten times and released, to a live reader, a
 // durable one (the gateway's history profile) and a KEEP_ALL one (the recorder's): the writer
-// keeps writing new tools and every reader gets every sample of every tool.
-//
-// Ten samples, not one or two: Fast DDS 2.9.1 does not free every unregistered instance when
-// many instances of five samples or fewer are acknowledged at once (measured: about half of
-// them stay, and the writer is full after some 2000 tools); with seven or more none stayed in
-// 3000. A tool of the rig sends thousands of samples before it goes.
+// (renewed every 100 released tools) keeps writing new tools, the durable readers get every
+// sample of every tool and the live one keeps receiving new tools.
 TEST_F(FastDdsInstancesTest, tools_that_come_and_go_pass_max_instances_on_writer_and_readers) {
   const int limit = max_instances("mwd/attitude.writer");
   const int tools = 3 * limit;
@@ -153,15 +150,24 @@ TEST_F(FastDdsInstancesTest, tools_that_come_and_go_pass_max_instances_on_writer
     }
     ASSERT_TRUE(writer->unregister_instance(test::make_attitude(key(prefix, n), 0)).ok()) << n;
     // The writer frees a tool once every reader has acknowledged its unregistration: a tenth of
-    // the limit in flight at most, however fast this loop runs.
-    if (n % (limit / 10) == 0) {
-      ASSERT_TRUE(writer->wait_for_acknowledgments(kAckTimeout)) << n;
+    // the limit in flight at most, however fast this loop runs (every reader has as many samples as
+    // the tools up to a tenth of the limit back sent).
+    const int behind = n - limit / 10;
+    if (behind >= 0 && n % 10 == 0) {
+      const auto delivered = static_cast<std::size_t>(behind + 1) * kSamplesPerTool;
+      for (auto& inbox : inboxes) {
+        ASSERT_TRUE(inbox->wait_until([&](const auto& all) { return all.size() >= delivered; }))
+            << behind;
+      }
     }
   }
-  ASSERT_TRUE(writer->wait_for_acknowledgments(kAckTimeout));
 
   const auto expected = static_cast<std::size_t>(kSamplesPerTool) * static_cast<std::size_t>(tools);
-  for (std::size_t r = 0; r < inboxes.size(); ++r) {
+  // The durable readers (the gateway's and the recorder's profiles) get every sample; the live
+  // one may miss what a fresh writer writes before the reader has matched it, and is only
+  // required to keep receiving new tools.
+  ASSERT_TRUE(inboxes[0]->wait_for_key(key(prefix, tools - 1)));
+  for (std::size_t r = 1; r < inboxes.size(); ++r) {
     SCOPED_TRACE(r);
     ASSERT_TRUE(inboxes[r]->wait_until([&](const auto& all) {
       std::size_t real = 0;
@@ -213,6 +219,10 @@ TEST_F(FastDdsInstancesTest, a_key_filter_keeps_a_flood_of_keys_out_of_the_reade
   const RawSampleMsg probe = test::make_raw_sample(prefix + "real-1", 0);
   ASSERT_TRUE(test::write_until_matched(*real, inbox, probe));
   // The flooder matched too: its first key is refused, and counted, before the flood starts.
+  const auto matched_by = std::chrono::steady_clock::now() + test::kTimeout;
+  while (flood->matched_readers() == 0 && std::chrono::steady_clock::now() < matched_by) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
   ASSERT_TRUE(flood->write(test::make_raw_sample("flood/first", 0)).ok());
   ASSERT_TRUE(flood->wait_for_acknowledgments(kAckTimeout));
   ASSERT_EQ(rejected.load(), 1);

@@ -1,5 +1,6 @@
 #include "mwd/transport/fastdds_bus.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -181,13 +182,16 @@ struct BusState {
   }
 };
 
-// Fast DDS 2.9.1 keeps some instances for good although their unregistration was acknowledged
-// (about one in eight of the tools the rig tests release): a writer that released half its
-// max_instances is replaced by a fresh one (renew), which bounds what is kept and what the rig's
-// readers hold of it. The fresh one matches the old one's readers before it takes the writes;
-// the old one is retired, not deleted, until the next renewal, so that what it still has to
-// deliver (reliable: repaired on request) is never lost with it. With EXCLUSIVE ownership two
-// writers of one strength would contend for each tool: such a writer is not renewed.
+// A released instance is not unregistered: in Fast DDS 2.9.1 the writer frees an unregistered
+// instance inside its walk over the acknowledged history, which the freeing shifts; the rig
+// tests saw unregistered instances kept for good (one in eight), other tools' samples lost on a
+// volatile writer, and the walk spinning for ever with the writer's lock held. Instead, a writer
+// that has released kRenewAfter tools is replaced by a fresh one (renew): the fresh one matches
+// the old one's readers before it takes the writes; the old one is retired, not deleted, until
+// the next renewal, so that what it still has to deliver is repaired, never lost; deleting it
+// frees everything it kept, and its readers see the instances only it wrote NOT_ALIVE_NO_WRITERS.
+// With EXCLUSIVE ownership two writers of one strength would contend for each tool: such a
+// writer is not renewed.
 template <typename Msg>
 class FastDdsWriter final : public Writer<Msg> {
  public:
@@ -200,7 +204,9 @@ class FastDdsWriter final : public Writer<Msg> {
     const dds::DataWriterQos qos = writer_->get_qos();
     const int max_instances = qos.resource_limits().max_instances;
     if (max_instances > 0 && qos.ownership().kind == dds::SHARED_OWNERSHIP_QOS) {
-      renew_after_ = static_cast<std::uint64_t>(max_instances) / 2;
+      // What the two writers keep: at most the tools active and twice this many released.
+      renew_after_ =
+          std::min<std::uint64_t>(kRenewAfter, static_cast<std::uint64_t>(max_instances) / 4);
     }
     start_liveliness();
   }
@@ -224,28 +230,11 @@ class FastDdsWriter final : public Writer<Msg> {
   }
 
   core::Status unregister_instance(const Msg& key) override {
-    typename fastdds::TopicTraits<Msg>::Idl sample;
-    if (auto status = fastdds::to_idl(key, sample); !status.ok()) return status;
+    (void)key;  // released with every other one at the next renewal
     {
       const std::lock_guard<std::mutex> lock(mutex_);
-      // The same defect on a VOLATILE writer: the freeing shifts the history under the walk
-      // that removes what is acknowledged, and other tools' samples not yet delivered were lost
-      // (seen in the rig tests). Only durable writers (the solver's) release tools.
-      if (writer_->get_qos().durability().kind == dds::VOLATILE_DURABILITY_QOS) {
-        return {core::StatusCode::kInvalidArgument,
-                std::string("a volatile writer of ") + fastdds::TopicTraits<Msg>::kTopic +
-                    " does not unregister: Fast DDS 2.9 would lose other instances' samples"};
-      }
-      const ReturnCode_t result = writer_->unregister_instance(&sample, dds::HANDLE_NIL);
-      // PRECONDITION_NOT_MET: this writer never wrote the instance (or released it already).
-      if (result == ReturnCode_t::RETCODE_PRECONDITION_NOT_MET) return {};
-      if (result != ReturnCode_t::RETCODE_OK) {
-        return {core::StatusCode::kIoError,
-                std::string("Fast DDS did not unregister an instance of ") +
-                    fastdds::TopicTraits<Msg>::kTopic};
-      }
-      if (renew_after_ == 0 || ++unregistered_ < renew_after_) return {};
-      unregistered_ = 0;
+      if (renew_after_ == 0 || ++released_ < renew_after_) return {};
+      released_ = 0;
     }
     renew();
     return {};
@@ -320,10 +309,14 @@ class FastDdsWriter final : public Writer<Msg> {
       writer_ = fresh;
       start_liveliness();
     }
-    state_->logger->info("{}: writer renewed after {} tools released (Fast DDS 2.9 keeps some)",
-                         topic, renew_after_);
-    // The one retired before has had a renewal's time to deliver what it wrote.
-    if (retired_ != nullptr) delete_writer(retired_);
+    state_->logger->info("{}: writer renewed after {} tools released", topic, renew_after_);
+    // The one retired before writes no more: what it wrote is acknowledged before it goes.
+    if (retired_ != nullptr) {
+      if (!acknowledged(retired_, std::chrono::seconds(2))) {
+        state_->logger->warn("{}: a retired writer goes with samples not acknowledged", topic);
+      }
+      delete_writer(retired_);
+    }
     retired_ = old;
   }
 
@@ -333,7 +326,8 @@ class FastDdsWriter final : public Writer<Msg> {
   std::chrono::microseconds assert_period_;
   std::uint32_t strength_after_warmup_;
   std::uint64_t renew_after_ = 0;
-  std::uint64_t unregistered_ = 0;
+  std::uint64_t released_ = 0;
+  static constexpr std::uint64_t kRenewAfter = 100;
   dds::DataWriter* retired_ = nullptr;  // the previous writer, until the next renewal
   std::unique_ptr<LivelinessTimer> liveliness_;
 };
