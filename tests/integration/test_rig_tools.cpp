@@ -1,5 +1,5 @@
 // Tools come and go through the real mwd-solver: thousands of tool ids one after another (the
-// solver releases each after its idle timeout, its instances unregistered), and a writer
+// solver releases each after its idle timeout, its state and instances), and a writer
 // flooding tool ids outside the solver's allow-list. The test publishes raw samples and reads
 // attitudes and the solver's health through its own Fast DDS bus, as the gateway does.
 #include <algorithm>
@@ -222,7 +222,7 @@ TEST_F(RigToolsTest, five_thousand_tools_one_after_another_are_served_and_releas
 
   // The tools that come are written by publishers that come and go too, a hundred tools each
   // (an acquisition restarted with new tools): a raw-sample writer has the profiles' instance
-  // limit, and a volatile writer cannot unregister in Fast DDS 2.9 (docs/RIG.md). A
+  // limit and, like every Fast DDS writer, frees instances only when renewed (docs/RIG.md). A
   // publisher that goes lets the solver's reader free its tools.
   std::vector<long> rss_kb;  // after each 1000 tools released
   std::unique_ptr<transport::Writer<transport::RawSampleMsg>> publisher;

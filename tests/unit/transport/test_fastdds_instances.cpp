@@ -3,9 +3,11 @@
 // come and go, and a key filter against a writer that floods keys.
 //
 // What Fast DDS 2.9 does (its DataWriterHistory, DataReaderHistory): a writer never frees an
-// instance it wrote, except once an unregistration of it is acknowledged by every reader; a
-// reader frees an instance whose writers are all gone once its samples are taken, and when full
-// reuses one that is not alive. A reader full of alive instances refuses new keys.
+// instance it wrote but when an unregistration of it is acknowledged by every reader (which
+// the bus no longer uses: docs/RIG.md, "Tools come and go"); the bus's writer releases tools by
+// renewal instead. A reader frees an instance whose writers are all gone once its samples are
+// taken, and when full reuses one that is not alive; full of alive instances, it refuses new
+// keys.
 #include <atomic>
 #include <chrono>
 #include <cstdint>

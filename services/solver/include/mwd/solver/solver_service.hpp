@@ -11,7 +11,7 @@
 // few, and give no attitude, no state and no instance.
 //
 // Tools come and go: a tool with no raw sample for tool_idle_timeout is released, its state
-// erased and its instances unregistered on the attitude and survey writers, so that neither this
+// erased and its instances released on the attitude and survey writers, so that neither this
 // process nor any reader holds what thousands of past tools left behind. A tool that comes back
 // is served from scratch (its calibration stays: calibrations are kept apart from tool state).
 

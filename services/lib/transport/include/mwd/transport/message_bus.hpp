@@ -49,12 +49,10 @@ class Writer {
   // This writer's identity, as its readers see it in ReceiveInfo::writer.
   virtual WriterId id() const { return {}; }
   // This writer writes no more of the instance (tool) of `key`'s key field; the other fields do
-  // not matter. Readers learn that it is gone (Fast DDS: NOT_ALIVE_NO_WRITERS) and free it, and
-  // the writer frees what it kept of it, so a process that has served thousands of tools holds
-  // only those still active. An instance never written is nothing to release (ok). Fails
-  // (kIoError) when the backend could not take it; Fast DDS 2.9's volatile writers refuse
-  // (kInvalidArgument: it would lose other instances' samples, docs/RIG.md). Default: a backend
-  // that keeps no instances.
+  // not matter. The backend frees what it kept of it and its readers learn that it is gone
+  // (Fast DDS: at the writer's next renewal, docs/RIG.md), so a process that has served
+  // thousands of tools holds only those still active. Fails (kIoError) when the backend could
+  // not do it. Default: a backend that keeps no instances.
   virtual base::Status unregister_instance(const Msg& key) {
     (void)key;
     return {};
