@@ -1,7 +1,7 @@
 include(GoogleTest)
 
 # mwd_add_unit_test(<name> SOURCES <files...> LIBS <targets...> [LABEL unit|integration]
-#                   [FIXTURE <ctest fixture its tests require>]);
+#                   [FIXTURE <ctest fixture its tests require>] [TIMEOUT <seconds per test>]);
 # every test links mwd::test_support (tests/support).
 function(mwd_add_unit_test name)
   cmake_parse_arguments(ARG "" "LABEL;FIXTURE;TIMEOUT" "SOURCES;LIBS" ${ARGN})

@@ -1,5 +1,6 @@
 #include "mwd/transport/fastdds_bus.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -21,9 +22,11 @@
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/ContentFilteredTopic.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
+#include "key_filter.hpp"
 #include "mwd/transport/fastdds_security.hpp"
 #include "mwd/transport/fastdds_topics.hpp"
 #include "mwd/transport/idl_convert.hpp"
@@ -148,6 +151,11 @@ struct BusState {
   std::string source;  // where the profiles came from, for errors
   std::shared_ptr<spdlog::logger> logger;
   std::atomic<std::uint64_t> rejected{0};
+  // Registered on the participant at the first filtered subscription (key_filter.hpp); after
+  // the participant in destruction order, as Fast DDS needs.
+  std::unique_ptr<fastdds::KeyFilterFactory> key_filters;
+  std::mutex key_filters_mutex;
+  std::uint64_t filtered_topics = 0;  // names them apart
 
   BusState() = default;
   BusState(const BusState&) = delete;
@@ -174,24 +182,38 @@ struct BusState {
   }
 };
 
+// A released instance is not unregistered: in Fast DDS 2.9.1 the writer frees an unregistered
+// instance inside its walk over the acknowledged history, which the freeing shifts; the rig
+// tests saw unregistered instances kept for good (one in eight), other tools' samples lost on a
+// volatile writer, and the walk spinning for ever with the writer's lock held. Instead, a writer
+// that has released kRenewAfter tools is replaced by a fresh one (renew): the fresh one matches
+// the old one's readers before it takes the writes; the old one is retired, not deleted, until
+// the next renewal, so that what it still has to deliver is repaired, never lost; deleting it
+// frees everything it kept, and its readers see the instances only it wrote NOT_ALIVE_NO_WRITERS.
+// With EXCLUSIVE ownership two writers of one strength would contend for each tool: such a
+// writer is not renewed.
 template <typename Msg>
 class FastDdsWriter final : public Writer<Msg> {
  public:
   FastDdsWriter(std::shared_ptr<BusState> state, dds::DataWriter* writer,
                 std::chrono::microseconds assert_period, std::uint32_t strength_after_warmup)
-      : state_(std::move(state)), writer_(writer) {
-    if (assert_period.count() > 0) {
-      liveliness_ =
-          std::make_unique<LivelinessTimer>(writer_, assert_period, strength_after_warmup,
-                                            state_->config.ownership_warmup, state_->logger);
+      : state_(std::move(state)),
+        writer_(writer),
+        assert_period_(assert_period),
+        strength_after_warmup_(strength_after_warmup) {
+    const dds::DataWriterQos qos = writer_->get_qos();
+    const int max_instances = qos.resource_limits().max_instances;
+    if (max_instances > 0 && qos.ownership().kind == dds::SHARED_OWNERSHIP_QOS) {
+      // What the two writers keep: at most the tools active and twice this many released.
+      renew_after_ =
+          std::min<std::uint64_t>(kRenewAfter, static_cast<std::uint64_t>(max_instances) / 4);
     }
+    start_liveliness();
   }
   ~FastDdsWriter() override {
     liveliness_.reset();  // no more assertions before the writer goes
-    if (state_->publisher->delete_datawriter(writer_) != ReturnCode_t::RETCODE_OK) {
-      state_->logger->error("Fast DDS could not delete a writer of {}",
-                            fastdds::TopicTraits<Msg>::kTopic);
-    }
+    if (retired_ != nullptr) delete_writer(retired_);
+    delete_writer(writer_);
   }
   FastDdsWriter(const FastDdsWriter&) = delete;
   FastDdsWriter& operator=(const FastDdsWriter&) = delete;
@@ -199,6 +221,7 @@ class FastDdsWriter final : public Writer<Msg> {
   core::Status write(const Msg& message) override {
     typename fastdds::TopicTraits<Msg>::Idl sample;
     if (auto status = fastdds::to_idl(message, sample); !status.ok()) return status;
+    const std::lock_guard<std::mutex> lock(mutex_);
     if (!writer_->write(&sample)) {
       return {core::StatusCode::kIoError, std::string("Fast DDS did not take a sample of ") +
                                               fastdds::TopicTraits<Msg>::kTopic};
@@ -206,24 +229,107 @@ class FastDdsWriter final : public Writer<Msg> {
     return {};
   }
 
+  core::Status unregister_instance(const Msg& key) override {
+    (void)key;  // released with every other one at the next renewal
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      if (renew_after_ == 0 || ++released_ < renew_after_) return {};
+      released_ = 0;
+    }
+    renew();
+    return {};
+  }
+
   bool wait_for_acknowledgments(std::chrono::milliseconds timeout) override {
-    const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(timeout).count();
-    const eprosima::fastrtps::Duration_t max_wait(static_cast<std::int32_t>(ns / 1000000000),
-                                                  static_cast<std::uint32_t>(ns % 1000000000));
-    return writer_->wait_for_acknowledgments(max_wait) == ReturnCode_t::RETCODE_OK;
+    const std::lock_guard<std::mutex> lock(mutex_);
+    return acknowledged(writer_, timeout);
   }
 
   int matched_readers() const override {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    return matched(writer_);
+  }
+
+  WriterId id() const override {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    return writer_id(writer_->guid());
+  }
+
+ private:
+  static bool acknowledged(dds::DataWriter* writer, std::chrono::milliseconds timeout) {
+    const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(timeout).count();
+    const eprosima::fastrtps::Duration_t max_wait(static_cast<std::int32_t>(ns / 1000000000),
+                                                  static_cast<std::uint32_t>(ns % 1000000000));
+    return writer->wait_for_acknowledgments(max_wait) == ReturnCode_t::RETCODE_OK;
+  }
+  static int matched(dds::DataWriter* writer) {
     dds::PublicationMatchedStatus status;
-    if (writer_->get_publication_matched_status(status) != ReturnCode_t::RETCODE_OK) return 0;
+    if (writer->get_publication_matched_status(status) != ReturnCode_t::RETCODE_OK) return 0;
     return status.current_count;
   }
 
-  WriterId id() const override { return writer_id(writer_->guid()); }
+  void start_liveliness() {
+    if (assert_period_.count() > 0) {
+      liveliness_ =
+          std::make_unique<LivelinessTimer>(writer_, assert_period_, strength_after_warmup_,
+                                            state_->config.ownership_warmup, state_->logger);
+    }
+  }
 
- private:
+  void delete_writer(dds::DataWriter* writer) {
+    if (state_->publisher->delete_datawriter(writer) != ReturnCode_t::RETCODE_OK) {
+      state_->logger->error("Fast DDS could not delete a writer of {}",
+                            fastdds::TopicTraits<Msg>::kTopic);
+    }
+  }
+
+  // Called by the releasing thread only, so writer_ changes nowhere else meanwhile.
+  void renew() {
+    dds::DataWriter* old = nullptr;
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      old = writer_;
+    }
+    // The old writer's own topic: one message type may be written to two (the live attitude and
+    // its kept history).
+    const std::string topic = old->get_topic()->get_name();
+    dds::DataWriter* fresh = state_->publisher->create_datawriter(old->get_topic(), old->get_qos());
+    if (fresh == nullptr) {
+      state_->logger->error("{}: Fast DDS refused a fresh writer; the old one stays", topic);
+      return;
+    }
+    // A volatile reader gets only what is written after it matched.
+    const int readers = matched(old);
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(2);
+    while (matched(fresh) < readers && std::chrono::steady_clock::now() < deadline) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      liveliness_.reset();
+      writer_ = fresh;
+      start_liveliness();
+    }
+    state_->logger->info("{}: writer renewed after {} tools released", topic, renew_after_);
+    // The one retired before writes no more: what it wrote is acknowledged before it goes.
+    if (retired_ != nullptr) {
+      if (!acknowledged(retired_, std::chrono::seconds(2))) {
+        state_->logger->warn("{}: a retired writer goes with samples not acknowledged", topic);
+      }
+      delete_writer(retired_);
+    }
+    retired_ = old;
+  }
+
   std::shared_ptr<BusState> state_;
+  mutable std::mutex mutex_;  // guards writer_, which renew() replaces
   dds::DataWriter* writer_;
+  std::chrono::microseconds assert_period_;
+  std::uint32_t strength_after_warmup_;
+  std::uint64_t renew_after_ = 0;
+  std::uint64_t released_ = 0;
+  static constexpr std::uint64_t kRenewAfter = 100;
+  dds::DataWriter* retired_ = nullptr;  // the previous writer, until the next renewal
   std::unique_ptr<LivelinessTimer> liveliness_;
 };
 
@@ -285,14 +391,21 @@ class FastDdsSubscription final : public Subscription {
       : state_(std::move(state)), listener_(*state_, std::move(handler)) {}
 
   ~FastDdsSubscription() override {
-    if (reader_ == nullptr) return;
     // First no more deliveries (waiting for a running one), then the reader. Fast DDS calls
     // the listener under the reader's lock, which delete_datareader takes too.
     listener_.stop();
-    if (reader_->set_listener(nullptr) != ReturnCode_t::RETCODE_OK ||
-        state_->subscriber->delete_datareader(reader_) != ReturnCode_t::RETCODE_OK) {
+    if (reader_ != nullptr &&
+        (reader_->set_listener(nullptr) != ReturnCode_t::RETCODE_OK ||
+         state_->subscriber->delete_datareader(reader_) != ReturnCode_t::RETCODE_OK)) {
       state_->logger->error("Fast DDS could not delete a reader of {}",
                             fastdds::TopicTraits<Msg>::kTopic);
+    }
+    // The filter after its topic, which refers to it.
+    if (filtered_topic_ != nullptr && state_->participant->delete_contentfilteredtopic(
+                                          filtered_topic_) != ReturnCode_t::RETCODE_OK) {
+      state_->logger->error("Fast DDS could not delete the filtered topic of a reader of {}",
+                            fastdds::TopicTraits<Msg>::kTopic);
+      (void)filter_.release();  // still referred to: leaked rather than freed under it
     }
   }
   FastDdsSubscription(const FastDdsSubscription&) = delete;
@@ -300,6 +413,10 @@ class FastDdsSubscription final : public Subscription {
 
   ReaderListener<Msg>& listener() { return listener_; }
   void set_reader(dds::DataReader* reader) { reader_ = reader; }
+  void set_filter(std::unique_ptr<dds::IContentFilter> filter, dds::ContentFilteredTopic* topic) {
+    filter_ = std::move(filter);
+    filtered_topic_ = topic;
+  }
 
   int matched_writers() const override {
     dds::SubscriptionMatchedStatus status;
@@ -313,6 +430,8 @@ class FastDdsSubscription final : public Subscription {
  private:
   std::shared_ptr<BusState> state_;
   ReaderListener<Msg> listener_;
+  std::unique_ptr<dds::IContentFilter> filter_;
+  dds::ContentFilteredTopic* filtered_topic_ = nullptr;
   dds::DataReader* reader_ = nullptr;
 };
 
@@ -360,6 +479,17 @@ class FastDdsTopicEndpoints final : public Publisher<Msg>, public Subscriber<Msg
   }
 
   core::Result<std::unique_ptr<Subscription>> subscribe(Handler<Msg> handler) override {
+    return make_subscription(std::move(handler), nullptr);
+  }
+
+  core::Result<std::unique_ptr<Subscription>> subscribe_filtered(Handler<Msg> handler,
+                                                                 KeyFilter filter) override {
+    return make_subscription(std::move(handler), &filter);
+  }
+
+ private:
+  core::Result<std::unique_ptr<Subscription>> make_subscription(Handler<Msg> handler,
+                                                                KeyFilter* filter) {
     const std::string& topic = topic_;
     const std::string profile =
         endpoint_profile(state_->config, state_->config.reader_profiles, topic, ".reader");
@@ -370,9 +500,15 @@ class FastDdsTopicEndpoints final : public Publisher<Msg>, public Subscriber<Msg
                           "no data_reader profile '" + profile + "' in " + state_->source};
     }
     auto subscription = std::make_unique<FastDdsSubscription<Msg>>(state_, std::move(handler));
+    dds::TopicDescription* description = state_->topics.at(topic);
+    if (filter != nullptr) {
+      auto filtered = filtered_topic(*filter, *subscription);
+      if (!filtered.ok()) return filtered.status();
+      description = *filtered;
+    }
     // The listener is in place before the first sample (a durable topic's history) arrives.
-    dds::DataReader* reader = state_->subscriber->create_datareader(state_->topics.at(topic), qos,
-                                                                    &subscription->listener());
+    dds::DataReader* reader =
+        state_->subscriber->create_datareader(description, qos, &subscription->listener());
     if (reader == nullptr) {
       return core::Status{core::StatusCode::kIoError, "Fast DDS refused a reader of " + topic +
                                                           " with profile '" + profile + "'"};
@@ -381,7 +517,34 @@ class FastDdsTopicEndpoints final : public Publisher<Msg>, public Subscriber<Msg
     return std::unique_ptr<Subscription>(std::move(subscription));
   }
 
- private:
+  // The topic seen through `filter`, owned (with the filter) by the subscription.
+  core::Result<dds::TopicDescription*> filtered_topic(KeyFilter& filter,
+                                                      FastDdsSubscription<Msg>& subscription) {
+    const std::string& topic = topic_;
+    auto content = std::make_unique<fastdds::KeyContentFilter<Msg>>(std::move(filter));
+    const std::lock_guard<std::mutex> lock(state_->key_filters_mutex);
+    if (!state_->key_filters) {
+      auto factory = std::make_unique<fastdds::KeyFilterFactory>();
+      if (state_->participant->register_content_filter_factory(
+              fastdds::kKeyFilterClass, factory.get()) != ReturnCode_t::RETCODE_OK) {
+        return core::Status{core::StatusCode::kIoError, "Fast DDS refused the key filter"};
+      }
+      state_->key_filters = std::move(factory);
+    }
+    // The name is also the expression: the factory hands this filter to this topic only.
+    const std::string name = topic + "/keys/" + std::to_string(++state_->filtered_topics);
+    state_->key_filters->expect(name, content.get());
+    dds::ContentFilteredTopic* filtered = state_->participant->create_contentfilteredtopic(
+        name, state_->topics.at(topic), name, {}, fastdds::kKeyFilterClass);
+    state_->key_filters->expect({}, nullptr);
+    if (filtered == nullptr) {
+      return core::Status{core::StatusCode::kIoError,
+                          "Fast DDS refused a filtered topic of " + topic};
+    }
+    subscription.set_filter(std::move(content), filtered);
+    return static_cast<dds::TopicDescription*>(filtered);
+  }
+
   std::shared_ptr<BusState> state_;
   std::string topic_;
 };
