@@ -184,10 +184,11 @@ TEST_F(RigToolsTest, five_thousand_tools_one_after_another_are_served_and_releas
   constexpr int kToolsPerPublisher = 100;
   auto& solver =
       start("solver", "mwd-solver", {"--health-interval-ms", "200", "--tool-idle-timeout-s", "1"});
-  // The gateway's reader: durable, so it also gets what a renewed writer of the solver wrote
-  // before the reader matched it (docs/RIG.md).
+  // A durable reader (the recorder's), so it also gets what a renewed writer of the solver
+  // wrote before the reader matched it (docs/RIG.md; the gateway catches up from the kept
+  // history instead).
   transport::FastDdsBusConfig reader_config;
-  reader_config.reader_profiles = {{transport::kAttitudeTopic, "mwd/attitude.history.reader"}};
+  reader_config.reader_profiles = {{transport::kAttitudeTopic, "mwd/attitude.recorder.reader"}};
   auto bus = test_bus("rig-tools", reader_config);
   ASSERT_TRUE(bus);
   watch(*bus);

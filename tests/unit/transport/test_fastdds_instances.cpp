@@ -117,7 +117,7 @@ TEST_F(FastDdsInstancesTest, a_writer_with_no_reader_that_unregisters_writes_any
 }
 
 // Three times the limit of tools, each written ten times and released, to a live reader, a
-// durable one (the gateway's history profile) and a KEEP_ALL one (the recorder's): the writer
+// durable KEEP_ALL one (the recorder's): the writer
 // (renewed every 100 released tools) keeps writing new tools, the durable readers get every
 // sample of every tool and the live one keeps receiving new tools.
 TEST_F(FastDdsInstancesTest, tools_that_come_and_go_pass_max_instances_on_writer_and_readers) {
@@ -127,8 +127,7 @@ TEST_F(FastDdsInstancesTest, tools_that_come_and_go_pass_max_instances_on_writer
   std::vector<std::unique_ptr<MessageBus>> readers;
   std::vector<std::unique_ptr<Inbox<AttitudeMsg>>> inboxes;
   std::vector<std::unique_ptr<Subscription>> subscriptions;
-  for (const std::string profile :
-       {"mwd/attitude.reader", "mwd/attitude.history.reader", "mwd/attitude.recorder.reader"}) {
+  for (const std::string profile : {"mwd/attitude.reader", "mwd/attitude.recorder.reader"}) {
     FastDdsBusConfig config;
     config.reader_profiles = {{kAttitudeTopic, profile}};
     readers.push_back(make_bus("instances-" + profile, config));
@@ -165,7 +164,7 @@ TEST_F(FastDdsInstancesTest, tools_that_come_and_go_pass_max_instances_on_writer
   }
 
   const auto expected = static_cast<std::size_t>(kSamplesPerTool) * static_cast<std::size_t>(tools);
-  // The durable readers (the gateway's and the recorder's profiles) get every sample; the live
+  // The durable reader (the recorder's profile) gets every sample; the live
   // one may miss what a fresh writer writes before the reader has matched it, and is only
   // required to keep receiving new tools.
   ASSERT_TRUE(inboxes[0]->wait_for_key(key(prefix, tools - 1)));
