@@ -182,6 +182,7 @@ TEST_F(RigToolsTest, five_thousand_tools_one_after_another_are_served_and_releas
   constexpr std::uint64_t kSamplesPerTool = 10;
   constexpr int kAhead = 20;
   constexpr int kToolsPerPublisher = 100;
+  constexpr int kActive = 200;  // a fifth of the instance limit
   auto& solver =
       start("solver", "mwd-solver", {"--health-interval-ms", "200", "--tool-idle-timeout-s", "1"});
   // A durable reader (the recorder's), so it also gets what a renewed writer of the solver
@@ -240,12 +241,20 @@ TEST_F(RigToolsTest, five_thousand_tools_one_after_another_are_served_and_releas
     for (std::uint64_t s = 1; s <= kSamplesPerTool; ++s) {
       ASSERT_TRUE(publisher->write(sample_of(tool, s)).ok()) << tool;
     }
-    // Paced by the solver: at most kAhead tools ahead of its solutions. A reader keeps the
-    // last 100 samples of a tool (KEEP_LAST): a publisher far ahead of a busy solver would
-    // have the stayers' oldest unread samples replaced, which is no fault of coming and going.
+    // Paced by the solver: at most kAhead tools ahead of its solutions, so that a busy solver
+    // is not flooded, and at most kActive not yet released. Tools that come faster than they
+    // go idle are all active at once: more than the profiles' 1000 instances would be refused
+    // (publish_errors), which is the limit, not a failure to release.
     if (n >= kAhead) {
       const std::string behind = "come-" + std::to_string(n - kAhead);
       ASSERT_TRUE(wait_solutions(behind, kSamplesPerTool, nothing)) << behind << solver.err();
+    }
+    if (n >= kActive) {
+      // Released by then: the probe and the tools up to come-(n - kActive).
+      const auto released = static_cast<std::uint64_t>(n - kActive) + 2;
+      ASSERT_TRUE(eventually([&] { return health("tools_released").value_or(0) >= released; },
+                             20s, 20ms))
+          << n << solver.err();
     }
     if (n % 1000 == 999) {
       // Released: those that came so far and the probe.
