@@ -120,6 +120,20 @@ class ChaosTest : public RigTest {
   std::set<std::string> shm_seen_;
   std::set<AttitudeKey> lost_for_good_;  // given up on after a kill; the final check names them
 
+  // The observer, the gateway and the solver, then the acquisition with `tools` at 100 Hz once
+  // discovery had time; returns once the log holds `logged` attitudes.
+  void start_observed_rig(unsigned tools, std::uint64_t logged) {
+    line_.emplace();
+    ASSERT_TRUE(line_->ok());
+    write_file("scenario.yaml", scenario(tools));
+    ASSERT_EQ(observer_.start(domain_id_, loopback_qos()), "");
+    for (Service s : {kGateway, kSolver}) services_[s] = &start_service(s);
+    std::this_thread::sleep_for(1500ms);
+    services_[kAcquisition] = &start_service(kAcquisition);
+    ASSERT_TRUE(eventually([&] { return log_count("log.sqlite") >= logged; }, 60s, 200ms))
+        << services_[kGateway]->err() << services_[kSolver]->err();
+  }
+
   // After an outage of the gateway longer than the kept history, with the acquisition stopped:
   // the log misses one range of sequences per tool, and every other solution the observer
   // received is logged once (waited for: the kept history arrives first). Stops the gateway
@@ -503,15 +517,7 @@ TEST_F(ChaosTest, sigkill_of_any_service_loses_and_duplicates_nothing) {
 
 TEST_F(ChaosTest, gateway_down_longer_than_the_kept_history_leaves_one_gap_per_tool) {
   // GIVEN the rig at 100 Hz (the solver keeps 500 solutions per tool: 5 s) and the observer
-  line_.emplace();
-  ASSERT_TRUE(line_->ok());
-  write_file("scenario.yaml", scenario(3));
-  ASSERT_EQ(observer_.start(domain_id_, loopback_qos()), "");
-  for (Service s : {kGateway, kSolver}) services_[s] = &start_service(s);
-  std::this_thread::sleep_for(1500ms);
-  services_[kAcquisition] = &start_service(kAcquisition);
-  ASSERT_TRUE(eventually([&] { return log_count("log.sqlite") >= 300; }, 60s, 200ms))
-      << services_[kGateway]->err() << services_[kSolver]->err();
+  ASSERT_NO_FATAL_FAILURE(start_observed_rig(3, 300));
   // WHEN the gateway is killed and comes back 8 s later
   services_[kGateway]->send(SIGKILL);
   ASSERT_EQ(services_[kGateway]->wait_for_exit(10s), 128 + SIGKILL);
@@ -541,15 +547,7 @@ TEST_F(ChaosTest, gateway_down_longer_than_the_kept_history_leaves_one_gap_per_t
 TEST_F(ChaosTest, a_gateway_frozen_longer_than_the_kept_history_catches_up_and_reports_its_gaps) {
   // GIVEN the rig with 10 tools at 100 Hz (the solver keeps 500 solutions per tool: 5 s)
   constexpr unsigned kTools = 10;
-  line_.emplace();
-  ASSERT_TRUE(line_->ok());
-  write_file("scenario.yaml", scenario(kTools));
-  ASSERT_EQ(observer_.start(domain_id_, loopback_qos()), "");
-  for (Service s : {kGateway, kSolver}) services_[s] = &start_service(s);
-  std::this_thread::sleep_for(1500ms);
-  services_[kAcquisition] = &start_service(kAcquisition);
-  ASSERT_TRUE(eventually([&] { return log_count("log.sqlite") >= 2000; }, 60s, 200ms))
-      << services_[kGateway]->err() << services_[kSolver]->err();
+  ASSERT_NO_FATAL_FAILURE(start_observed_rig(kTools, 2000));
   // WHEN the gateway is frozen for 8 s (SIGSTOP: a process starved by swap or a stuck disk,
   // alive to its peers' sockets but answering nothing), then runs on for 12 s
   services_[kGateway]->send(SIGSTOP);

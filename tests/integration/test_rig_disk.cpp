@@ -133,6 +133,19 @@ class RigDiskTest : public RigTest {
   }
 
   // Every tool's sequences in the store, and the store's gaps as "tool:first-last;..." text.
+  // Every attitude the solver made of the kSamples samples of each tool is logged once, no gap.
+  void expect_every_attitude_logged_once(const SmallFs& fs) {
+    std::string gaps;
+    const auto sequences = logged(fs, gaps);
+    ASSERT_EQ(sequences.size(), 2u);
+    for (const auto& [tool, s] : sequences) {
+      EXPECT_EQ(s.size(), kSamples) << tool;
+      EXPECT_EQ(*s.begin(), 0u) << tool;
+      EXPECT_EQ(*s.rbegin(), kSamples - 1) << tool;
+    }
+    EXPECT_EQ(gaps, "");
+  }
+
   std::map<std::string, std::set<std::uint64_t>> logged(const SmallFs& fs, std::string& gaps) {
     std::map<std::string, std::set<std::uint64_t>> out;
     log_store::LogStoreConfig config;
@@ -194,15 +207,7 @@ TEST_F(RigDiskTest, a_full_disk_holds_the_backlog_and_every_attitude_is_logged_o
       << gateway.err();
   ASSERT_EQ(gateway.stop(), 0) << gateway.err();
   // THEN every attitude the solver made of the 2000 samples of each tool is logged once, no gap
-  std::string gaps;
-  const auto sequences = logged(fs, gaps);
-  ASSERT_EQ(sequences.size(), 2u);
-  for (const auto& [tool, s] : sequences) {
-    EXPECT_EQ(s.size(), kSamples) << tool;
-    EXPECT_EQ(*s.begin(), 0u) << tool;
-    EXPECT_EQ(*s.rbegin(), kSamples - 1) << tool;
-  }
-  EXPECT_EQ(gaps, "");
+  expect_every_attitude_logged_once(fs);
   EXPECT_GE(max_pending_while_failing(), 600u);
   // AND the gateway said so: the failure (rate-limited), the recovery, nothing shed
   const std::string err = gateway.err();
@@ -276,15 +281,7 @@ TEST_F(RigDiskTest, a_gateway_started_on_a_full_disk_frames_the_line_and_logs_ev
       << gateway.err();
   ASSERT_EQ(gateway.stop(), 0) << gateway.err();
   // THEN every attitude is logged once, with no gap
-  std::string gaps;
-  const auto sequences = logged(fs, gaps);
-  ASSERT_EQ(sequences.size(), 2u);
-  for (const auto& [tool, s] : sequences) {
-    EXPECT_EQ(s.size(), kSamples) << tool;
-    EXPECT_EQ(*s.begin(), 0u) << tool;
-    EXPECT_EQ(*s.rbegin(), kSamples - 1) << tool;
-  }
-  EXPECT_EQ(gaps, "");
+  expect_every_attitude_logged_once(fs);
   EXPECT_EQ(word(gateway.err(), "log_shed"), "0");
 }
 
