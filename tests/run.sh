@@ -103,8 +103,8 @@ elif [[ ! -f "$FUZZ_RUNNER" ]]; then
 else
   log "fuzz: $FUZZ_RUNNER $FUZZ_DIR $FUZZ_SECONDS"
   set +e
-  bash "$FUZZ_RUNNER" "$FUZZ_DIR" "$FUZZ_SECONDS"
-  fuzz_status=$?
+  bash "$FUZZ_RUNNER" "$FUZZ_DIR" "$FUZZ_SECONDS" 2>&1 | tee "$FUZZ_DIR/fuzz-summary.txt"
+  fuzz_status=${PIPESTATUS[0]}
   set -e
   [[ $fuzz_status -eq 0 ]] || fuzz_what="$FUZZ_RUNNER exited with status $fuzz_status"
 fi
@@ -125,6 +125,8 @@ if [[ $ctest_status -ne 0 ]]; then
   exit "$ctest_status"
 fi
 if [[ $fuzz_status -ne 0 ]]; then
+  # Again here, where the end of a long log shows it: which target, why, and its input.
+  [[ -f "$FUZZ_DIR/fuzz-summary.txt" ]] && cat "$FUZZ_DIR/fuzz-summary.txt" >&2
   printf 'run.sh: FAILED: ctest passed, but fuzzing failed: %s\n' "$fuzz_what" >&2
   exit "$fuzz_status"
 fi

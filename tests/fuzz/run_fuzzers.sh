@@ -77,7 +77,14 @@ for seeds in "$HERE"/corpus/*/; do
     "$name" "$verdict" "$SECONDS_PER_TARGET" "${runs:-?}" "${speed:-?}" "${cov:-?}" "${ft:-?}" \
     "${corp:-?}" "${rss:-?}" "$([[ $rc -ne 0 ]] && echo " exit=$rc log=$log")"
   if [[ $rc -ne 0 ]]; then
-    grep -E 'ERROR: |invariant violated|SUMMARY: |Test unit written to' "$log" | head -n 5 | sed 's/^/    /'
+    grep -E 'ERROR: |invariant violated|SUMMARY: |Test unit written to|^ *#[0-9]+ 0x' "$log" |
+      head -n 16 | sed 's/^/    /'
+    # The input itself, so that a failure seen only in a log can be replayed (base64 -d).
+    for input in "$ARTIFACTS/$name"-*; do
+      [[ -f "$input" && $(stat -c %s "$input") -le 8192 ]] || continue
+      echo "    input $(basename "$input") (base64):"
+      base64 -w 100 "$input" | sed 's/^/      /'
+    done
   fi
 done
 exit "$failed"
