@@ -190,8 +190,7 @@ struct BusState {
 // the old one's readers before it takes the writes; the old one is retired, not deleted, until
 // the next renewal, so that what it still has to deliver is repaired, never lost; deleting it
 // frees everything it kept, and its readers see the instances only it wrote NOT_ALIVE_NO_WRITERS.
-// With EXCLUSIVE ownership two writers of one strength would contend for each tool: such a
-// writer is not renewed.
+// With EXCLUSIVE ownership the writers hand over (hand_over) rather than just swap.
 template <typename Msg>
 class FastDdsWriter final : public Writer<Msg> {
  public:
@@ -200,18 +199,21 @@ class FastDdsWriter final : public Writer<Msg> {
       : state_(std::move(state)),
         writer_(writer),
         assert_period_(assert_period),
-        strength_after_warmup_(strength_after_warmup) {
+        strength_after_warmup_(strength_after_warmup),
+        raise_at_(std::chrono::steady_clock::now() + state_->config.ownership_warmup) {
     const dds::DataWriterQos qos = writer_->get_qos();
+    exclusive_ = qos.ownership().kind == dds::EXCLUSIVE_OWNERSHIP_QOS;
     const int max_instances = qos.resource_limits().max_instances;
-    if (max_instances > 0 && qos.ownership().kind == dds::SHARED_OWNERSHIP_QOS) {
+    if (max_instances > 0) {
       // What the two writers keep: at most the tools active and twice this many released.
       renew_after_ =
           std::min<std::uint64_t>(kRenewAfter, static_cast<std::uint64_t>(max_instances) / 4);
     }
-    start_liveliness();
+    liveliness_ = liveliness_of(writer_);
   }
   ~FastDdsWriter() override {
     liveliness_.reset();  // no more assertions before the writer goes
+    incoming_liveliness_.reset();
     if (retired_ != nullptr) delete_writer(retired_);
     delete_writer(writer_);
   }
@@ -225,6 +227,13 @@ class FastDdsWriter final : public Writer<Msg> {
     if (!writer_->write(&sample)) {
       return {core::StatusCode::kIoError, std::string("Fast DDS did not take a sample of ") +
                                               fastdds::TopicTraits<Msg>::kTopic};
+    }
+    // During a hand-over the fresh writer writes the same sample; the current one's is what
+    // readers take until they move to the fresh one.
+    if (incoming_ != nullptr && !incoming_->write(&sample) && !incoming_refused_) {
+      incoming_refused_ = true;
+      state_->logger->warn("{}: the incoming writer refused a sample during its hand-over",
+                           fastdds::TopicTraits<Msg>::kTopic);
     }
     return {};
   }
@@ -268,12 +277,18 @@ class FastDdsWriter final : public Writer<Msg> {
     return status.current_count;
   }
 
-  void start_liveliness() {
-    if (assert_period_.count() > 0) {
-      liveliness_ =
-          std::make_unique<LivelinessTimer>(writer_, assert_period_, strength_after_warmup_,
-                                            state_->config.ownership_warmup, state_->logger);
-    }
+  // A writer's liveliness assertions and, while the bus's warm-up lasts, its raise to the
+  // participant's strength (a writer made during the warm-up is raised when the first one is).
+  std::unique_ptr<LivelinessTimer> liveliness_of(dds::DataWriter* writer,
+                                                 bool may_raise = true) const {
+    if (assert_period_.count() == 0) return nullptr;
+    const auto now = std::chrono::steady_clock::now();
+    const bool raise = may_raise && strength_after_warmup_ > 0 && now < raise_at_;
+    const auto warmup = raise
+                            ? std::chrono::duration_cast<std::chrono::milliseconds>(raise_at_ - now)
+                            : std::chrono::milliseconds(0);
+    return std::make_unique<LivelinessTimer>(
+        writer, assert_period_, raise ? strength_after_warmup_ : 0, warmup, state_->logger);
   }
 
   void delete_writer(dds::DataWriter* writer) {
@@ -304,11 +319,13 @@ class FastDdsWriter final : public Writer<Msg> {
     while (matched(fresh) < readers && std::chrono::steady_clock::now() < deadline) {
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
-    {
+    if (exclusive_) {
+      hand_over(old, fresh, topic);
+    } else {
+      auto liveliness = liveliness_of(fresh);
       const std::lock_guard<std::mutex> lock(mutex_);
-      liveliness_.reset();
+      liveliness_ = std::move(liveliness);
       writer_ = fresh;
-      start_liveliness();
     }
     state_->logger->info("{}: writer renewed after {} tools released", topic, renew_after_);
     // The one retired before writes no more: what it wrote is acknowledged before it goes.
@@ -321,16 +338,61 @@ class FastDdsWriter final : public Writer<Msg> {
     retired_ = old;
   }
 
+  // EXCLUSIVE ownership: a reader takes each tool from its owner, the strongest writer alive,
+  // of equal strengths the older one (the lower GUID). The fresh writer has the old one's
+  // strength, so samples it wrote alone would be dropped for as long as the old one lives. So
+  // for a while both write every sample; then the old one drops to strength 0, and each reader
+  // moves each tool to the strongest writer that has written it: the fresh one for a tool
+  // written meanwhile (one sample may then come twice, which the log store keeps once), another
+  // solver or the fresh one's next sample otherwise. Then the old one writes no more, and its
+  // liveliness, no longer asserted, lapses within the lease.
+  void hand_over(dds::DataWriter* old, dds::DataWriter* fresh, const std::string& topic) {
+    auto fresh_liveliness = liveliness_of(fresh);
+    // The old writer keeps asserting, at the strength it has: a raise still due would undo the
+    // drop below (the fresh writer takes that raise over).
+    auto old_liveliness = liveliness_of(old, false);
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      liveliness_ = std::move(old_liveliness);
+      incoming_ = fresh;
+      incoming_refused_ = false;
+      incoming_liveliness_ = std::move(fresh_liveliness);
+    }
+    // Both write, so that readers know the fresh writer for every tool that is written.
+    std::this_thread::sleep_for(kHandOver / 2);
+    dds::DataWriterQos qos = old->get_qos();
+    qos.ownership_strength().value = 0;
+    if (old->set_qos(qos) != ReturnCode_t::RETCODE_OK) {
+      state_->logger->error("{}: Fast DDS refused to drop the old writer's strength", topic);
+    }
+    // Long enough for the strength update to reach every reader.
+    std::this_thread::sleep_for(kHandOver / 2);
+    std::unique_ptr<LivelinessTimer> retiring;
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      retiring = std::move(liveliness_);
+      liveliness_ = std::move(incoming_liveliness_);
+      writer_ = fresh;
+      incoming_ = nullptr;
+    }
+  }
+
   std::shared_ptr<BusState> state_;
   mutable std::mutex mutex_;  // guards writer_, which renew() replaces
   dds::DataWriter* writer_;
   std::chrono::microseconds assert_period_;
   std::uint32_t strength_after_warmup_;
+  std::chrono::steady_clock::time_point raise_at_;  // the end of the bus's warm-up
+  bool exclusive_ = false;
   std::uint64_t renew_after_ = 0;
   std::uint64_t released_ = 0;
   static constexpr std::uint64_t kRenewAfter = 100;
-  dds::DataWriter* retired_ = nullptr;  // the previous writer, until the next renewal
+  static constexpr std::chrono::milliseconds kHandOver{1000};
+  dds::DataWriter* retired_ = nullptr;   // the previous writer, until the next renewal
+  dds::DataWriter* incoming_ = nullptr;  // the fresh writer during a hand-over
+  bool incoming_refused_ = false;
   std::unique_ptr<LivelinessTimer> liveliness_;
+  std::unique_ptr<LivelinessTimer> incoming_liveliness_;
 };
 
 // Takes every sample on Fast DDS's thread and hands the valid ones to the handler. The mutex
