@@ -18,6 +18,7 @@
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 
 #include "mwd/core/sensor_simulator.hpp"
+#include "mwd/test/flood_writer_profile.hpp"
 #include "mwd/transport/fastdds_bus.hpp"
 #include "rig_fixture.hpp"
 
@@ -25,22 +26,6 @@ namespace mwd::test {
 namespace {
 
 using namespace std::chrono_literals;
-
-// A writer no rig profile has: unlimited instances, KEEP_ALL, so that it floods any number of
-// keys and every sample is either delivered or acknowledged as irrelevant (the count is exact).
-constexpr const char* kFloodProfiles = R"(<?xml version="1.0" encoding="UTF-8" ?>
-<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles"><profiles>
-  <data_writer profile_name="test/raw_sample.flood.writer">
-    <topic>
-      <historyQos><kind>KEEP_ALL</kind></historyQos>
-      <resourceLimitsQos><max_instances>0</max_instances><max_samples_per_instance>0</max_samples_per_instance><max_samples>0</max_samples></resourceLimitsQos>
-    </topic>
-    <qos>
-      <reliability><kind>RELIABLE</kind></reliability>
-      <durability><kind>VOLATILE</kind></durability>
-    </qos>
-  </data_writer>
-</profiles></dds>)";
 
 transport::RawSampleMsg sample_of(const std::string& tool, std::uint64_t sequence) {
   static const core::SimulatedSample s = [] {
@@ -80,7 +65,8 @@ class RigToolsTest : public RigTest {
   static void SetUpTestSuite() {
     // Once per process: Fast DDS refuses a profile name defined twice.
     auto* factory = eprosima::fastdds::dds::DomainParticipantFactory::get_instance();
-    ASSERT_EQ(factory->load_XML_profiles_string(kFloodProfiles, std::strlen(kFloodProfiles)),
+    ASSERT_EQ(factory->load_XML_profiles_string(test::kFloodWriterProfiles,
+                                                std::strlen(test::kFloodWriterProfiles)),
               eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK);
   }
 
@@ -454,7 +440,7 @@ TEST_F(RigToolsTest, a_flood_of_tool_ids_outside_the_allow_list_is_counted_and_l
                         "--health-interval-ms", "200"});
   auto bus = test_bus("rig-tools");
   transport::FastDdsBusConfig flood_config;
-  flood_config.writer_profiles = {{transport::kRawSampleTopic, "test/raw_sample.flood.writer"}};
+  flood_config.writer_profiles = {{transport::kRawSampleTopic, test::kFloodWriterProfileName}};
   auto flood_bus = test_bus("rig-tools-flood", flood_config);
   ASSERT_TRUE(bus && flood_bus);
   watch(*bus);

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "bus_test_support.hpp"
+#include "fastdds_test_bus.hpp"
 #include "mwd/runtime/clock.hpp"
 #include "mwd/transport/fastdds_bus.hpp"
 #include "test_messages.hpp"
@@ -31,12 +32,7 @@ class FastDdsBusTest : public ::testing::Test {
  protected:
   static std::unique_ptr<MessageBus> make_bus(const std::string& name,
                                               FastDdsBusConfig config = {}) {
-    config.domain_id = kTestDomain;
-    config.qos_file = MWD_QOS_TEST_FILE;
-    config.participant_name = name;
-    auto bus = make_fastdds_bus(config);
-    EXPECT_TRUE(bus.ok()) << bus.status().message();
-    return bus.ok() ? std::move(bus).value() : nullptr;
+    return test::make_test_fastdds_bus(kTestDomain, name, std::move(config));
   }
 };
 

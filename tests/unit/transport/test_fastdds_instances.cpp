@@ -23,6 +23,8 @@
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 
 #include "bus_test_support.hpp"
+#include "fastdds_test_bus.hpp"
+#include "mwd/test/flood_writer_profile.hpp"
 #include "mwd/transport/fastdds_bus.hpp"
 #include "test_messages.hpp"
 
@@ -35,27 +37,12 @@ constexpr int kTestDomain = 61;
 constexpr auto kAckTimeout = std::chrono::seconds(20);
 constexpr std::uint64_t kSamplesPerTool = 10;
 
-// A writer no profile of the rig has: unlimited instances, KEEP_ALL, so that it can flood more
-// keys than any reader holds and every sample is delivered or acknowledged as irrelevant.
-constexpr const char* kFloodProfiles = R"(<?xml version="1.0" encoding="UTF-8" ?>
-<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles"><profiles>
-  <data_writer profile_name="test/raw_sample.flood.writer">
-    <topic>
-      <historyQos><kind>KEEP_ALL</kind></historyQos>
-      <resourceLimitsQos><max_instances>0</max_instances><max_samples_per_instance>0</max_samples_per_instance><max_samples>0</max_samples></resourceLimitsQos>
-    </topic>
-    <qos>
-      <reliability><kind>RELIABLE</kind></reliability>
-      <durability><kind>VOLATILE</kind></durability>
-    </qos>
-  </data_writer>
-</profiles></dds>)";
-
 class FastDdsInstancesTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     auto* factory = eprosima::fastdds::dds::DomainParticipantFactory::get_instance();
-    ASSERT_EQ(factory->load_XML_profiles_string(kFloodProfiles, std::strlen(kFloodProfiles)),
+    ASSERT_EQ(factory->load_XML_profiles_string(mwd::test::kFloodWriterProfiles,
+                                                std::strlen(mwd::test::kFloodWriterProfiles)),
               eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK);
     // The buses' file, loaded once per process by name: max_instances reads it before a bus.
     ASSERT_EQ(factory->load_XML_profiles_file(MWD_QOS_TEST_FILE),
@@ -64,12 +51,7 @@ class FastDdsInstancesTest : public ::testing::Test {
 
   static std::unique_ptr<MessageBus> make_bus(const std::string& name,
                                               FastDdsBusConfig config = {}) {
-    config.domain_id = kTestDomain;
-    config.qos_file = MWD_QOS_TEST_FILE;
-    config.participant_name = name;
-    auto bus = make_fastdds_bus(config);
-    EXPECT_TRUE(bus.ok()) << bus.status().message();
-    return bus.ok() ? std::move(bus).value() : nullptr;
+    return test::make_test_fastdds_bus(kTestDomain, name, std::move(config));
   }
 
   // The profile's instance limit, as Fast DDS read it from the file the buses load.
@@ -212,7 +194,7 @@ TEST_F(FastDdsInstancesTest, a_key_filter_keeps_a_flood_of_keys_out_of_the_reade
 
   auto real_bus = make_bus("instances-real");
   FastDdsBusConfig flood_config;
-  flood_config.writer_profiles = {{kRawSampleTopic, "test/raw_sample.flood.writer"}};
+  flood_config.writer_profiles = {{kRawSampleTopic, mwd::test::kFloodWriterProfileName}};
   auto flood_bus = make_bus("instances-flood", flood_config);
   ASSERT_TRUE(real_bus && flood_bus);
   auto real = std::move(real_bus->writer<RawSampleMsg>()).value();
