@@ -12,3 +12,11 @@ mwd_add_unit_test(test_chaos
 target_compile_definitions(test_chaos PRIVATE
   MWD_BIN_DIR="$<TARGET_FILE_DIR:mwd-record>" MWD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_chaos ${MWD_CHAOS_EXECUTABLES})
+
+# The same seeded run over shared memory (the single-host profile every binary has built in):
+# a killed participant's ports are never taken again (docs/RIG.md).
+add_test(NAME ChaosTest.over_shared_memory_sigkill_of_any_service_loses_and_duplicates_nothing
+  COMMAND test_chaos --gtest_filter=ChaosTest.sigkill_of_any_service_loses_and_duplicates_nothing)
+set_tests_properties(ChaosTest.over_shared_memory_sigkill_of_any_service_loses_and_duplicates_nothing
+  PROPERTIES LABELS chaos TIMEOUT 600
+  ENVIRONMENT "MWD_TEST_QOS_FILE=${PROJECT_SOURCE_DIR}/deploy/fastdds/mwd_single_host.xml")

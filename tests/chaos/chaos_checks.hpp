@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <set>
 #include <sstream>
@@ -161,6 +162,13 @@ inline std::set<std::string> mapped_shm_files(pid_t pid) {
 
 // Fast DDS's shared-memory port files of one domain (fastrtps_port<P>, its _el and its
 // semaphore), P in the domain's port range (7400 + 250 * domain, 250 ports).
+// Whether a Fast DDS profiles file gives its participants the shared-memory transport.
+inline bool profile_uses_shared_memory(const std::string& qos_file) {
+  std::ifstream in(qos_file);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return text.find("<type>SHM</type>") != std::string::npos;
+}
+
 inline std::vector<std::string> shm_port_files_of_domain(int domain_id) {
   std::vector<std::string> found;
   const int low = 7400 + 250 * domain_id, high = low + 249;

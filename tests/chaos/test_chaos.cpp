@@ -458,12 +458,23 @@ TEST_F(ChaosTest, sigkill_of_any_service_loses_and_duplicates_nothing) {
   EXPECT_LE(line_stats.rejected_frames, static_cast<std::uint64_t>(killed[kGateway]));
   EXPECT_LE(line_stats.bad_bytes, 7u * static_cast<std::uint64_t>(killed[kGateway]));
 
-  // AND no shared-memory file of the rig is left (over UDP none is ever made)
+  // AND no shared-memory file of the rig is left (over UDP none is ever made); over shared
+  // memory only the port files of killed participants, which no participant takes again
+  // (docs/RIG.md, "A process killed without warning"), and none of their memory segments
   std::vector<std::string> stale = shm_port_files_of_domain(domain_id_);
   for (const auto& file : shm_seen_) {
     if (std::filesystem::exists(file)) stale.push_back(file);
   }
-  EXPECT_TRUE(stale.empty()) << stale.size() << " stale, first " << stale.front();
+  std::vector<std::string> stale_segments;
+  for (const auto& file : stale) {
+    if (file.find("fastrtps_port") == std::string::npos) stale_segments.push_back(file);
+  }
+  if (profile_uses_shared_memory(loopback_qos())) {
+    EXPECT_TRUE(stale_segments.empty())
+        << stale_segments.size() << " stale segments, first " << stale_segments.front();
+  } else {
+    EXPECT_TRUE(stale.empty()) << stale.size() << " stale, first " << stale.front();
+  }
 
   const auto seconds =
       std::chrono::duration_cast<std::chrono::seconds>(std::chrono::steady_clock::now() - started)

@@ -35,7 +35,12 @@ namespace mwd::test {
 inline std::string bin(const std::string& name) {
   return std::string(MWD_BIN_DIR) + "/" + name;
 }
+// The tests' profiles: UDP on 127.0.0.1 only; MWD_TEST_QOS_FILE names others (the chaos driver
+// over shared memory: tests/chaos/run_chaos.sh --qos-file).
 inline std::string loopback_qos() {
+  if (const char* file = std::getenv("MWD_TEST_QOS_FILE"); file != nullptr && *file != '\0') {
+    return file;
+  }
   return std::string(MWD_SOURCE_DIR) + "/deploy/fastdds/mwd_test_loopback.xml";
 }
 

@@ -28,6 +28,7 @@ target_link_libraries(mwd_transport_topics PUBLIC mwd::messages PRIVATE mwd::idl
 
 add_library(mwd_transport_fastdds
   source/fastdds_bus.cpp
+  source/shared_memory_ports.cpp
   source/fastdds_security.cpp
   source/security_check.cpp
 )

@@ -30,6 +30,7 @@
 #include "mwd/transport/fastdds_security.hpp"
 #include "mwd/transport/fastdds_topics.hpp"
 #include "mwd/transport/idl_convert.hpp"
+#include "shared_memory_ports.hpp"
 
 namespace mwd::transport {
 namespace {
@@ -728,6 +729,19 @@ core::Result<std::unique_ptr<MessageBus>> make_fastdds_bus(const FastDdsBusConfi
   }
   qos.name(config.participant_name);
   if (auto status = add_security(config, qos); !status.ok()) return status;
+  if (qos.wire_protocol().participant_id < 0 && fastdds::uses_shared_memory(qos)) {
+    // Never a port a participant killed before may have left mapped (shared_memory_ports.hpp).
+    const auto id = fastdds::unused_shared_memory_participant_id(
+        qos, static_cast<std::uint32_t>(config.domain_id));
+    if (id) {
+      qos.wire_protocol().participant_id = *id;
+    } else {
+      state->logger->warn(
+          "every shared-memory port of domain {} has been used since the last "
+          "reboot: Fast DDS picks one, which may be a killed participant's",
+          config.domain_id);
+    }
+  }
   state->participant =
       state->factory->create_participant(static_cast<dds::DomainId_t>(config.domain_id), qos);
   if (state->participant == nullptr) {
