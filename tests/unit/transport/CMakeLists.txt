@@ -31,6 +31,12 @@ mwd_add_unit_test(test_fastdds_instances
   SOURCES test_fastdds_instances.cpp asan_options.cpp
   LIBS mwd::transport_fastdds fastrtps
   LABEL integration TIMEOUT 120)
+# The participant id on shared memory (the backend's own source: not part of its interface).
+mwd_add_unit_test(test_shared_memory_ports
+  SOURCES test_shared_memory_ports.cpp
+  LIBS mwd::transport_fastdds fastrtps)
+target_include_directories(test_shared_memory_ports PRIVATE
+  ${PROJECT_SOURCE_DIR}/services/lib/transport/fastdds/source)
 mwd_add_unit_test(test_fastdds_bus_builtin
   SOURCES test_fastdds_bus_builtin.cpp asan_options.cpp
   LIBS mwd::transport_fastdds
