@@ -11,6 +11,7 @@ target_link_libraries(mwd-bare-relay PRIVATE mwd::idl mwd::service_bus
 
 add_library(mwd_latency_support STATIC
   child_process.cpp
+  udp_counters.cpp
   latency_stats.cpp
   tool_simulator.cpp
 )

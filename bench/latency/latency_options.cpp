@@ -2,8 +2,10 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include <spdlog/fmt/fmt.h>
 
@@ -24,7 +26,7 @@ Status read_config_file(const std::string& path, Options& o) {
           *root,
           {"log_level", "bus", "tools", "seconds", "rate_hz", "phase", "bin_dir", "baud",
            "drain_ms", "warmup_timeout_s", "acquisition_seconds", "service_log_level", "json",
-           "csv_dir", "work_dir", "keep_work_dir", "compare_plain"},
+           "csv_dir", "work_dir", "keep_work_dir", "compare_plain", "launchers"},
           path);
       !s.ok()) {
     return s;
@@ -44,7 +46,8 @@ Status read_config_file(const std::string& path, Options& o) {
         mwd::runtime::read_optional(*root, "json", o.json_path, path),
         mwd::runtime::read_optional(*root, "work_dir", o.work_dir, path),
         mwd::runtime::read_optional(*root, "keep_work_dir", o.keep_work_dir, path),
-        mwd::runtime::read_optional(*root, "compare_plain", o.compare_plain, path)}) {
+        mwd::runtime::read_optional(*root, "compare_plain", o.compare_plain, path),
+        mwd::runtime::read_optional(*root, "launchers", o.launchers, path)}) {
     if (!s.ok()) return s;
   }
   if ((*root)["bus"]) {
@@ -54,6 +57,23 @@ Status read_config_file(const std::string& path, Options& o) {
     o.domain_given = o.domain_given || static_cast<bool>((*root)["bus"]["domain_id"]);
   }
   return {};
+}
+
+Status add_launcher(const std::string& spec, Options& o) {
+  const auto equals = spec.find('=');
+  if (equals == std::string::npos) {
+    return {StatusCode::kInvalidArgument,
+            "launcher: SERVICE=COMMAND (e.g. mwd-solver=\"netns.sh exec NS\"), not '" + spec + "'"};
+  }
+  o.launchers[spec.substr(0, equals)] = spec.substr(equals + 1);
+  return {};
+}
+
+std::vector<std::string> launcher_words(const std::string& command) {
+  std::istringstream text(command);
+  std::vector<std::string> words;
+  for (std::string word; text >> word;) words.push_back(word);
+  return words;
 }
 
 Status validate(Options& o, int runs) {
@@ -79,6 +99,17 @@ Status validate(Options& o, int runs) {
   }
   if (!(o.acquisition_seconds >= 0.0)) {
     return {StatusCode::kInvalidArgument, "acquisition_seconds: must be >= 0"};
+  }
+  for (const auto& [service, command] : o.launchers) {
+    const auto& known = service_names();
+    if (std::find(known.begin(), known.end(), service) == known.end()) {
+      return {StatusCode::kInvalidArgument,
+              "launcher: no service '" + service +
+                  "' (mwd-solver, mwd-gateway, mwd-bare-relay or mwd-acquisition)"};
+    }
+    if (launcher_words(command).empty()) {
+      return {StatusCode::kInvalidArgument, "launcher: an empty command for " + service};
+    }
   }
   const mwd::transport::FastDdsBusConfig defaults;
   if (o.bus.participant_profile != defaults.participant_profile || !o.bus.writer_profiles.empty() ||

@@ -6,6 +6,7 @@
 // unknown key or a value of the wrong type; validate fails (kInvalidArgument, kIoError for an
 // unreadable profiles file) naming the setting out of range.
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,13 @@
 namespace mwd::bench {
 
 inline constexpr const char* kTool = "mwd-pipeline-latency";
+
+// The services this tool starts: the only names a launcher can be given for.
+inline const std::vector<std::string>& service_names() {
+  static const std::vector<std::string> names{"mwd-solver", "mwd-gateway", "mwd-bare-relay",
+                                              "mwd-acquisition"};
+  return names;
+}
 
 struct Options {
   std::vector<int> tools{1, 10, 100};
@@ -33,9 +41,20 @@ struct Options {
   bool keep_work_dir = false;
   bool compare_plain = false;  // with bus.security_dir: every run plain too, side by side
   std::string log_level = "info";
+  // Service name -> the command words put before its own (e.g. "netns.sh exec NS", to run it
+  // on another host). The command must end by exec'ing the service, so that the child's pid is
+  // the service's (its CPU, memory and SIGTERM); words are split at blanks, with no quoting.
+  std::map<std::string, std::string> launchers;
   mwd::transport::FastDdsBusConfig bus;
   bool domain_given = false;
 };
+
+// Adds "SERVICE=COMMAND" (the --launcher flag) to o.launchers; fails (kInvalidArgument) without
+// the '=' (validate checks the name and the command).
+core::Status add_launcher(const std::string& spec, Options& o);
+
+// A launcher's words, split at blanks.
+std::vector<std::string> launcher_words(const std::string& command);
 
 core::Status read_config_file(const std::string& path, Options& o);
 

@@ -64,6 +64,15 @@ std::string cpu_text(const RunResult& run) {
   return text;
 }
 
+std::string udp_text(const RunResult& run) {
+  std::string text;
+  for (const auto& [label, c] : run.udp) {
+    text += fmt::format("\n      {:<48} in {:>8} out {:>8} rcvbuf drops {:>6} sndbuf {:>4}", label,
+                        c.in_datagrams, c.out_datagrams, c.rcvbuf_errors, c.sndbuf_errors);
+  }
+  return text;
+}
+
 }  // namespace
 
 std::string load_average() {
@@ -86,6 +95,13 @@ void print_report(const Context& ctx, const std::vector<RunResult>& runs,
       kTool, MWD_VERSION, o.rate_hz, o.seconds, o.phase, profile_description(o), o.baud,
       mwd::serial::framing_name(line), mwd::serial::legacy_frame_seconds(line) * 1e6,
       std::thread::hardware_concurrency(), load_before, load_after);
+  if (!o.launchers.empty()) {
+    std::cout << "started through launchers:\n";
+    for (const auto& [service, command] : o.launchers) {
+      std::cout << fmt::format("  {:<16} {}\n", service, command);
+    }
+    std::cout << "\n";
+  }
   std::cout << fmt::format(
       "{:>5}  {:<11} {:<7} {:>9} {:>7} {:>9} {:>5} {:>4} {:>9} {:>9} {:>9} {:>9} {:>10} {:>6}\n",
       "tools", "path", "bus", "published", "refused", "received", "lost", "dup", "p50 us", "p99 us",
@@ -127,6 +143,12 @@ void print_report(const Context& ctx, const std::vector<RunResult>& runs,
     std::cout << fmt::format("  {:>3} tools {:<5} {:<7} first answer {:>7.0f} ms; CPU: {}\n",
                              run.tools, path_name(run.path), bus_name(run), run.first_answer_ms,
                              cpu_text(run));
+  }
+  std::cout << "\nUDP per network namespace (one per host; the processes in it), from the window's "
+               "start to the end of the drain:\n";
+  for (const RunResult& run : runs) {
+    std::cout << fmt::format("  {:>3} tools {:<5} {:<7}{}\n", run.tools, path_name(run.path),
+                             bus_name(run), udp_text(run));
   }
   bool compared = false;
   for (const RunResult& run : runs) {
@@ -194,10 +216,10 @@ nlohmann::json report_json(const Context& ctx, const std::vector<RunResult>& run
   json["tool"] = kTool;
   json["version"] = MWD_VERSION;
   json["settings"] = {
-      {"rate_hz", o.rate_hz},  {"seconds", o.seconds},
-      {"phase", o.phase},      {"profiles", profile_description(o)},
-      {"baud", o.baud},        {"frame_time_us", mwd::serial::legacy_frame_seconds(line) * 1e6},
-      {"drain_ms", o.drain_ms}};
+      {"rate_hz", o.rate_hz},   {"seconds", o.seconds},
+      {"phase", o.phase},       {"profiles", profile_description(o)},
+      {"baud", o.baud},         {"frame_time_us", mwd::serial::legacy_frame_seconds(line) * 1e6},
+      {"drain_ms", o.drain_ms}, {"launchers", o.launchers}};
   json["host"] = {{"cores", std::thread::hardware_concurrency()},
                   {"load_average_before", load_before},
                   {"load_average_after", load_after}};
@@ -234,6 +256,14 @@ nlohmann::json report_json(const Context& ctx, const std::vector<RunResult>& run
       memory[name] = {{"vm_rss_kib", m.rss_kib}, {"vm_hwm_kib", m.hwm_kib}};
     }
     entry["memory"] = memory;
+    nlohmann::json udp = nlohmann::json::object();
+    for (const auto& [label, c] : run.udp) {
+      udp[label] = {{"in_datagrams", c.in_datagrams},
+                    {"out_datagrams", c.out_datagrams},
+                    {"rcvbuf_errors", c.rcvbuf_errors},
+                    {"sndbuf_errors", c.sndbuf_errors}};
+    }
+    entry["udp"] = udp;
     entry["service_summaries"] = run.shutdown_lines;
     json["runs"].push_back(entry);
   }

@@ -200,6 +200,9 @@ core::Result<RunResult> run_path(const Context& ctx, PathKind path, int tools, i
   ledger = std::make_unique<SampleLedger>(tool_ids, first, ticks);
   timeline.start_window(first);
   ledger_ptr.store(ledger.get(), std::memory_order_release);
+  std::map<std::string, pid_t> processes = services.pids();
+  processes[kTool] = ::getpid();
+  const auto udp_at_start = mwd::bench::udp_by_namespace(processes);
   const std::map<std::string, double> cpu_at_start = services.cpu_seconds();
   const auto own_cpu_at_start = mwd::bench::read_process_cpu_seconds(::getpid());
   const std::int64_t window_start_ns = monotonic_ns();
@@ -253,6 +256,7 @@ core::Result<RunResult> run_path(const Context& ctx, PathKind path, int tools, i
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   if (auto s = services.check_alive(); !s.ok()) return s;
+  result.udp = mwd::bench::udp_difference(mwd::bench::udp_by_namespace(processes), udp_at_start);
   result.memory = services.memory();
   if (auto own = mwd::bench::read_process_memory(::getpid()); own.ok()) {
     result.memory[kTool] = *own;

@@ -21,6 +21,7 @@
 #include "latency_stats.hpp"
 #include "mwd/core/status.hpp"
 #include "mwd/runtime/shutdown.hpp"
+#include "udp_counters.hpp"
 
 namespace mwd::bench {
 
@@ -49,6 +50,9 @@ struct RunResult {
   // CPU used over the measured window, in % of one core, per process (this tool's own too).
   std::map<std::string, double> cpu_percent;
   std::map<std::string, std::string> shutdown_lines;  // each service's last summary line
+  // UDP counted by the kernel from the window's start to the end of the drain, per network
+  // namespace (one per host; labelled by the processes in it).
+  std::map<std::string, UdpCounters> udp;
 };
 
 struct AcquisitionResult {

@@ -25,7 +25,12 @@ std::string last_line_with(const std::string& log, const std::string& marker) {
 }  // namespace
 
 Status Services::start(const Context& ctx, const std::string& name, std::vector<std::string> args) {
-  std::vector<std::string> argv{ctx.bin_dir + "/" + name};
+  std::vector<std::string> argv;
+  if (const auto launcher = ctx.options.launchers.find(name);
+      launcher != ctx.options.launchers.end()) {
+    argv = launcher_words(launcher->second);
+  }
+  argv.push_back(ctx.bin_dir + "/" + name);
   argv.insert(argv.end(), args.begin(), args.end());
   argv.insert(argv.end(), {"--log-level", ctx.options.service_log_level});
   if (!ctx.options.bus.security_dir.empty()) {  // each service as its own identity
@@ -67,6 +72,12 @@ std::map<std::string, ProcessMemory> Services::memory() const {
     if (read.ok()) memory[child->name()] = *read;
   }
   return memory;
+}
+
+std::map<std::string, pid_t> Services::pids() const {
+  std::map<std::string, pid_t> pids;
+  for (const auto& child : children_) pids[child->name()] = child->pid();
+  return pids;
 }
 
 std::map<std::string, double> Services::cpu_seconds() const {

@@ -30,6 +30,9 @@ class Services {
 
   std::map<std::string, ProcessMemory> memory() const;
 
+  // Each child's pid, by name.
+  std::map<std::string, pid_t> pids() const;
+
   // CPU seconds each child has used so far.
   std::map<std::string, double> cpu_seconds() const;
 

@@ -39,6 +39,7 @@
 namespace {
 
 using mwd::bench::AcquisitionResult;
+using mwd::bench::add_launcher;
 using mwd::bench::Context;
 using mwd::bench::kTool;
 using mwd::bench::load_average;
@@ -114,6 +115,13 @@ int main(int argc, char** argv) {
   app.add_flag("--compare-plain", flags.compare_plain,
                "with --security-dir: run every tool count and path plain too, each plain run "
                "just before its secured one, and report them side by side");
+  std::vector<std::string> launcher_flags;
+  app.add_option(
+      "--launcher", launcher_flags,
+      "SERVICE=COMMAND: start SERVICE (mwd-solver, mwd-gateway, mwd-bare-relay, "
+      "mwd-acquisition) through COMMAND's words, split at blanks, e.g. "
+      "'mwd-solver=tests/hosts/netns.sh exec NS' to run it on another host; COMMAND must "
+      "exec the service (same pid). Repeatable (bench/latency/across-hosts.sh uses it)");
   mwd::service::add_bus_options(app, flags.bus);
   if (auto code = service_app.parse(argc, argv)) return *code;
 
@@ -139,6 +147,9 @@ int main(int argc, char** argv) {
   if (given("--work-dir")) o.work_dir = flags.work_dir;
   if (given("--keep-work-dir")) o.keep_work_dir = true;
   if (given("--compare-plain")) o.compare_plain = true;
+  for (const std::string& spec : launcher_flags) {
+    if (auto s = add_launcher(spec, o); !s.ok()) return fail(kExitBadConfig, s.message());
+  }
   if (given("--domain-id")) {
     o.bus.domain_id = flags.bus.domain_id;
     o.domain_given = true;
@@ -159,7 +170,7 @@ int main(int argc, char** argv) {
   ctx.logger = *logger;
   ctx.shutdown = &service_app.shutdown();
   ctx.bin_dir = o.bin_dir.empty() ? own_directory() : o.bin_dir;
-  for (const char* name : {"mwd-solver", "mwd-gateway", "mwd-bare-relay", "mwd-acquisition"}) {
+  for (const std::string& name : mwd::bench::service_names()) {
     const std::string exe = ctx.bin_dir + "/" + name;
     if (::access(exe.c_str(), X_OK) != 0) {
       return fail(kExitFailure, "cannot execute " + exe + ": " + std::strerror(errno) +
