@@ -21,6 +21,7 @@
 #                                     drop PERCENT % (0-100) of the frames on the host's link, each
 #                                     way, at random (nftables numgen random; 0 removes the rules)
 #   netns.sh dropped OWNER_PID HOST   print how many frames the loss rules dropped so far
+#   netns.sh shaped OWNER_PID HOST    print how many frames the rate limit (shape) dropped so far
 #   netns.sh check                    exit 1 with the reason if namespaces cannot be made here
 #
 # Namespaces are named mwdh-OWNER_PID-HOST (the bridge: mwdh-OWNER_PID-br), so parallel runs do
@@ -176,7 +177,20 @@ dropped() {
   echo "$total"
 }
 
-[[ $# -ge 1 ]] || die "usage: netns.sh up|down|reap|exec|link|shape|loss|dropped|check ... (see the header)"
+shaped() {
+  [[ $# -eq 2 && "$1" =~ ^[0-9]+$ ]] || die "usage: netns.sh shaped OWNER_PID HOST"
+  local total=0 n
+  # tc -s: " Sent 1234 bytes 56 pkt (dropped 7, overlimits 8 requeues 0)", one per token bucket.
+  for n in $(ip netns exec "$PREFIX-$1-$2" tc -s qdisc show dev eth0 2>/dev/null |
+             sed -nE 's/.*\(dropped ([0-9]+),.*/\1/p') \
+           $(ip netns exec "$PREFIX-$1-br" tc -s qdisc show dev "to-$2" 2>/dev/null |
+             sed -nE 's/.*\(dropped ([0-9]+),.*/\1/p'); do
+    total=$((total + n))
+  done
+  echo "$total"
+}
+
+[[ $# -ge 1 ]] || die "usage: netns.sh up|down|reap|exec|link|shape|loss|dropped|shaped|check ... (see the header)"
 command="$1"
 shift
 case "$command" in
@@ -188,6 +202,7 @@ case "$command" in
   shape) shape "$@" ;;
   loss) loss "$@" ;;
   dropped) dropped "$@" ;;
+  shaped) shaped "$@" ;;
   check) check ;;
   *) die "unknown command '$command'" ;;
 esac
