@@ -1,7 +1,8 @@
 # The pipeline latency tool: publishes raw samples like the acquisition service, runs the real
 # mwd-solver and mwd-gateway as child processes, and measures publish -> attitude and publish ->
 # serial frame, beside a bare Fast DDS relay (mwd-bare-relay) of the same message size.
-# A benchmark, not a test: no ctest entry (docs/BENCHMARKS.md says how to run it).
+# A benchmark, not a test (docs/BENCHMARKS.md says how to run it); its smoke run across hosts,
+# bench/latency/across-hosts.sh for one tool, is the hosts test test_hosts_bench.
 
 # The bare relay: raw sample in, an attitude of the solver's size out, with Fast DDS directly
 # and the generated types (no conversion, no solving): the floor the rig is compared with.
