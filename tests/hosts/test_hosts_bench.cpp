@@ -74,6 +74,7 @@ TEST_F(HostsBenchTest, one_tool_across_three_hosts_reaches_the_rig_and_the_relay
 }
 
 TEST_F(HostsBenchTest, a_bad_flag_exits_2_with_the_reason) {
+  // GIVEN each bad flag of the script WHEN it runs THEN it exits 2 saying why
   for (const std::vector<std::string>& args : {std::vector<std::string>{"--loss", "101"},
                                                {"--shape", "fast"},
                                                {"--discovery", "ring"},
@@ -84,6 +85,13 @@ TEST_F(HostsBenchTest, a_bad_flag_exits_2_with_the_reason) {
     const ProcessResult r = run_process(argv);
     EXPECT_EQ(r.exit_code, 2) << args[0] << " " << args[1] << ": " << r.err;
     EXPECT_NE(r.err.find("ERROR: "), std::string::npos) << r.err;
+  }
+  // AND the latency tool's own --launcher is checked before anything starts
+  for (const char* spec : {"mwd-solver", "mwd-recorder=true", "mwd-solver= "}) {
+    const ProcessResult r =
+        run_process({std::string(MWD_BIN_DIR) + "/mwd-pipeline-latency", "--launcher", spec});
+    EXPECT_EQ(r.exit_code, 2) << spec << ": " << r.err;
+    EXPECT_NE(r.err.find("launcher: "), std::string::npos) << spec << ": " << r.err;
   }
 }
 
