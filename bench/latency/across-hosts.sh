@@ -66,6 +66,8 @@ tool="$bin_dir/mwd-pipeline-latency"
 [[ -x "$tool" ]] || bad "cannot execute $tool (build it, or pass --bin-dir)"
 bin_dir="$(cd "$bin_dir" && pwd)"
 tool="$bin_dir/mwd-pipeline-latency"
+# The tool splits a launcher's words at blanks, with no quoting.
+[[ "$NETNS" != *[[:space:]]* ]] || die "the checkout's path has a blank in it: $SOURCE"
 
 work="$(mktemp -d -t mwd-across-hosts.XXXXXX)"
 tool_pid=""
