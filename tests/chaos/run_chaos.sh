@@ -5,7 +5,7 @@
 #
 # Usage: tests/chaos/run_chaos.sh [--kills N | --minutes M] [--seed N] [--tools N]
 #                                  [--services LIST] [--max-outage-ms MS] [--sample-s S]
-#                                  [--build-dir DIR]
+#                                  [--qos-file FILE] [--build-dir DIR]
 #   --kills N           kills in the run (default 60; the ctest case runs 12)
 #   --minutes M         kill for M minutes instead, however many kills that makes (a soak;
 #                       tests/chaos/run_soak.sh); the services never killed must not grow
@@ -18,6 +18,8 @@
 #                       acquisition,solver,gateway,recorder,rig-depth)
 #   --max-outage-ms MS  outages drawn from 0 to MS (default 3000; beyond the guarantee of
 #                       docs/RIG.md the run fails and names the lost ranges)
+#   --qos-file FILE     the rig's Fast DDS profiles (default deploy/fastdds/mwd_test_loopback.xml,
+#                       UDP; deploy/fastdds/mwd_single_host.xml: shared memory)
 #   --build-dir D       the configured build directory (default build); builds test_chaos in it
 #
 # The last line printed is the run's figures; exit status 0 when every invariant held. A failed
@@ -33,6 +35,7 @@ max_outage_ms=3000
 minutes=0
 sample_s=30
 resources=
+qos_file=
 build_dir=build
 
 die() { printf 'run_chaos.sh: %s\n' "$*" >&2; exit 2; }
@@ -48,8 +51,9 @@ while [[ $# -gt 0 ]]; do
     --tools) number "$1" "${2-}"; tools="$2"; shift 2 ;;
     --services) [[ -n "${2-}" ]] || die "--services needs a list"; services="$2"; shift 2 ;;
     --max-outage-ms) number "$1" "${2-}"; max_outage_ms="$2"; shift 2 ;;
+    --qos-file) [[ -f "${2-}" ]] || die "--qos-file needs a profiles file, not '${2-}'"; qos_file="$(realpath "$2")"; shift 2 ;;
     --build-dir) [[ -n "${2-}" ]] || die "--build-dir needs a directory"; build_dir="$2"; shift 2 ;;
-    -h|--help) sed -n '2,26p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,27p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) die "unknown argument '$1' (see --help)" ;;
   esac
 done
@@ -62,5 +66,6 @@ cmake --build "$build_dir" --target test_chaos
 MWD_CHAOS_KILLS="$kills" MWD_CHAOS_SEED="$seed" MWD_CHAOS_TOOLS="$tools" \
   MWD_CHAOS_SERVICES="$services" MWD_CHAOS_MAX_OUTAGE_MS="$max_outage_ms" \
   MWD_CHAOS_MINUTES="$minutes" MWD_CHAOS_SAMPLE_S="$sample_s" MWD_CHAOS_RESOURCES="$resources" \
+  MWD_TEST_QOS_FILE="$qos_file" \
   "$build_dir/tests/test_chaos" --gtest_color=no \
   --gtest_filter=ChaosTest.sigkill_of_any_service_loses_and_duplicates_nothing
