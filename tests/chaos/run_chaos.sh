@@ -53,7 +53,7 @@ while [[ $# -gt 0 ]]; do
     --max-outage-ms) number "$1" "${2-}"; max_outage_ms="$2"; shift 2 ;;
     --qos-file) [[ -f "${2-}" ]] || die "--qos-file needs a profiles file, not '${2-}'"; qos_file="$(realpath "$2")"; shift 2 ;;
     --build-dir) [[ -n "${2-}" ]] || die "--build-dir needs a directory"; build_dir="$2"; shift 2 ;;
-    -h|--help) sed -n '2,25p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,26p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) die "unknown argument '$1' (see --help)" ;;
   esac
 done
