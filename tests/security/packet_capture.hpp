@@ -146,4 +146,14 @@ inline std::string bytes_of(double value) {
   return bytes;
 }
 
+// Whether a value's eight bytes say it and nothing else: a round value such as 30.0 is
+// 00 00 00 00 00 00 3E 40, which a protocol's own fields (a zero word beside a small number)
+// make too, so finding it proves nothing.
+inline bool distinctive(double value) {
+  const std::string bytes = bytes_of(value);
+  std::size_t zeros = 0;
+  for (const char byte : bytes) zeros += byte == '\0' ? 1 : 0;
+  return zeros <= 2;
+}
+
 }  // namespace mwd::test

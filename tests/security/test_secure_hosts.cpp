@@ -83,7 +83,7 @@ class SecureHostsTest : public HostsRigTest {
     for (const auto& row : *rows) {
       for (double value : {row.attitude.inclination_deg, row.attitude.azimuth_magnetic_deg,
                            row.attitude.toolface_deg}) {
-        seen.with_attitude_value += capture.count(bytes_of(value));
+        if (distinctive(value)) seen.with_attitude_value += capture.count(bytes_of(value));
       }
     }
     if (seen.logged < 50) seen.error = "gateway: " + gateway.err() + "\nsolver: " + solver.err();

@@ -315,7 +315,7 @@ class CaptureTest : public SecureRigTest {
     for (const auto& row : *rows) {
       for (double value : {row.attitude.inclination_deg, row.attitude.azimuth_magnetic_deg,
                            row.attitude.toolface_deg}) {
-        seen.with_attitude_value += capture.count(bytes_of(value));
+        if (distinctive(value)) seen.with_attitude_value += capture.count(bytes_of(value));
       }
     }
     return seen;
