@@ -339,7 +339,8 @@ std::string GatewayService::stats_text() const {
          " log_written=" + std::to_string(log.written) +
          " log_write_errors=" + std::to_string(log.write_errors) +
          " log_pending=" + std::to_string(log.pending) + " log_shed=" + std::to_string(log.shed) +
-         " log_shed_ranges=" + (shed.empty() ? "none" : shed);
+         " log_shed_ranges=" + (shed.empty() ? "none" : shed) +
+         " log_shed_ranges_forgotten=" + std::to_string(log.shed_ranges_forgotten);
 }
 
 std::string GatewayService::gaps_text() const {

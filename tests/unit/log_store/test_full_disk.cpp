@@ -340,6 +340,46 @@ TEST_F(LogWriterFullDisk, a_full_backlog_sheds_the_oldest_attitudes_and_exactly_
   EXPECT_EQ(integrity(path), "ok");
 }
 
+TEST_F(LogWriterFullDisk, a_backlog_full_for_long_keeps_the_newest_shed_ranges_and_counts_all) {
+  // GIVEN a writer with a backlog of 10 attitudes on a full disk
+  SmallFs fs(kFsBytes);
+  ASSERT_TRUE(fs.ok()) << fs.error();
+  LogWriterConfig config;
+  config.batch_size = 10;
+  config.max_backlog = 10;
+  config.retry_backoff = 10ms;
+  config.max_retry_backoff = 50ms;
+  LogWriter writer(open_or_fail(fs.file("log.db")), config, logger_);
+  fs.fill();
+  // WHEN more attitudes come than the backlog holds, every other sequence (so that each shed
+  // one is a range of its own, as when batches are written between sheds)
+  constexpr std::uint64_t kCount = LogWriter::kShedRangesKept + 500 + 10;
+  for (std::uint64_t n = 0; n < kCount; ++n) {
+    writer.enqueue(make_attitude("tool-1", 2 * n, static_cast<std::int64_t>(n) * 10'000'000));
+  }
+  // THEN every shed attitude is counted, the newest kShedRangesKept ranges are kept, one each,
+  // and the older ones are counted as forgotten
+  const LogWriterStats stats = writer.stats();
+  EXPECT_EQ(stats.shed + stats.pending + stats.written, kCount);
+  const auto shed = writer.shed_ranges();
+  ASSERT_EQ(shed.count("tool-1"), 1u);
+  const auto& gaps = shed.at("tool-1").gaps;
+  ASSERT_EQ(gaps.size(), LogWriter::kShedRangesKept);
+  EXPECT_EQ(stats.shed_ranges_forgotten, stats.shed - LogWriter::kShedRangesKept);
+  // Shed oldest first: the kept ranges are the last ones shed, one sequence each, in order,
+  // none missing between them; the newest is at most the last that came.
+  for (std::size_t i = 0; i < gaps.size(); ++i) {
+    ASSERT_EQ(gaps[i].first, gaps[i].last) << i;
+    if (i > 0) {
+      ASSERT_EQ(gaps[i].first, gaps[i - 1].first + 2) << i;
+    }
+  }
+  EXPECT_LE(gaps.back().last, 2 * (kCount - 1));
+  // The forgotten ones are the oldest: at least that many sequences came before the first kept.
+  EXPECT_GE(gaps.front().first, 2 * stats.shed_ranges_forgotten);
+  fs.free_space();
+}
+
 TEST_F(LogWriterFullDisk, a_store_that_cannot_be_opened_on_a_full_disk_is_opened_once_freed) {
   // GIVEN a disk full before the store exists, and a writer that opens the store itself
   SmallFs fs(kFsBytes);

@@ -99,6 +99,12 @@ void LogWriter::shed_oldest() {
   } else {
     track.gaps.push_back(
         {oldest.sequence, oldest.sequence, oldest.t_sample_ns, oldest.t_sample_ns, 0});
+    // Ranges split when batches are written between sheds (a slow disk at the cap): the newest
+    // are kept, so a backlog full for days holds kilobytes, not one range per batch.
+    if (track.gaps.size() > kShedRangesKept) {
+      track.gaps.erase(track.gaps.begin());
+      ++shed_ranges_forgotten_;
+    }
   }
   track.last_sequence = oldest.sequence;
   track.last_t_sample_ns = oldest.t_sample_ns;
@@ -175,7 +181,12 @@ void LogWriter::take_gaps() {
 
 LogWriterStats LogWriter::stats() const {
   std::lock_guard<std::mutex> lock(mutex_);
-  return {enqueued_, written_, write_errors_, shed_, enqueued_ - written_ - shed_};
+  return {enqueued_,
+          written_,
+          write_errors_,
+          shed_,
+          enqueued_ - written_ - shed_,
+          shed_ranges_forgotten_};
 }
 
 void LogWriter::flush() {

@@ -56,6 +56,9 @@ struct LogWriterStats {
   std::uint64_t write_errors = 0;  // failed write (or deferred open) attempts, each retried
   std::uint64_t shed = 0;          // attitudes dropped, oldest first, over max_backlog
   std::uint64_t pending = 0;       // enqueued - written - shed
+  // Shed ranges no longer kept in shed_ranges() (beyond kShedRangesKept of a tool; the log
+  // store's gap table still has every one).
+  std::uint64_t shed_ranges_forgotten = 0;
 };
 
 class LogWriter {
@@ -87,8 +90,9 @@ class LogWriter {
   // shrinks or goes is also logged: a warning when sequences go missing, info when filled).
   std::map<std::string, messages::SequenceTrack> sequence_gaps() const;
   // What was shed, per tool: the ranges of sequences as they were taken out of the backlog
-  // (in each track's gaps; first and last only).
+  // (in each track's gaps; first and last only), the newest kShedRangesKept of each tool.
   std::map<std::string, messages::SequenceTrack> shed_ranges() const;
+  static constexpr std::size_t kShedRangesKept = 1000;
 
   // Waits until everything enqueued before the call is written (however long that takes).
   void flush();
@@ -137,6 +141,7 @@ class LogWriter {
   std::uint64_t flush_target_ = 0;  // a flush() waits until written_ + shed_ reaches it
   std::map<std::string, messages::SequenceTrack> gaps_;  // tools with gaps only
   std::map<std::string, messages::SequenceTrack> shed_ranges_;
+  std::uint64_t shed_ranges_forgotten_ = 0;
   bool stop_ = false;
   // Touched by the writer thread only.
   std::chrono::steady_clock::time_point last_error_log_{};
