@@ -351,21 +351,36 @@ TEST_F(LogWriterFullDisk, a_backlog_full_for_long_keeps_the_newest_shed_ranges_a
   config.max_retry_backoff = 50ms;
   LogWriter writer(open_or_fail(fs.file("log.db")), config, logger_);
   fs.fill();
+  // (attitudes of another tool until a write has failed: SQLite may still have room in its
+  // files; from then the writer retries that batch and writes nothing else)
+  std::uint64_t filler = 0;
+  ASSERT_TRUE(eventually(
+      [&] {
+        writer.enqueue(make_attitude("filler", filler++, 0));
+        return writer.stats().write_errors > 0;
+      },
+      20s, 1ms));
+  const std::uint64_t written_before = writer.stats().written;
   // WHEN more attitudes come than the backlog holds, every other sequence (so that each shed
   // one is a range of its own, as when batches are written between sheds)
   constexpr std::uint64_t kCount = LogWriter::kShedRangesKept + 500 + 10;
-  for (std::uint64_t n = 0; n < kCount; ++n) {
+  for (std::uint64_t n = 1; n < kCount; ++n) {
     writer.enqueue(make_attitude("tool-1", 2 * n, static_cast<std::int64_t>(n) * 10'000'000));
   }
   // THEN every shed attitude is counted, the newest kShedRangesKept ranges are kept, one each,
   // and the older ones are counted as forgotten
   const LogWriterStats stats = writer.stats();
-  EXPECT_EQ(stats.shed + stats.pending + stats.written, kCount);
+  EXPECT_EQ(stats.written, written_before);
+  EXPECT_EQ(stats.written + stats.shed + stats.pending, filler + kCount - 1);
   const auto shed = writer.shed_ranges();
+  std::uint64_t filler_shed = 0;
+  if (shed.count("filler") != 0) {
+    for (const SequenceGap& g : shed.at("filler").gaps) filler_shed += g.size();
+  }
   ASSERT_EQ(shed.count("tool-1"), 1u);
   const auto& gaps = shed.at("tool-1").gaps;
   ASSERT_EQ(gaps.size(), LogWriter::kShedRangesKept);
-  EXPECT_EQ(stats.shed_ranges_forgotten, stats.shed - LogWriter::kShedRangesKept);
+  EXPECT_EQ(stats.shed_ranges_forgotten, stats.shed - filler_shed - LogWriter::kShedRangesKept);
   // Shed oldest first: the kept ranges are the last ones shed, one sequence each, in order,
   // none missing between them; the newest is at most the last that came.
   for (std::size_t i = 0; i < gaps.size(); ++i) {
@@ -378,6 +393,8 @@ TEST_F(LogWriterFullDisk, a_backlog_full_for_long_keeps_the_newest_shed_ranges_a
   // The forgotten ones are the oldest: at least that many sequences came before the first kept.
   EXPECT_GE(gaps.front().first, 2 * stats.shed_ranges_forgotten);
   fs.free_space();
+  writer.flush();
+  EXPECT_EQ(writer.stats().written, stats.written + stats.pending);
 }
 
 TEST_F(LogWriterFullDisk, a_store_that_cannot_be_opened_on_a_full_disk_is_opened_once_freed) {
