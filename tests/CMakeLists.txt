@@ -3,8 +3,10 @@ include(GoogleTest)
 # mwd_add_unit_test(<name> SOURCES <files...> LIBS <targets...> [LABEL unit|integration]
 #                   [FIXTURE <ctest fixture its tests require>] [TIMEOUT <seconds per test>]);
 # every test links mwd::test_support (tests/support).
+# EXECUTABLES: the project's programs the test starts: built before it, found in MWD_BIN_DIR
+# (their directory), with the checkout in MWD_SOURCE_DIR.
 function(mwd_add_unit_test name)
-  cmake_parse_arguments(ARG "" "LABEL;FIXTURE;TIMEOUT" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "" "LABEL;FIXTURE;TIMEOUT" "SOURCES;LIBS;EXECUTABLES" ${ARGN})
   if(NOT ARG_LABEL)
     set(ARG_LABEL unit)
   endif()
@@ -14,6 +16,12 @@ function(mwd_add_unit_test name)
   target_compile_definitions(${name} PRIVATE
     MWD_REFS_DIR="${MWD_REFS_DIR}" MWD_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
+  if(ARG_EXECUTABLES)
+    list(GET ARG_EXECUTABLES 0 _first)
+    target_compile_definitions(${name} PRIVATE
+      MWD_BIN_DIR="$<TARGET_FILE_DIR:${_first}>" MWD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    add_dependencies(${name} ${ARG_EXECUTABLES})
+  endif()
   set(_properties)
   if(ARG_FIXTURE)
     list(APPEND _properties FIXTURES_REQUIRED ${ARG_FIXTURE})

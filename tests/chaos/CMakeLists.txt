@@ -8,10 +8,8 @@ set(MWD_CHAOS_EXECUTABLES
 mwd_add_unit_test(test_chaos
   SOURCES test_chaos.cpp
   LIBS mwd::core mwd::log_store mwd::mcap mwd::transport_fastdds SQLite::SQLite3
+  EXECUTABLES ${MWD_CHAOS_EXECUTABLES}
   LABEL chaos)
-target_compile_definitions(test_chaos PRIVATE
-  MWD_BIN_DIR="$<TARGET_FILE_DIR:mwd-record>" MWD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_dependencies(test_chaos ${MWD_CHAOS_EXECUTABLES})
 
 # The same seeded run over shared memory (the single-host profile every binary has built in):
 # a killed participant's ports are never taken again (docs/RIG.md).

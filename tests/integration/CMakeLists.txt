@@ -4,19 +4,15 @@ mwd_add_unit_test(test_rig
   SOURCES test_rig.cpp test_rig_bad_input.cpp test_rig_wits.cpp test_rig_depth.cpp
     test_rig_reference.cpp test_rig_standby.cpp
   LIBS mwd::core mwd::common mwd::log_store mwd::transport_fastdds
+  EXECUTABLES ${MWD_RIG_EXECUTABLES}
   LABEL integration)
-target_compile_definitions(test_rig PRIVATE
-  MWD_BIN_DIR="$<TARGET_FILE_DIR:mwd-solver>" MWD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_dependencies(test_rig ${MWD_RIG_EXECUTABLES})
 
 # Tools come and go: 5000 tool ids through the solver, a flood outside its allow-list.
 mwd_add_unit_test(test_rig_tools
   SOURCES test_rig_tools.cpp
   LIBS mwd::core mwd::log_store mwd::transport_fastdds fastrtps
+  EXECUTABLES mwd-solver
   LABEL integration TIMEOUT 120)
-target_compile_definitions(test_rig_tools PRIVATE
-  MWD_BIN_DIR="$<TARGET_FILE_DIR:mwd-solver>" MWD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_dependencies(test_rig_tools mwd-solver)
 
 # Every executable's command line: the one skeleton's flags and exit status.
 mwd_add_unit_test(test_executables_cli SOURCES test_executables_cli.cpp LABEL unit)
@@ -33,7 +29,5 @@ endif()
 mwd_add_unit_test(test_rig_disk
   SOURCES test_rig_disk.cpp
   LIBS mwd::core mwd::common mwd::log_store mwd::transport_fastdds
+  EXECUTABLES ${MWD_RIG_EXECUTABLES}
   LABEL integration TIMEOUT 120)
-target_compile_definitions(test_rig_disk PRIVATE
-  MWD_BIN_DIR="$<TARGET_FILE_DIR:mwd-solver>" MWD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_dependencies(test_rig_disk ${MWD_RIG_EXECUTABLES})

@@ -13,16 +13,12 @@ set(MWD_RECORDING_EXECUTABLES
 mwd_add_unit_test(test_recording
   SOURCES test_recording.cpp test_replay.cpp
   LIBS mwd::core mwd::log_store mwd::mcap mwd::recorder mwd::transport_fastdds mwd_version
+  EXECUTABLES ${MWD_RECORDING_EXECUTABLES}
   LABEL integration)
-target_compile_definitions(test_recording PRIVATE
-  MWD_BIN_DIR="$<TARGET_FILE_DIR:mwd-record>" MWD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_dependencies(test_recording ${MWD_RECORDING_EXECUTABLES})
 
 # mwd-record filling a small tmpfs (root, as CI runs).
 mwd_add_unit_test(test_record_full_disk
   SOURCES test_record_full_disk.cpp
   LIBS mwd::core mwd::log_store mwd::mcap mwd::transport_fastdds
+  EXECUTABLES mwd-record mwd-mcap
   LABEL integration TIMEOUT 90)
-target_compile_definitions(test_record_full_disk PRIVATE
-  MWD_BIN_DIR="$<TARGET_FILE_DIR:mwd-record>" MWD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_dependencies(test_record_full_disk mwd-record mwd-mcap)

@@ -10,13 +10,11 @@ set_tests_properties(security_make_pki PROPERTIES LABELS security FIXTURES_SETUP
 mwd_add_unit_test(test_security
   SOURCES test_pki.cpp test_secure_rig.cpp test_secure_identities.cpp test_secure_hosts.cpp
   LIBS mwd::core mwd::log_store
+  EXECUTABLES mwd-solver mwd-acquisition mwd-gateway mwd-monitor mwd-log
   LABEL security
   FIXTURE security_pki)
 target_include_directories(test_security PRIVATE ${PROJECT_SOURCE_DIR}/tests/integration)
-target_compile_definitions(test_security PRIVATE
-  MWD_BIN_DIR="$<TARGET_FILE_DIR:mwd-solver>" MWD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  MWD_TEST_PKI_DIR="${MWD_TEST_PKI_DIR}")
-add_dependencies(test_security mwd-acquisition mwd-solver mwd-gateway mwd-monitor mwd-log)
+target_compile_definitions(test_security PRIVATE MWD_TEST_PKI_DIR="${MWD_TEST_PKI_DIR}")
 
 # deploy/rig.sh --secure, the whole rig (the mwd-rig target builds what it starts).
 add_test(NAME security_rig_sh
