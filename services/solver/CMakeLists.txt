@@ -3,6 +3,7 @@ add_library(mwd_solver
   source/message_conversion.cpp
   source/solver_config.cpp
   source/solver_service.cpp
+  source/solution_journal.cpp
 )
 add_library(mwd::solver ALIAS mwd_solver)
 target_include_directories(mwd_solver PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -32,6 +32,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> tools;
   std::optional<int> health_interval_ms;
   std::optional<double> tool_idle_timeout_s;
+  std::optional<std::string> journal;
   CLI::App& cli = app.cli();
   cli.add_option("--model", model, "exact | paper | paper-corrected | eq3");
   cli.add_option("--hemisphere", hemisphere, "upper | lower | from-dip");
@@ -50,6 +51,9 @@ int main(int argc, char** argv) {
                  "serve only these tools, the rig's allow-list (repeatable; default: every tool)");
   cli.add_option("--tool-idle-timeout-s", tool_idle_timeout_s,
                  "release a tool after this long without a raw sample (default 600)");
+  cli.add_option("--journal", journal,
+                 "the solution journal's file: the newest solutions kept across a kill and "
+                 "given to a catching-up gateway after a restart (one per solver; docs/RIG.md)");
   cli.add_option("--health-interval-ms", health_interval_ms, "health topic period")
       ->check(CLI::PositiveNumber);
   if (auto code = app.parse(argc, argv)) return *code;
@@ -99,6 +103,7 @@ int main(int argc, char** argv) {
       return app.fail(service::kExitUsage, s);
     }
   }
+  if (journal) config.journal_path = *journal;
   if (!tools.empty()) config.tools = std::set<std::string>(tools.begin(), tools.end());
   if (auto s = solver::validate_solver_config(config); !s.ok()) {
     return app.fail(service::kExitUsage, s);

@@ -44,11 +44,12 @@ Status set_idle_timeout(double seconds, SolverServiceConfig& config, const std::
 namespace {
 
 Status read_solver_section(const YAML::Node& node, SolverServiceConfig& config,
-                           const std::string& where) {
+                           const std::string& base_dir, const std::string& where) {
   if (Status s = runtime::reject_unknown_keys(
           node,
           {"model", "hemisphere", "toolface_switch_deg", "toolface_hysteresis_deg", "tools",
-           "health_interval_ms", "instance_name", "tool_idle_timeout_s"},
+           "health_interval_ms", "instance_name", "tool_idle_timeout_s", "journal",
+           "journal_solutions"},
           where);
       !s.ok()) {
     return s;
@@ -58,6 +59,7 @@ Status read_solver_section(const YAML::Node& node, SolverServiceConfig& config,
   std::vector<std::string> tools(config.tools.begin(), config.tools.end());
   long long health_ms = config.health_interval.count();
   double idle_s = std::chrono::duration<double>(config.tool_idle_timeout).count();
+  long long journal_solutions = static_cast<long long>(config.journal_solutions);
   for (Status s :
        {read_optional(node, "model", model, where),
         read_optional(node, "hemisphere", hemisphere, where),
@@ -66,9 +68,22 @@ Status read_solver_section(const YAML::Node& node, SolverServiceConfig& config,
         read_optional(node, "tools", tools, where),
         read_optional(node, "health_interval_ms", health_ms, where),
         read_optional(node, "instance_name", config.instance_name, where),
-        read_optional(node, "tool_idle_timeout_s", idle_s, where)}) {
+        read_optional(node, "tool_idle_timeout_s", idle_s, where),
+        read_optional(node, "journal", config.journal_path, where),
+        read_optional(node, "journal_solutions", journal_solutions, where)}) {
     if (!s.ok()) return s;
   }
+  // Relative to the config file, like every path in it.
+  if (!config.journal_path.empty() && config.journal_path.front() != '/' && !base_dir.empty()) {
+    config.journal_path = base_dir + "/" + config.journal_path;
+  }
+  if (journal_solutions < static_cast<long long>(SolutionJournal::kMinCapacity) ||
+      journal_solutions > static_cast<long long>(SolutionJournal::kMaxCapacity)) {
+    return invalid(where + ".journal_solutions: " + std::to_string(journal_solutions) +
+                   " is not from " + std::to_string(SolutionJournal::kMinCapacity) + " to " +
+                   std::to_string(SolutionJournal::kMaxCapacity));
+  }
+  config.journal_solutions = static_cast<std::size_t>(journal_solutions);
   auto parsed_model = core::parse_attitude_model(model);
   if (!parsed_model.ok()) return invalid(where + ".model: " + parsed_model.status().message());
   auto parsed_hemisphere = core::parse_hemisphere(hemisphere);
@@ -210,7 +225,7 @@ Status read_solver_config(const YAML::Node& root, SolverServiceConfig& config,
     return s;
   }
   if (root["solver"]) {
-    if (Status s = read_solver_section(root["solver"], config, where + ": solver"); !s.ok()) {
+    if (Status s = read_solver_section(root["solver"], config, base_dir, where + ": solver"); !s.ok()) {
       return s;
     }
   }

@@ -52,6 +52,7 @@ core::Status SolverService::start() {
   auto health = bus_.writer<transport::ServiceHealthMsg>();
   if (!health.ok()) return health.status();
   health_writer_ = std::move(health).value();
+  if (core::Status restored = restore_journal(); !restored.ok()) return restored;
 
   // Calibrations first, so that a durable calibration is in place before the first sample.
   // With an allow-list, the bus filters below the handlers: the samples and calibrations of
@@ -89,6 +90,56 @@ core::Status SolverService::start() {
                     : "the " + std::to_string(config_.tools.size()) + " allowed tools",
                 core::to_string(config_.solver.model), reference_->describe(),
                 config_.tool_idle_timeout.count());
+  return {};
+}
+
+core::Status SolverService::restore_journal() {
+  if (config_.journal_path.empty()) {
+    logger_->info(
+        "no solution journal (solver.journal): a solution delivered to some readers but not yet "
+        "to the gateway when this process dies is not logged");
+    return {};
+  }
+  SolutionJournal::Recovery recovery;
+  auto journal = SolutionJournal::open(config_.journal_path, config_.journal_solutions,
+                                       config_.tool_idle_timeout, runtime::wall_clock_ns(),
+                                       recovery);
+  if (!journal.ok()) return journal.status();
+  std::uint64_t written = 0, not_served = 0, refused = 0;
+  std::set<std::string> tools;
+  for (const transport::AttitudeMsg& solution : recovery.solutions) {
+    if (!runtime::check_tool_id(solution.tool_id).ok() ||
+        (!config_.tools.empty() && config_.tools.count(solution.tool_id) == 0)) {
+      ++not_served;  // a tool this solver no longer serves
+      continue;
+    }
+    if (history_writer_->write(solution).ok()) {
+      ++written;
+      tools.insert(solution.tool_id);
+    } else {
+      ++refused;
+    }
+  }
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    journal_ = std::move(journal).value();
+    counters_.journal_recovered = written;
+    counters_.journal_cut = recovery.cut;
+    counters_.journal_expired = recovery.expired + not_served;
+    counters_.history_errors += refused;
+    // Their instances are released like those of any tool that goes quiet.
+    const auto now = std::chrono::steady_clock::now();
+    for (const std::string& tool_id : tools) {
+      tools_.emplace(tool_id, ToolState(config_)).first->second.last_sample = now;
+    }
+  }
+  logger_->info(
+      "solution journal {} ({} slots): {} solutions of {} tools from before put in the kept "
+      "history; {} slots cut by the last stop, {} older than {} ms or of tools not served, {} "
+      "refused by the history{}",
+      config_.journal_path, config_.journal_solutions, written, tools.size(), recovery.cut,
+      recovery.expired + not_served, config_.tool_idle_timeout.count(), refused,
+      recovery.resized ? "; the file had another size and was made anew" : "");
   return {};
 }
 
@@ -135,6 +186,10 @@ std::string SolverService::health_detail() const {
       << " reference_unavailable=" << c.reference_unavailable
       << " reference_evaluations=" << c.reference_evaluations
       << " sequence_restarts=" << c.sequence_restarts;
+  if (!config_.journal_path.empty()) {
+    out << " journal_recovered=" << c.journal_recovered << " journal_cut=" << c.journal_cut
+        << " journal_expired=" << c.journal_expired << " journal_errors=" << c.journal_errors;
+  }
   const std::lock_guard<std::mutex> lock(mutex_);
   // Which raw sequences never reached the solver, and which it solved but could not publish: a
   // reader's gap inside these is not the link between the solver and that reader.
@@ -305,6 +360,13 @@ void SolverService::on_raw_sample(const transport::RawSampleMsg& sample) {
     if ((solution.qc & kSuspectMask) != 0) ++counters_.qc_flagged;
     attitude = to_attitude_msg(solution, sample);
     attitude->reference_source = day.source;
+    // Journaled before it is written: whatever a reader gets, a restarted solver still has.
+    if (journal_ && !journal_->append(*attitude, runtime::wall_clock_ns())) {
+      if (++counters_.journal_errors <= kHistoryErrorsLogged) {
+        logger_->error("tool '{}' sequence {}: attitude not journaled (does not fit a slot)",
+                       sample.tool_id, sample.sequence);
+      }
+    }
 
     if (config_.survey_enabled) {
       const auto gravity = gravity_vector(reading, solution);

@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <unistd.h>
 #include <mutex>
 #include <vector>
 
@@ -348,6 +350,69 @@ TEST_F(SolverServiceTest, a_tool_numbering_again_from_zero_is_a_restart_not_a_ga
             std::string::npos)
       << health_.messages.back().detail;
   EXPECT_EQ(attitudes_.messages.size(), 15u);  // every sample received is solved and published
+}
+
+TEST_F(SolverServiceTest, a_restarted_solver_puts_the_journaled_solutions_in_its_kept_history) {
+  // GIVEN a solver with a journal that solved samples of two tools, then went (its process
+  // killed: the journal file is all that is left of it)
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                    ("mwd-solver-journal-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  config_.journal_path = (dir / "solver.journal").string();
+  config_.journal_solutions = 64;
+  mwd::core::SensorSimulator sim({}, {});
+  {
+    auto first = start_service();
+    for (std::uint64_t i = 0; i < 30; ++i) {
+      publish(make_sample("tool-1", i, sim.sample({20.0 + i, 100.0, 50.0}), 1300.0));
+      publish(make_sample("tool-2", i, sim.sample({40.0, 100.0 + i, 50.0}), 1300.0));
+    }
+  }
+  ASSERT_EQ(attitudes_.messages.size(), 60u);
+  // WHEN the next solver starts on that journal, serving only tool-1 now, with a history reader
+  Collector<AttitudeMsg> history;
+  auto history_subscription = std::move(bus_.subscribe_attitude_history(history.handler())).value();
+  config_.tools = {"tool-1"};
+  auto second = start_service();
+  // THEN before any sample, its kept history holds the newest 64 of tool-1's (all 30 of them),
+  // exactly as they were published; tool-2's are counted as not served
+  ASSERT_EQ(history.messages.size(), 30u);
+  std::size_t i = 0;
+  for (const AttitudeMsg& published : attitudes_.messages) {
+    if (published.tool_id != "tool-1") continue;
+    const AttitudeMsg& kept = history.messages[i++];
+    EXPECT_EQ(kept.sequence, published.sequence);
+    EXPECT_EQ(kept.t_sample_ns, published.t_sample_ns);
+    EXPECT_EQ(kept.inclination_deg, published.inclination_deg);
+    EXPECT_EQ(kept.azimuth_magnetic_deg, published.azimuth_magnetic_deg);
+    EXPECT_EQ(kept.toolface_deg, published.toolface_deg);
+    EXPECT_EQ(kept.qc, published.qc);
+  }
+  EXPECT_EQ(attitudes_.messages.size(), 60u);  // nothing again on the live topic
+  const auto counters = second->counters();
+  EXPECT_EQ(counters.journal_recovered, 30u);
+  EXPECT_EQ(counters.journal_expired, 30u);
+  EXPECT_EQ(counters.journal_cut, 0u);
+  EXPECT_NE(second->health_detail().find(
+                "journal_recovered=30 journal_cut=0 journal_expired=30 journal_errors=0"),
+            std::string::npos)
+      << second->health_detail();
+  // AND the tool it restored is released like any quiet tool
+  EXPECT_EQ(second->active_tools(), 1u);
+  EXPECT_EQ(second->release_idle_tools(std::chrono::steady_clock::now() + std::chrono::minutes(11)),
+            1u);
+  // AND a third solver on the same journal while this one runs is refused
+  auto third = std::make_unique<mwd::solver::SolverService>(
+      bus_, config_,
+      std::make_shared<spdlog::logger>("test", std::make_shared<spdlog::sinks::null_sink_mt>()));
+  const mwd::core::Status refused = third->start();
+  EXPECT_FALSE(refused.ok());
+  EXPECT_NE(refused.message().find("in use by another process"), std::string::npos)
+      << refused.message();
+  third.reset();
+  second.reset();
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

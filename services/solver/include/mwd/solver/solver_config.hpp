@@ -2,9 +2,11 @@
 // The solver's YAML config (everything but `log_level` and `bus`, which every service shares):
 //
 //   solver:      {model, hemisphere, toolface_switch_deg, toolface_hysteresis_deg, tools,
-//                 health_interval_ms, instance_name, tool_idle_timeout_s}
+//                 health_interval_ms, instance_name, tool_idle_timeout_s, journal,
+//                 journal_solutions}
 //                (tools: the allow-list, exact ids; tool_idle_timeout_s: 0.001 to 86400,
-//                default 600)
+//                default 600; journal: the solution journal's file, relative to the config
+//                file, default none; journal_solutions: its slots, 16 to 4194304, default 65536)
 //   reference:   {total_field_nT, dip_deg, declination_deg, grid_convergence_deg,
 //                 model, latitude_deg, longitude_deg, height_m}
 //                (with a model, total field, dip and declination come from it at each sample's

@@ -36,6 +36,7 @@
 #include "mwd/core/survey_detector.hpp"
 #include "mwd/messages/sequence_gaps.hpp"
 #include "mwd/solver/message_conversion.hpp"
+#include "mwd/solver/solution_journal.hpp"
 #include "mwd/transport/message_bus.hpp"
 
 namespace mwd::solver {
@@ -68,6 +69,13 @@ struct SolverServiceConfig {
   // The bus's ownership strength (a hot standby, docs/RIG.md): reported in the health detail
   // with the attitude writer's id, so a reader can tell which solver owns a tool.
   std::optional<std::uint32_t> ownership_strength;
+  // The solution journal (solution_journal.hpp): a file that keeps the newest solutions across a
+  // kill, read back into the kept history at start. Empty: none (a solution that had reached
+  // another reader but not the gateway when the solver died is not logged). One per solver.
+  std::string journal_path;
+  // Its slots: 65536 (16 MiB) holds the whole kept history (500 solutions per tool) of up to
+  // 131 tools. Entries older than tool_idle_timeout are not read back.
+  std::size_t journal_solutions = 65536;
 };
 
 struct SolverCounters {
@@ -93,6 +101,13 @@ struct SolverCounters {
   std::uint64_t reference_unavailable = 0;
   // Evaluations of the reference model (one per tool and UTC day, not per sample).
   std::uint64_t reference_evaluations = 0;
+  // The journal: solutions read back at start into the kept history; slots an append cut short
+  // at the last stop (checksum) and entries too old to read back; solutions not journaled (their
+  // strings too long for a slot).
+  std::uint64_t journal_recovered = 0;
+  std::uint64_t journal_cut = 0;
+  std::uint64_t journal_expired = 0;
+  std::uint64_t journal_errors = 0;
 };
 
 class SolverService {
@@ -155,6 +170,9 @@ class SolverService {
   }
   // Unregisters a released tool's instances on the solver's keyed writers.
   void unregister_tool(const std::string& tool_id);
+  // Opens the journal and writes what it kept into the kept history (before any live write, so
+  // that a gateway catching up from this solver finds the dead one's last solutions).
+  core::Status restore_journal();
   void publish_health();
   void health_loop();
   // With mutex_ held: a raw sample's sequence into raw_gaps_ (counted, logged); an attitude that
@@ -178,6 +196,7 @@ class SolverService {
   std::unique_ptr<transport::Subscription> calibration_subscription_;
   std::unique_ptr<transport::Subscription> sample_subscription_;
   std::unique_ptr<transport::Subscription> depth_subscription_;
+  std::unique_ptr<SolutionJournal> journal_;  // appended with mutex_ held
 
   mutable std::mutex mutex_;  // guards tools_, counters_, unknown_logged_, the gaps below
   std::map<std::string, ToolState> tools_;
