@@ -219,7 +219,8 @@ on "$gw" test -e "$tty_link" || die "mwd-monitor on $gw did not open its pseudo-
 mapfile -t bus < <(bus_for "$gw")
 start "$gw" gateway "$bin_dir/mwd-gateway" "${bus[@]}" --device "$tty_link" --log-store "$log_store"
 mapfile -t bus < <(bus_for "${service_host[solver]}")
-start "${service_host[solver]}" solver "$bin_dir/mwd-solver" "${bus[@]}"
+start "${service_host[solver]}" solver "$bin_dir/mwd-solver" "${bus[@]}" \
+  --journal "$work_dir/mwd-solver.journal"
 scenario_args=()
 if [[ -n "${service_host[rig-depth]:-}" ]]; then
   h="${service_host[rig-depth]}"

@@ -162,7 +162,8 @@ for _ in $(seq 100); do [[ -e "$tty_link" ]] && break; sleep 0.05; done
 say "serial line: $tty_link; log store: $log_store; service logs: $work_dir/*.log"
 start gateway "$bin_dir/mwd-gateway" "${gateway_config[@]}" "${common[@]}" \
   --device "$tty_link" --log-store "$log_store"
-start solver "$bin_dir/mwd-solver" "${solver_config[@]}" "${common[@]}"
+start solver "$bin_dir/mwd-solver" "${solver_config[@]}" "${common[@]}" \
+  --journal "$work_dir/mwd-solver.journal"
 # The rig's depth, simulated from the same scenario: drilling while the tool moves, still while
 # it holds (so every survey station has a depth).
 depth_args=()

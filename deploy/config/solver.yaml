@@ -12,6 +12,10 @@ solver:
   tools: []                   # the rig's allow-list, exact ids; empty: serve every tool on
                               # the bus (other ids refused below the reader, counted)
   tool_idle_timeout_s: 600    # a tool with no sample for this long is released (docs/RIG.md)
+  # journal: mwd-solver.journal  # the solution journal: the newest solutions kept across a
+                              # kill (docs/RIG.md); relative to this file; one per solver. The
+                              # systemd unit gives --journal /var/lib/mwd/mwd-solver.journal
+  journal_solutions: 65536    # its slots, 256 bytes each (16 MiB): 500 per tool for 131 tools
   health_interval_ms: 1000
 reference:                    # the site's geomagnetic reference (docs/FIELD.md)
   # A geomagnetic model at the site gives total field, dip and declination at each sample's

@@ -48,7 +48,7 @@ class LogFollower {
                             sqlite3_column_int64(rows, 3)};
       if (!keys_.insert(key).second) ++duplicates_;
     }
-    const std::string error = step == SQLITE_DONE ? "" : path_ + ": " + sqlite3_errmsg(db_);
+    std::string error = step == SQLITE_DONE ? "" : path_ + ": " + sqlite3_errmsg(db_);
     sqlite3_finalize(rows);
     return error;
   }

@@ -89,7 +89,9 @@ class ChaosTest : public RigTest {
         return start(label, "mwd-acquisition",
                      {"--scenario", path("scenario.yaml"), "--count", "0"});
       case kSolver:
-        return start(label, "mwd-solver", {"--ref-field-nt", "50000", "--ref-dip-deg", "60"});
+        return start(label, "mwd-solver",
+                     {"--ref-field-nt", "50000", "--ref-dip-deg", "60", "--journal",
+                      path("solver.journal")});
       case kGateway:
         return start(label, "mwd-gateway",
                      {"--device", line_->device(), "--tool-id", "tool-1", "--log-store",
@@ -553,6 +555,60 @@ TEST_F(ChaosTest, gateway_down_longer_than_the_kept_history_leaves_one_gap_per_t
     // The gap starts after what was committed before the kill.
     EXPECT_GT(seqs.front(), committed_at_kill[tool]) << tool;
   }
+}
+
+TEST_F(ChaosTest, a_solver_killed_while_the_gateway_is_frozen_leaves_nothing_unlogged) {
+  // GIVEN the rig at 100 Hz and the observer
+  ASSERT_NO_FATAL_FAILURE(start_observed_rig(3, 300));
+  // WHEN the gateway is frozen (SIGSTOP) for 3 s, less than the kept history, and the solver is
+  // killed then: what it solved in those 3 s reached the observer; the gateway has only what its
+  // socket held, and the dead solver can repair nothing (without the journal, its last few
+  // solutions of each tool are lost here)
+  services_[kGateway]->send(SIGSTOP);
+  const std::int64_t frozen_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                     std::chrono::system_clock::now().time_since_epoch())
+                                     .count();
+  std::this_thread::sleep_for(3s);
+  services_[kSolver]->send(SIGKILL);
+  ASSERT_EQ(services_[kSolver]->wait_for_exit(10s), 128 + SIGKILL);
+  const std::int64_t killed_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                     std::chrono::system_clock::now().time_since_epoch())
+                                     .count();
+  std::this_thread::sleep_for(500ms);
+  // AND the solver comes back on its journal, then the gateway thaws and runs on
+  ++generation_[kSolver];
+  services_[kSolver] = &start_service(kSolver);
+  std::this_thread::sleep_for(1s);
+  services_[kGateway]->send(SIGCONT);
+  std::this_thread::sleep_for(4s);
+  EXPECT_EQ(services_[kAcquisition]->stop(), 0);
+  std::this_thread::sleep_for(1s);
+  const auto observed = observer_.attitude_keys();
+  eventually([&] { return missing_from_log(path("log.sqlite"), observed).empty(); }, 30s, 500ms);
+  EXPECT_EQ(services_[kGateway]->stop(), 0) << services_[kGateway]->err();
+  EXPECT_EQ(services_[kSolver]->stop(), 0) << services_[kSolver]->err();
+
+  // THEN every attitude the observer received is logged once, those of the freeze included
+  const std::set<AttitudeKey> missing = missing_from_log(path("log.sqlite"), observed);
+  EXPECT_TRUE(missing.empty()) << missing.size() << " observed attitudes not logged:"
+                               << describe_keys(
+                                      std::vector<AttitudeKey>(missing.begin(), missing.end()));
+  const LoggedAttitudes logged = read_logged(path("log.sqlite"));
+  for (const auto& [key, n] : logged.count) EXPECT_EQ(n, 1) << std::get<0>(key);
+  std::size_t during_freeze = 0;
+  for (const auto& [tool, seq, t] : observed) during_freeze += t >= frozen_ns && t < killed_ns;
+  EXPECT_GE(during_freeze, 3u * 250u) << "the freeze did not last: it proves nothing";
+  // AND the restarted solver says where they came from
+  const std::string err = services_[kSolver]->err();
+  const std::size_t at = err.find("solution journal ");
+  ASSERT_NE(at, std::string::npos) << err;
+  const std::size_t colon = err.find("): ", at);
+  ASSERT_NE(colon, std::string::npos) << err;
+  const unsigned long recovered = std::stoul(err.substr(colon + 3));
+  EXPECT_GE(recovered, during_freeze) << err.substr(at, 200);
+  std::cout << during_freeze << " solutions observed during the freeze, " << recovered
+            << " read back from the journal, all " << observed.size() << " observed logged"
+            << std::endl;
 }
 
 TEST_F(ChaosTest, a_gateway_frozen_longer_than_the_kept_history_catches_up_and_reports_its_gaps) {

@@ -75,13 +75,9 @@ base::Status initialise(int fd, const std::string& path, std::size_t capacity) {
                     error);
   }
   std::array<unsigned char, SolutionJournal::kHeaderSize> block{};
-  Header header{kMagic,
-                kByteOrderMark,
-                kVersion,
-                static_cast<std::uint32_t>(SolutionJournal::kSlotSize),
-                0,
-                capacity,
-                0};
+  Header header{
+      kMagic, kByteOrderMark, kVersion, static_cast<std::uint32_t>(SolutionJournal::kSlotSize),
+      0,      capacity,       0};
   header.checksum = header_checksum(header);
   std::memcpy(block.data(), &header, sizeof header);
   // The header last: a creation cut short leaves a zero header, which is made anew next time.
@@ -188,16 +184,15 @@ bool SolutionJournal::encode(const messages::AttitudeMsg& a, unsigned char* out,
   return w.ok();
 }
 
-bool SolutionJournal::decode(const unsigned char* in, std::size_t size,
-                             messages::AttitudeMsg& a) {
+bool SolutionJournal::decode(const unsigned char* in, std::size_t size, messages::AttitudeMsg& a) {
   PayloadReader r(in, size);
   r.get(a.tool_id);
   r.get(a.sequence);
   r.get(a.t_sample_ns);
-  for (double* value : {&a.inclination_deg, &a.azimuth_magnetic_deg, &a.azimuth_true_deg,
-                        &a.azimuth_grid_deg, &a.toolface_deg, &a.gravity_toolface_deg,
-                        &a.magnetic_toolface_deg, &a.total_field_nT, &a.total_gravity_g,
-                        &a.dip_deg}) {
+  for (double* value :
+       {&a.inclination_deg, &a.azimuth_magnetic_deg, &a.azimuth_true_deg, &a.azimuth_grid_deg,
+        &a.toolface_deg, &a.gravity_toolface_deg, &a.magnetic_toolface_deg, &a.total_field_nT,
+        &a.total_gravity_g, &a.dip_deg}) {
     r.get(*value);
   }
   r.get(a.toolface_kind);
@@ -311,12 +306,12 @@ base::Result<std::unique_ptr<SolutionJournal>> SolutionJournal::open(
 
   void* mapped = ::mmap(nullptr, file_size(capacity), PROT_READ | PROT_WRITE, MAP_SHARED, fd, 0);
   if (mapped == MAP_FAILED) return fail(io_error(path, "cannot map", errno));
-  return std::unique_ptr<SolutionJournal>(new SolutionJournal(
-      path, fd, static_cast<unsigned char*>(mapped), capacity, newest + 1));
+  return std::unique_ptr<SolutionJournal>(
+      new SolutionJournal(path, fd, static_cast<unsigned char*>(mapped), capacity, newest + 1));
 }
 
-SolutionJournal::SolutionJournal(std::string path, int fd, unsigned char* map,
-                                 std::size_t capacity, std::uint64_t next_ordinal)
+SolutionJournal::SolutionJournal(std::string path, int fd, unsigned char* map, std::size_t capacity,
+                                 std::uint64_t next_ordinal)
     : path_(std::move(path)),
       fd_(fd),
       map_(map),

@@ -225,7 +225,8 @@ Status read_solver_config(const YAML::Node& root, SolverServiceConfig& config,
     return s;
   }
   if (root["solver"]) {
-    if (Status s = read_solver_section(root["solver"], config, base_dir, where + ": solver"); !s.ok()) {
+    if (Status s = read_solver_section(root["solver"], config, base_dir, where + ": solver");
+        !s.ok()) {
       return s;
     }
   }

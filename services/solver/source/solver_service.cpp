@@ -101,9 +101,9 @@ core::Status SolverService::restore_journal() {
     return {};
   }
   SolutionJournal::Recovery recovery;
-  auto journal = SolutionJournal::open(config_.journal_path, config_.journal_solutions,
-                                       config_.tool_idle_timeout, runtime::wall_clock_ns(),
-                                       recovery);
+  auto journal =
+      SolutionJournal::open(config_.journal_path, config_.journal_solutions,
+                            config_.tool_idle_timeout, runtime::wall_clock_ns(), recovery);
   if (!journal.ok()) return journal.status();
   std::uint64_t written = 0, not_served = 0, refused = 0;
   std::set<std::string> tools;

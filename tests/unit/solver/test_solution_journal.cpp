@@ -53,7 +53,10 @@ AttitudeMsg solution(const std::string& tool, std::uint64_t sequence) {
 
 // Bit for bit: NaN equals NaN, -0 is not +0.
 bool same_bits(double a, double b) {
-  return std::memcmp(&a, &b, sizeof a) == 0;
+  std::uint64_t bits_a = 0, bits_b = 0;
+  std::memcpy(&bits_a, &a, sizeof a);
+  std::memcpy(&bits_b, &b, sizeof b);
+  return bits_a == bits_b;
 }
 
 void expect_same(const AttitudeMsg& a, const AttitudeMsg& b) {
@@ -66,7 +69,8 @@ void expect_same(const AttitudeMsg& a, const AttitudeMsg& b) {
       &AttitudeMsg::toolface_deg,          &AttitudeMsg::gravity_toolface_deg,
       &AttitudeMsg::magnetic_toolface_deg, &AttitudeMsg::total_field_nT,
       &AttitudeMsg::total_gravity_g,       &AttitudeMsg::dip_deg};
-  for (auto field : angles) EXPECT_TRUE(same_bits(a.*field, b.*field)) << a.*field << " " << b.*field;
+  for (auto field : angles)
+    EXPECT_TRUE(same_bits(a.*field, b.*field)) << a.*field << " " << b.*field;
   EXPECT_EQ(a.toolface_kind, b.toolface_kind);
   EXPECT_EQ(a.qc, b.qc);
   EXPECT_EQ(a.model, b.model);
@@ -205,7 +209,8 @@ TEST_F(SolutionJournalTest, a_file_that_is_not_a_journal_is_refused_and_left_as_
     auto made = open(32, recovery);
     ASSERT_NE(made, nullptr);
   }
-  std::filesystem::resize_file(path_, SolutionJournal::kHeaderSize + 31 * SolutionJournal::kSlotSize);
+  std::filesystem::resize_file(path_,
+                               SolutionJournal::kHeaderSize + 31 * SolutionJournal::kSlotSize);
   journal = SolutionJournal::open(path_, 32, kMaxAge, kNow, recovery);
   ASSERT_FALSE(journal.ok());
   EXPECT_NE(journal.status().message().find("shorter than its header says"), std::string::npos)
@@ -226,9 +231,9 @@ TEST_F(SolutionJournalTest, a_second_solver_on_the_same_file_is_refused) {
   if (child == 0) {
     SolutionJournal::Recovery r;
     auto second = SolutionJournal::open(path_, 16, kMaxAge, kNow, r);
-    const bool refused = !second.ok() && second.status().code() == mwd::base::StatusCode::kIoError &&
-                         second.status().message().find("in use by another process") !=
-                             std::string::npos;
+    const bool refused =
+        !second.ok() && second.status().code() == mwd::base::StatusCode::kIoError &&
+        second.status().message().find("in use by another process") != std::string::npos;
     ::_exit(refused ? 0 : 1);
   }
   int status = 0;
@@ -287,8 +292,8 @@ TEST_F(SolutionJournalTest, a_solution_too_long_for_a_slot_is_refused_and_nothin
 
 TEST_F(SolutionJournalTest, a_bad_slot_count_is_refused) {
   SolutionJournal::Recovery recovery;
-  for (std::size_t capacity : {std::size_t{0}, SolutionJournal::kMinCapacity - 1,
-                               SolutionJournal::kMaxCapacity + 1}) {
+  for (std::size_t capacity :
+       {std::size_t{0}, SolutionJournal::kMinCapacity - 1, SolutionJournal::kMaxCapacity + 1}) {
     auto journal = SolutionJournal::open(path_, capacity, kMaxAge, kNow, recovery);
     ASSERT_FALSE(journal.ok()) << capacity;
     EXPECT_EQ(journal.status().code(), mwd::base::StatusCode::kInvalidArgument);

@@ -1,9 +1,9 @@
 // SolverService over the in-process bus: what it publishes for good, bad and unknown samples.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <cmath>
 #include <filesystem>
-#include <unistd.h>
 #include <mutex>
 #include <vector>
 
@@ -355,8 +355,8 @@ TEST_F(SolverServiceTest, a_tool_numbering_again_from_zero_is_a_restart_not_a_ga
 TEST_F(SolverServiceTest, a_restarted_solver_puts_the_journaled_solutions_in_its_kept_history) {
   // GIVEN a solver with a journal that solved samples of two tools, then went (its process
   // killed: the journal file is all that is left of it)
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
-                                    ("mwd-solver-journal-" + std::to_string(::getpid()));
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("mwd-solver-journal-" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   config_.journal_path = (dir / "solver.journal").string();
