@@ -10,3 +10,10 @@ endif()
 
 # MCAP file reading and writing (services/lib/mcap).
 add_subdirectory(mcap)
+
+# The solution journal's cost on the solver's path (services/solver).
+if(MWD_BUILD_SERVICES)
+  add_executable(bench_solver_journal solver_journal/bench_solver_journal.cpp)
+  target_link_libraries(bench_solver_journal
+    PRIVATE mwd::solver mwd::transport mwd::runtime benchmark::benchmark mwd_warnings)
+endif()
