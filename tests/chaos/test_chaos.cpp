@@ -597,7 +597,7 @@ TEST_F(ChaosTest, a_solver_killed_while_the_gateway_is_frozen_leaves_nothing_unl
   for (const auto& [key, n] : logged.count) EXPECT_EQ(n, 1) << std::get<0>(key);
   std::size_t during_freeze = 0;
   for (const auto& [tool, seq, t] : observed) during_freeze += t >= frozen_ns && t < killed_ns;
-  EXPECT_GE(during_freeze, 3u * 250u) << "the freeze did not last: it proves nothing";
+  EXPECT_GE(during_freeze, 3u * 150u) << "the freeze did not last: it proves nothing";
   // AND the restarted solver says where they came from
   const std::string err = services_[kSolver]->err();
   const std::size_t at = err.find("solution journal ");

@@ -1,5 +1,6 @@
 // The rig end to end: mwd-acquisition, mwd-solver and mwd-gateway as real processes on a private
 // DDS domain, the serial line on a real pty, the log store a real SQLite file.
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <random>
@@ -226,14 +227,32 @@ TEST_F(RigEndToEndTest, gateway_killed_repeatedly_at_100_hz_logs_every_solution_
                             {"--scenario", path("scenario.yaml"), "--count",
                              std::to_string(kSamples), "--wait-for-readers-s", "10"});
   ASSERT_TRUE(wait_for_log(50)) << gateway->err();
-  // WHEN the gateway is killed without warning five times, each outage 0 to 3 s (seeded)
+  // WHEN the gateway is killed without warning five times, each outage 0 to 3 s (seeded), the
+  // next kill 0.5 to 2 s after the restarted one has caught up (the log holds every sequence up
+  // to its newest). A gateway killed before that adds its life to the outage: restarted within
+  // the dead one's 3 s lease, it is matched only when that lease ends, and one such kill made
+  // the outage 5.4 s, beyond the kept history (docs/RIG.md: the next kill before the rig
+  // recovered, not guaranteed).
+  const auto caught_up_beyond = [&](std::uint64_t logged) {
+    auto store = open_log("log.sqlite");
+    if (!store) return false;
+    auto rows = store->query({});
+    if (!rows.ok() || rows->size() <= logged) return false;
+    std::uint64_t newest = 0;
+    for (const auto& row : *rows) newest = std::max(newest, row.attitude.sequence);
+    return rows->size() == newest + 1;
+  };
   std::mt19937 random(13);
   for (int kill = 0; kill < 5; ++kill) {
     std::this_thread::sleep_for(std::chrono::milliseconds(500 + random() % 1500));
     gateway->send(SIGKILL);
     ASSERT_TRUE(gateway->wait_for_exit(5s).has_value());
     std::this_thread::sleep_for(std::chrono::milliseconds(random() % 3000));
+    const std::uint64_t logged = log_count("log.sqlite");
     gateway = &start("gateway-" + std::to_string(++generation), "mwd-gateway", gateway_args);
+    ASSERT_TRUE(eventually([&] { return caught_up_beyond(logged); }, 20s, 100ms))
+        << "restarted gateway " << generation << " did not catch up within 20 s\n"
+        << gateway->err();
   }
   const std::size_t frames_before_last_restart = line.frames().size();
   ASSERT_EQ(acquisition.wait_for_exit(60s), 0) << acquisition.err();
