@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "mwd/bench/rate_reporter.hpp"
 #include "mwd/core/attitude_solver.hpp"
 #include "mwd/core/sensor_simulator.hpp"
 
@@ -26,8 +27,8 @@ const std::vector<mwd::core::SensorReading>& readings() {
     std::vector<mwd::core::SensorReading> out;
     for (int i = 0; i < 4096; ++i) {
       const double inc = 0.5 + std::fmod(i * 7.31, 89.0);
-      out.push_back(sim.sample({inc, std::fmod(i * 13.7, 360.0), std::fmod(i * 29.3, 360.0)})
-                        .reading());
+      out.push_back(
+          sim.sample({inc, std::fmod(i * 13.7, 360.0), std::fmod(i * 29.3, 360.0)}).reading());
     }
     return out;
   }();
@@ -79,36 +80,22 @@ BENCHMARK_CAPTURE(solve_model, paper, AttitudeModel::kPaper);
 BENCHMARK_CAPTURE(solve_model, paper_corrected, AttitudeModel::kPaperCorrected);
 BENCHMARK_CAPTURE(solve_model, eq3, AttitudeModel::kEq3);
 
-// Prints the usual console table, then each model's rate and its ratio to the baseline.
-class RatioReporter : public benchmark::ConsoleReporter {
- public:
-  void ReportRuns(const std::vector<Run>& runs) override {
-    ConsoleReporter::ReportRuns(runs);
-    for (const Run& run : runs) {
-      if (run.run_type != Run::RT_Iteration) continue;
-      const auto it = run.counters.find("items_per_second");
-      if (it != run.counters.end()) rates_[run.benchmark_name()] = it->second.value;
-    }
+// Each model's rate and its time ratio to the baseline, after the usual console table.
+void print_ratios(const mwd::bench::Rates& rates) {
+  const auto base = rates.find("trig_baseline");
+  const double baseline = base != rates.end() ? base->second : 0.0;
+  std::printf("\n%-32s %16s %22s\n", "benchmark", "solutions/s", "baseline time ratio");
+  for (const auto& [name, rate] : rates) {
+    std::printf("%-32s %16.0f %22.2f\n", name.c_str(), rate, rate > 0 ? baseline / rate : 0.0);
   }
-  void Finalize() override {
-    ConsoleReporter::Finalize();
-    const double baseline = rates_.count("trig_baseline") ? rates_["trig_baseline"] : 0.0;
-    std::printf("\n%-32s %16s %22s\n", "benchmark", "solutions/s", "baseline time ratio");
-    for (const auto& [name, rate] : rates_) {
-      std::printf("%-32s %16.0f %22.2f\n", name.c_str(), rate, rate > 0 ? baseline / rate : 0.0);
-    }
-  }
-
- private:
-  std::map<std::string, double> rates_;
-};
+}
 
 }  // namespace
 
 int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  RatioReporter reporter;
+  mwd::bench::RateReporter reporter(print_ratios);
   benchmark::RunSpecifiedBenchmarks(&reporter);
   benchmark::Shutdown();
   return 0;

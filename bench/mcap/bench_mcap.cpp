@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "mwd/bench/rate_reporter.hpp"
 #include "mwd/mcap/mcap_reader.hpp"
 #include "mwd/mcap/mcap_writer.hpp"
 
@@ -78,8 +79,8 @@ struct Files {
 };
 
 Files& files() {
-  static Files kFiles;
-  return kFiles;
+  static Files made;  // once, on first use
+  return made;
 }
 
 void raw_read(benchmark::State& state, Compression c) {
@@ -175,40 +176,25 @@ BENCHMARK_CAPTURE(write_messages, lz4, Compression::kLz4)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
-// Prints the usual table, then each read's rate and its time ratio to the raw read of the same
-// file (how many times longer than just reading the bytes). Rates are per wall-clock second.
-class RatioReporter : public benchmark::ConsoleReporter {
- public:
-  void ReportRuns(const std::vector<Run>& runs) override {
-    ConsoleReporter::ReportRuns(runs);
-    for (const Run& run : runs) {
-      if (run.run_type != Run::RT_Iteration) continue;
-      const auto it = run.counters.find("items_per_second");
-      if (it != run.counters.end()) rates_[run.benchmark_name()] = it->second.value;
-    }
-  }
-  void Finalize() override {
-    ConsoleReporter::Finalize();
-    std::printf("\n%-28s %16s %26s\n", "benchmark", "messages/s", "time ratio to raw read");
-    for (const auto& [name, rate] : rates_) {
-      std::string raw;
-      for (const char* c : {"none", "zstd", "lz4"}) {
-        if (name == std::string("read_messages/") + c + "/real_time") {
-          raw = std::string("raw_read/") + c + "_file/real_time";
-        }
-      }
-      const double base = raw.empty() || rates_.count(raw) == 0 ? 0.0 : rates_[raw];
-      if (base > 0 && rate > 0) {
-        std::printf("%-28s %16.0f %26.2f\n", name.c_str(), rate, base / rate);
-      } else {
-        std::printf("%-28s %16.0f %26s\n", name.c_str(), rate, "-");
+// Each read's rate and its time ratio to the raw read of the same file (how many times longer
+// than just reading the bytes), after the usual table. Rates are per wall-clock second.
+void print_ratios(const mwd::bench::Rates& rates) {
+  std::printf("\n%-28s %16s %26s\n", "benchmark", "messages/s", "time ratio to raw read");
+  for (const auto& [name, rate] : rates) {
+    std::string raw;
+    for (const char* c : {"none", "zstd", "lz4"}) {
+      if (name == std::string("read_messages/") + c + "/real_time") {
+        raw = std::string("raw_read/") + c + "_file/real_time";
       }
     }
+    const auto base = raw.empty() ? rates.end() : rates.find(raw);
+    if (base != rates.end() && base->second > 0 && rate > 0) {
+      std::printf("%-28s %16.0f %26.2f\n", name.c_str(), rate, base->second / rate);
+    } else {
+      std::printf("%-28s %16.0f %26s\n", name.c_str(), rate, "-");
+    }
   }
-
- private:
-  std::map<std::string, double> rates_;
-};
+}
 
 }  // namespace
 
@@ -216,7 +202,7 @@ int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   files();  // write the files before any timing
-  RatioReporter reporter;
+  mwd::bench::RateReporter reporter(print_ratios);
   benchmark::RunSpecifiedBenchmarks(&reporter);
   benchmark::Shutdown();
   return 0;

@@ -20,6 +20,7 @@
 #include <spdlog/sinks/null_sink.h>
 #include <spdlog/spdlog.h>
 
+#include "mwd/bench/rate_reporter.hpp"
 #include "mwd/core/sensor_simulator.hpp"
 #include "mwd/runtime/clock.hpp"
 #include "mwd/solver/solution_journal.hpp"
@@ -109,30 +110,15 @@ BENCHMARK_CAPTURE(solve_sample, baseline_no_journal, false);
 BENCHMARK_CAPTURE(solve_sample, with_journal, true);
 BENCHMARK(append_only);
 
-// Prints the usual console table, then each case's rate and its time against the baseline.
-class RatioReporter : public benchmark::ConsoleReporter {
- public:
-  void ReportRuns(const std::vector<Run>& runs) override {
-    ConsoleReporter::ReportRuns(runs);
-    for (const Run& run : runs) {
-      if (run.run_type != Run::RT_Iteration) continue;
-      const auto it = run.counters.find("items_per_second");
-      if (it != run.counters.end()) rates_[run.benchmark_name()] = it->second.value;
-    }
+// Each case's rate and its time against the baseline's, after the usual console table.
+void print_ratios(const mwd::bench::Rates& rates) {
+  const auto base = rates.find("solve_sample/baseline_no_journal");
+  const double baseline = base != rates.end() ? base->second : 0.0;
+  std::printf("\n%-36s %14s %28s\n", "benchmark", "samples/s", "time / baseline's time");
+  for (const auto& [name, rate] : rates) {
+    std::printf("%-36s %14.0f %28.3f\n", name.c_str(), rate, rate > 0 ? baseline / rate : 0.0);
   }
-  void Finalize() override {
-    ConsoleReporter::Finalize();
-    const std::string base = "solve_sample/baseline_no_journal";
-    const double baseline = rates_.count(base) ? rates_[base] : 0.0;
-    std::printf("\n%-36s %14s %28s\n", "benchmark", "samples/s", "time / baseline's time");
-    for (const auto& [name, rate] : rates_) {
-      std::printf("%-36s %14.0f %28.3f\n", name.c_str(), rate, rate > 0 ? baseline / rate : 0.0);
-    }
-  }
-
- private:
-  std::map<std::string, double> rates_;
-};
+}
 
 }  // namespace
 
@@ -147,7 +133,7 @@ int main(int argc, char** argv) {
       return 1;
     }
   }
-  RatioReporter reporter;
+  mwd::bench::RateReporter reporter(print_ratios);
   benchmark::RunSpecifiedBenchmarks(&reporter);
   benchmark::Shutdown();
   return 0;
