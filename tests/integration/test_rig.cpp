@@ -222,17 +222,18 @@ TEST_F(RigEndToEndTest, gateway_killed_repeatedly_at_100_hz_logs_every_solution_
   auto* gateway = &start("gateway-0", "mwd-gateway", gateway_args);
   auto& solver = start("solver", "mwd-solver", {});
   std::this_thread::sleep_for(1500ms);
-  const std::uint64_t kSamples = 2500;
+  constexpr std::uint64_t kSamples = 2500;
   auto& acquisition = start("acquisition", "mwd-acquisition",
                             {"--scenario", path("scenario.yaml"), "--count",
                              std::to_string(kSamples), "--wait-for-readers-s", "10"});
   ASSERT_TRUE(wait_for_log(50)) << gateway->err();
   // WHEN the gateway is killed without warning five times, each outage 0 to 3 s (seeded), the
   // next kill 0.5 to 2 s after the restarted one has caught up (the log holds every sequence up
-  // to its newest). A gateway killed before that adds its life to the outage: restarted within
-  // the dead one's 3 s lease, it is matched only when that lease ends, and one such kill made
-  // the outage 5.4 s, beyond the kept history (docs/RIG.md: the next kill before the rig
-  // recovered, not guaranteed).
+  // to its newest). A gateway killed before that adds its life to the outage: one restarted 2 s
+  // after a kill and killed 0.8 s after its start had committed nothing (a restarted gateway is
+  // matched some 0.7 s after it starts, later within the dead one's 3 s lease, and commits
+  // every 200 ms), which made the outage 5.4 s, beyond the kept history (docs/RIG.md: the next
+  // kill before the rig recovered, not guaranteed).
   const auto caught_up_beyond = [&](std::uint64_t logged) {
     auto store = open_log("log.sqlite");
     if (!store) return false;
