@@ -20,5 +20,5 @@ add_subdirectory(mcap)
 if(MWD_BUILD_SERVICES)
   add_executable(bench_solver_journal solver_journal/bench_solver_journal.cpp)
   target_link_libraries(bench_solver_journal
-    PRIVATE mwd::solver mwd::transport mwd::runtime mwd_bench_support mwd_warnings)
+    PRIVATE mwd::solver mwd::acquisition mwd::transport mwd::runtime mwd_bench_support mwd_warnings)
 endif()

@@ -20,6 +20,7 @@
 #include <spdlog/sinks/null_sink.h>
 #include <spdlog/spdlog.h>
 
+#include "mwd/acquisition/simulator_source.hpp"
 #include "mwd/bench/rate_reporter.hpp"
 #include "mwd/core/sensor_simulator.hpp"
 #include "mwd/runtime/clock.hpp"
@@ -39,13 +40,11 @@ const std::vector<mwd::transport::RawSampleMsg>& samples() {
     for (std::uint64_t i = 0; i < 3 * 1024; ++i) {
       const auto s = sim.sample({5.0 + static_cast<double>(i % 80), static_cast<double>(i % 360),
                                  static_cast<double>((i * 7) % 360)});
-      mwd::transport::RawSampleMsg msg;
+      mwd::transport::RawSampleMsg msg =
+          mwd::acquisition::to_raw_sample(s, {}, mwd::messages::kUndefined);
       msg.tool_id = "tool-" + std::to_string(i % 3 + 1);
       msg.sequence = i / 3;
       msg.t_sample_ns = mwd::runtime::wall_clock_ns();
-      msg.alpha_x_deg = s.inclinometer.alpha_x_deg;
-      msg.alpha_y_deg = s.inclinometer.alpha_y_deg;
-      msg.mag_counts = {s.mag_counts.x(), s.mag_counts.y(), s.mag_counts.z()};
       out.push_back(msg);
     }
     return out;

@@ -3,14 +3,14 @@ set(MWD_RIG_EXECUTABLES mwd-acquisition mwd-solver mwd-gateway mwd-rig-depth)
 mwd_add_unit_test(test_rig
   SOURCES test_rig.cpp test_rig_bad_input.cpp test_rig_wits.cpp test_rig_depth.cpp
     test_rig_reference.cpp test_rig_standby.cpp
-  LIBS mwd::core mwd::common mwd::log_store mwd::transport_fastdds
+  LIBS mwd::core mwd::common mwd::log_store mwd::transport_fastdds mwd::acquisition
   EXECUTABLES ${MWD_RIG_EXECUTABLES}
   LABEL integration)
 
 # Tools come and go: 5000 tool ids through the solver, a flood outside its allow-list.
 mwd_add_unit_test(test_rig_tools
   SOURCES test_rig_tools.cpp
-  LIBS mwd::core mwd::log_store mwd::transport_fastdds fastrtps
+  LIBS mwd::core mwd::log_store mwd::transport_fastdds fastrtps mwd::acquisition
   EXECUTABLES mwd-solver
   LABEL integration TIMEOUT 120)
 

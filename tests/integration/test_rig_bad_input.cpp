@@ -4,6 +4,7 @@
 #include <regex>
 #include <sstream>
 
+#include "mwd/acquisition/simulator_source.hpp"
 #include "mwd/core/qc_flags.hpp"
 #include "mwd/core/sensor_simulator.hpp"
 #include "mwd/test/process.hpp"
@@ -46,13 +47,10 @@ void expect_every_line_in_the_log_format(const std::string& log, const std::stri
 transport::RawSampleMsg good_sample(const std::string& tool, std::uint64_t sequence) {
   static core::SensorSimulator sim({}, {});
   const auto s = sim.sample({30.0, 89.4, 132.1});
-  transport::RawSampleMsg msg;
+  transport::RawSampleMsg msg = acquisition::to_raw_sample(s, {}, messages::kUndefined);
   msg.tool_id = tool;
   msg.sequence = sequence;
   msg.t_sample_ns = static_cast<std::int64_t>(sequence) * 20'000'000;
-  msg.alpha_x_deg = s.inclinometer.alpha_x_deg;
-  msg.alpha_y_deg = s.inclinometer.alpha_y_deg;
-  msg.mag_counts = {s.mag_counts.x(), s.mag_counts.y(), s.mag_counts.z()};
   return msg;
 }
 

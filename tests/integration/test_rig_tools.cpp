@@ -17,6 +17,7 @@
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 
+#include "mwd/acquisition/simulator_source.hpp"
 #include "mwd/core/sensor_simulator.hpp"
 #include "mwd/test/flood_writer_profile.hpp"
 #include "mwd/transport/fastdds_bus.hpp"
@@ -28,17 +29,14 @@ namespace {
 using namespace std::chrono_literals;
 
 transport::RawSampleMsg sample_of(const std::string& tool, std::uint64_t sequence) {
-  static const core::SimulatedSample s = [] {
+  static const core::SimulatedSample kReading = [] {
     core::SensorSimulator sim({}, {});
     return sim.sample({30.0, 89.4, 132.1});
   }();
-  transport::RawSampleMsg msg;
+  transport::RawSampleMsg msg = acquisition::to_raw_sample(kReading, {}, messages::kUndefined);
   msg.tool_id = tool;
   msg.sequence = sequence;
   msg.t_sample_ns = static_cast<std::int64_t>(sequence) * 10'000'000;
-  msg.alpha_x_deg = s.inclinometer.alpha_x_deg;
-  msg.alpha_y_deg = s.inclinometer.alpha_y_deg;
-  msg.mag_counts = {s.mag_counts.x(), s.mag_counts.y(), s.mag_counts.z()};
   return msg;
 }
 

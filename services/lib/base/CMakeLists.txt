@@ -1,4 +1,4 @@
-# The bottom of the dependency graph: Status/Result and the clocks. Header-only, the standard
+# The bottom of the dependency graph: Status/Result, the clocks and CRC-32. Header-only, the standard
 # library only; every other library may use it, it uses none.
 add_library(mwd_base INTERFACE)
 add_library(mwd::base ALIAS mwd_base)

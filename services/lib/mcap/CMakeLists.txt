@@ -7,7 +7,6 @@ pkg_check_modules(MWD_LZ4 REQUIRED IMPORTED_TARGET liblz4)
 
 add_library(mwd_mcap
   source/compression.cpp
-  source/crc32.cpp
   source/mcap_reader.cpp
   source/readable_bytes.cpp
   source/reader_chunks.cpp

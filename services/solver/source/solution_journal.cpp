@@ -13,14 +13,16 @@
 #include <string_view>
 #include <utility>
 
+#include "mwd/base/crc32.hpp"
+
 namespace mwd::solver {
 namespace {
 
 constexpr std::array<char, 8> kMagic{'M', 'W', 'D', 'J', 'R', 'N', 'L', '\n'};
 constexpr std::uint32_t kByteOrderMark = 0x01020304;
 constexpr std::uint32_t kVersion = 1;
-// A slot: checksum, ordinal, wall time, payload size (+ padding), payload.
-constexpr std::size_t kSlotHeader = 32;
+// A slot: checksum, payload size, ordinal, wall time, payload.
+constexpr std::size_t kSlotHeader = 24;
 constexpr std::size_t kPayloadMax = SolutionJournal::kSlotSize - kSlotHeader;
 
 struct Header {
@@ -30,20 +32,12 @@ struct Header {
   std::uint32_t slot_size;
   std::uint32_t reserved;
   std::uint64_t capacity;
-  std::uint64_t checksum;  // of the fields above
+  std::uint32_t checksum;  // CRC-32 of the fields above
+  std::uint32_t reserved_end;
 };
 
-std::uint64_t fnv1a(const unsigned char* data, std::size_t size) {
-  std::uint64_t hash = 0xcbf29ce484222325ULL;
-  for (std::size_t i = 0; i < size; ++i) {
-    hash ^= data[i];
-    hash *= 0x100000001b3ULL;
-  }
-  return hash;
-}
-
-std::uint64_t header_checksum(const Header& header) {
-  return fnv1a(reinterpret_cast<const unsigned char*>(&header), offsetof(Header, checksum));
+std::uint32_t header_checksum(const Header& header) {
+  return base::crc32_update(0, &header, offsetof(Header, checksum));
 }
 
 base::Status io_error(const std::string& path, const std::string& what, int error) {
@@ -77,7 +71,7 @@ base::Status initialise(int fd, const std::string& path, std::size_t capacity) {
   std::array<unsigned char, SolutionJournal::kHeaderSize> block{};
   Header header{
       kMagic, kByteOrderMark, kVersion, static_cast<std::uint32_t>(SolutionJournal::kSlotSize),
-      0,      capacity,       0};
+      0,      capacity,       0,        0};
   header.checksum = header_checksum(header);
   std::memcpy(block.data(), &header, sizeof header);
   // The header last: a creation cut short leaves a zero header, which is made anew next time.
@@ -151,16 +145,16 @@ class PayloadReader {
 };
 
 struct SlotHeader {
-  std::uint64_t checksum;  // FNV-1a 64 of the rest of the header and the payload
+  std::uint32_t checksum;  // CRC-32 of the rest of the header and the payload
+  std::uint32_t payload_size;
   std::uint64_t ordinal;
   std::int64_t wall_ns;
-  std::uint32_t payload_size;
-  std::uint32_t reserved;
 };
 static_assert(sizeof(SlotHeader) == kSlotHeader);
 
-std::uint64_t slot_checksum(const unsigned char* slot, std::size_t payload_size) {
-  return fnv1a(slot + sizeof(std::uint64_t), kSlotHeader - sizeof(std::uint64_t) + payload_size);
+std::uint32_t slot_checksum(const unsigned char* slot, std::size_t payload_size) {
+  return base::crc32_update(0, slot + sizeof(std::uint32_t),
+                            kSlotHeader - sizeof(std::uint32_t) + payload_size);
 }
 
 }  // namespace
@@ -328,7 +322,7 @@ bool SolutionJournal::append(const messages::AttitudeMsg& solution, std::int64_t
   std::size_t used = 0;
   if (!encode(solution, slot.data() + kSlotHeader, kPayloadMax, used)) return false;
   const std::uint64_t ordinal = next_ordinal_++;
-  SlotHeader h{0, ordinal, wall_ns, static_cast<std::uint32_t>(used), 0};
+  SlotHeader h{0, static_cast<std::uint32_t>(used), ordinal, wall_ns};
   std::memcpy(slot.data(), &h, sizeof h);
   h.checksum = slot_checksum(slot.data(), used);
   std::memcpy(slot.data(), &h.checksum, sizeof h.checksum);

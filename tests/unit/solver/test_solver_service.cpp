@@ -10,6 +10,7 @@
 #include <spdlog/sinks/null_sink.h>
 #include <spdlog/spdlog.h>
 
+#include "mwd/acquisition/simulator_source.hpp"
 #include "mwd/core/angles.hpp"
 #include "mwd/core/qc_flags.hpp"
 #include "mwd/core/sensor_simulator.hpp"
@@ -38,17 +39,15 @@ struct Collector {
   }
 };
 
+// The acquisition's own conversion, read at `counts_per_gauss`.
 RawSampleMsg make_sample(const std::string& tool, std::uint64_t sequence,
                          const mwd::core::SimulatedSample& sim, double counts_per_gauss) {
-  RawSampleMsg msg;
+  mwd::core::SensorErrorModel gain;
+  gain.mag_counts_per_gauss = counts_per_gauss;
+  RawSampleMsg msg = mwd::acquisition::to_raw_sample(sim, gain, mwd::messages::kUndefined);
   msg.tool_id = tool;
   msg.sequence = sequence;
   msg.t_sample_ns = static_cast<std::int64_t>(sequence) * 10'000'000;
-  msg.alpha_x_deg = sim.inclinometer.alpha_x_deg;
-  msg.alpha_y_deg = sim.inclinometer.alpha_y_deg;
-  msg.mag_counts = {sim.mag_counts.x(), sim.mag_counts.y(), sim.mag_counts.z()};
-  msg.mag_counts_per_gauss = counts_per_gauss;
-  msg.magnetometer_status = sim.mag_overflow ? mwd::core::kMagnetometerOverflow : 0u;
   return msg;
 }
 

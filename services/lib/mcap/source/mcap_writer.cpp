@@ -12,7 +12,7 @@
 
 #include "byte_io.hpp"
 #include "compression.hpp"
-#include "crc32.hpp"
+#include "mwd/base/crc32.hpp"
 
 namespace mwd::mcap {
 
@@ -87,7 +87,7 @@ struct Writer::Impl {
       failure = Status(StatusCode::kIoError, "cannot write " + path + ": " + std::strerror(errno));
       return failure;
     }
-    if (options.crc) crc = detail::crc32_update(crc, data, size);
+    if (options.crc) crc = base::crc32_update(crc, data, size);
     offset += size;
     return {};
   }
@@ -168,7 +168,7 @@ struct Writer::Impl {
     if (!failure.ok()) return failure;
     const std::uint64_t chunk_offset = offset;
     const std::uint32_t records_crc =
-        options.crc ? detail::crc32_update(0, chunk.data(), chunk.size()) : 0;
+        options.crc ? base::crc32_update(0, chunk.data(), chunk.size()) : 0;
     const std::uint8_t* compressed = nullptr;
     std::size_t compressed_size = 0;
     Status s = compressor.compress(chunk.data(), chunk.size(), &compressed, &compressed_size);
@@ -250,7 +250,7 @@ struct Writer::Impl {
   // cut back to the last whole record: unindexed, but every chunk in it reads.
   Status salvage() {
     const std::uint64_t lost = chunk_messages;
-    const Status first = failure;
+    Status first = failure;
     drop_chunk();
     if (fd < 0) return first;
     if (offset != good_offset) {

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <new>
 
-#include "crc32.hpp"
+#include "mwd/base/crc32.hpp"
 #include "record_layout.hpp"
 
 namespace mwd::mcap {
@@ -109,7 +109,7 @@ const std::uint8_t* Reader::Impl::decode(ChunkRef& c, detail::ByteBuffer& buffer
     records = dst;
   }
   if (c.crc != 0) {
-    const std::uint32_t crc = detail::crc32_update(0, records, c.uncompressed_size);
+    const std::uint32_t crc = base::crc32_update(0, records, c.uncompressed_size);
     if (crc != c.crc) {
       problem(where + ": CRC mismatch (stored " + hex8(c.crc) + ", computed " + hex8(crc) +
               "); skipped");

@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "crc32.hpp"
+#include "mwd/base/crc32.hpp"
 #include "record_layout.hpp"
 
 namespace mwd::mcap {
@@ -82,7 +82,7 @@ void Reader::Impl::linear_scan() {
         Cursor c(content, length);
         const std::uint32_t stored = c.u32();
         if (c.ok() && stored != 0) {
-          const std::uint32_t crc = detail::crc32_update(0, base, pos);
+          const std::uint32_t crc = base::crc32_update(0, base, pos);
           if (crc != stored) {
             problem("data section CRC mismatch (stored " + hex8(stored) + ", computed " +
                     hex8(crc) + ")");

@@ -2,7 +2,7 @@
 
 #include <cstring>
 
-#include "crc32.hpp"
+#include "mwd/base/crc32.hpp"
 #include "record_layout.hpp"
 
 namespace mwd::mcap {
@@ -58,7 +58,7 @@ bool Reader::Impl::read_summary() {
     return false;
   }
   if (summary_crc != 0) {
-    const std::uint32_t crc = detail::crc32_update(
+    const std::uint32_t crc = base::crc32_update(
         0, base + summary_start,
         footer + detail::kRecordPrefix + detail::kFooterSummaryCrcAt - summary_start);
     if (crc != summary_crc) {

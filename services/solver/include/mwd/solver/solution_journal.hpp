@@ -17,9 +17,9 @@
 //
 // Layout (host byte order; the file belongs to this host): a 4096-byte header (magic, byte-order
 // mark, version, slot size, slot count, checksum), then `capacity` slots of kSlotSize bytes:
-// checksum (FNV-1a 64 of the rest), ordinal (1, 2, ...: the append's number; slot =
-// ordinal % capacity), the wall-clock time of the append, the payload size, the payload (the
-// attitude's fields, strings with a one-byte length).
+// checksum (CRC-32 of the rest, base/crc32.hpp), the payload size, ordinal (1, 2, ...: the
+// append's number; slot = ordinal % capacity), the wall-clock time of the append, the payload
+// (the attitude's fields, strings with a one-byte length).
 //
 // Not thread-safe: the caller serialises append().
 

@@ -1,14 +1,18 @@
-#include "crc32.hpp"
+#pragma once
+// CRC-32 with the zlib/IEEE polynomial (reflected 0xEDB88320): what MCAP uses for chunks, the
+// data section and the summary, and what the solver's journal checks each slot with. Cannot fail.
 
 #include <array>
+#include <cstddef>
+#include <cstdint>
 
-namespace mwd::mcap::detail {
-namespace {
+namespace mwd::base {
+namespace crc32_detail {
 
 // Slicing-by-8 tables: eight bytes per step keeps the CRC well below the cost of reading.
 using Tables = std::array<std::array<std::uint32_t, 256>, 8>;
 
-Tables make_tables() {
+inline Tables make_tables() {
   Tables t{};
   for (std::uint32_t i = 0; i < 256; ++i) {
     std::uint32_t c = i;
@@ -21,15 +25,16 @@ Tables make_tables() {
   return t;
 }
 
-const Tables& tables() {
+inline const Tables& tables() {
   static const Tables kTables = make_tables();
   return kTables;
 }
 
-}  // namespace
+}  // namespace crc32_detail
 
-std::uint32_t crc32_update(std::uint32_t crc, const void* data, std::size_t size) {
-  const Tables& t = tables();
+// Continues a CRC: start with crc = 0; crc32_update(crc32_update(0, a), b) == crc32(a + b).
+inline std::uint32_t crc32_update(std::uint32_t crc, const void* data, std::size_t size) {
+  const crc32_detail::Tables& t = crc32_detail::tables();
   const auto* p = static_cast<const std::uint8_t*>(data);
   std::uint32_t c = ~crc;
   while (size >= 8) {
@@ -46,4 +51,4 @@ std::uint32_t crc32_update(std::uint32_t crc, const void* data, std::size_t size
   return ~c;
 }
 
-}  // namespace mwd::mcap::detail
+}  // namespace mwd::base
