@@ -9,7 +9,7 @@ set_tests_properties(security_make_pki PROPERTIES LABELS security FIXTURES_SETUP
 
 mwd_add_unit_test(test_security
   SOURCES test_pki.cpp test_secure_rig.cpp test_secure_identities.cpp test_secure_hosts.cpp
-  LIBS mwd::core mwd::log_store
+  LIBS mwd::core mwd::common mwd::log_store
   EXECUTABLES mwd-solver mwd-acquisition mwd-gateway mwd-monitor mwd-log
   LABEL security
   FIXTURE security_pki)

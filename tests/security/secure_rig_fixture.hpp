@@ -3,12 +3,15 @@
 // a PKI of mwd-pki (the shared one unless a test passes its own copy), on the test's domain.
 
 #include <chrono>
+#include <cstdint>
 #include <optional>
+#include <set>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "rig_fixture.hpp"
+#include "rig_truth.hpp"
 #include "security_fixture.hpp"
 
 namespace mwd::test {
@@ -36,6 +39,31 @@ class SecureRigTest : public RigTest {
                              std::vector<std::string> args, std::string pki = {}) {
     args.insert(args.begin(), {"--security-dir", pki.empty() ? SharedPki::dir() : pki});
     return start(label, exe, std::move(args));
+  }
+  // Runs the secured acquisition until the line has `frames` frames, then stops it (SIGTERM), and
+  // returns the sequences of `tool` it published (its truth file). Under load a secured gateway
+  // may match the solver seconds after the others: what was solved before reaches the log store
+  // from the solver's kept history, too old for the line. So the samples go on until the line
+  // shows live ones, not for a count that may be over first.
+  std::set<std::uint64_t> publish_until_framed(LegacyLine& line, std::size_t frames,
+                                               const std::string& tool,
+                                               std::vector<std::string> args,
+                                               std::string pki = {}) {
+    args.insert(args.end(), {"--truth-csv", path("truth.csv"), "--wait-for-readers-s", "20"});
+    auto& acquisition = start_secure("acquisition", "mwd-acquisition", std::move(args), pki);
+    const bool framed =
+        eventually([&] { return line.frames().size() >= frames || !acquisition.running(); },
+                   std::chrono::seconds(60), std::chrono::milliseconds(100));
+    EXPECT_TRUE(framed && acquisition.running())
+        << "the line has " << line.frames().size() << " frames\n"
+        << acquisition.err();
+    EXPECT_EQ(acquisition.stop(), 0) << acquisition.err();
+    const auto truth = read_truth(path("truth.csv"));
+    std::set<std::uint64_t> published;
+    if (const auto of_tool = truth.find(tool); of_tool != truth.end()) {
+      for (const auto& [sequence, attitude] : of_tool->second) published.insert(sequence);
+    }
+    return published;
   }
   std::string solver_counts(ChildProcess& solver) {
     const std::string err = solver.err();

@@ -80,16 +80,15 @@ TEST_F(SecureRigTest, a_rig_of_per_host_identities_frames_and_logs_every_solutio
                               {"--security-identity", "mwd-solver@doghouse", "--ref-field-nt",
                                "50000", "--ref-dip-deg", "60"},
                               pki);
-  // WHEN the acquisition publishes 50 samples
-  auto& acquisition =
-      start_secure("acquisition", "mwd-acquisition",
-                   {"--security-identity", "mwd-acquisition@downhole", "--scenario",
-                    path("scenario.yaml"), "--count", "50", "--wait-for-readers-s", "20"},
-                   pki);
-  ASSERT_EQ(acquisition.wait_for_exit(60s), 0) << acquisition.err();
-  // THEN every solution is logged once, with the true inclination, and the line framed
-  ASSERT_TRUE(eventually([&] { return log_count("log.sqlite") >= 50; }, 30s, 200ms))
-      << "log holds " << log_count("log.sqlite") << "\n"
+  // WHEN the acquisition publishes until the line frames its live attitudes
+  const std::set<std::uint64_t> published = publish_until_framed(
+      line, 1, "tool-1",
+      {"--security-identity", "mwd-acquisition@downhole", "--scenario", path("scenario.yaml")},
+      pki);
+  ASSERT_FALSE(published.empty());
+  // THEN every solution is logged once, with the true inclination
+  ASSERT_TRUE(eventually([&] { return log_count("log.sqlite") >= published.size(); }, 30s, 200ms))
+      << "log holds " << log_count("log.sqlite") << " of " << published.size() << "\n"
       << gateway.err() << solver.err();
   EXPECT_EQ(gateway.stop(), 0) << gateway.err();
   EXPECT_EQ(solver.stop(), 0) << solver.err();
@@ -103,15 +102,16 @@ TEST_F(SecureRigTest, a_rig_of_per_host_identities_frames_and_logs_every_solutio
   ASSERT_TRUE(store);
   auto rows = store->query({});
   ASSERT_TRUE(rows.ok()) << rows.status().message();
-  ASSERT_EQ(rows->size(), 50u);
+  ASSERT_EQ(rows->size(), published.size());
   std::set<std::uint64_t> sequences;
   for (const auto& row : *rows) {
     sequences.insert(row.attitude.sequence);
     EXPECT_NEAR(row.attitude.inclination_deg, 30.0, 2e-6);
   }
-  EXPECT_EQ(sequences.size(), 50u);
-  ASSERT_TRUE(eventually([&] { return !line.frames().empty(); }, 10s));
+  EXPECT_EQ(sequences, published);
+  // and the line framed them
   EXPECT_EQ(line.stats().bad_bytes, 0u);
+  for (const auto& frame : line.frames()) EXPECT_NEAR(frame.inclination_deg, 30.0, 0.0501);
 }
 
 }  // namespace

@@ -28,32 +28,30 @@ TEST_F(SecureRigTest, secured_rig_frames_and_logs_every_solution) {
                          "tool-1", "--log-store", path("log.sqlite")});
   auto& solver =
       start_secure("solver", "mwd-solver", {"--ref-field-nt", "50000", "--ref-dip-deg", "60"});
-  std::this_thread::sleep_for(1500ms);  // discovery; the gateway's history reader covers the rest
-  // WHEN the acquisition publishes 100 samples
-  auto& acquisition = start_secure(
-      "acquisition", "mwd-acquisition",
-      {"--scenario", path("scenario.yaml"), "--count", "100", "--wait-for-readers-s", "20"});
-  ASSERT_EQ(acquisition.wait_for_exit(60s), 0) << acquisition.err();
-  // THEN the log store holds the 100 solutions, with the true inclination, and the line framed
-  ASSERT_TRUE(eventually([&] { return log_count("log.sqlite") >= 100; }, 30s, 200ms))
-      << "log holds " << log_count("log.sqlite") << "\n"
+  // WHEN the acquisition publishes until the line has framed 5 of its live attitudes
+  const std::set<std::uint64_t> published =
+      publish_until_framed(line, 5, "tool-1", {"--scenario", path("scenario.yaml")});
+  ASSERT_FALSE(published.empty());
+  // THEN the log store holds every solution, with the true inclination, and the line framed
+  ASSERT_TRUE(eventually([&] { return log_count("log.sqlite") >= published.size(); }, 30s, 200ms))
+      << "log holds " << log_count("log.sqlite") << " of " << published.size() << "\n"
       << gateway.err() << solver.err();
   EXPECT_EQ(gateway.stop(), 0) << gateway.err();
   EXPECT_EQ(solver.stop(), 0) << solver.err();
-  EXPECT_EQ(solver_counts(solver), "stopped: 100 samples received");
+  EXPECT_EQ(solver_counts(solver),
+            "stopped: " + std::to_string(published.size()) + " samples received");
   auto store = open_log("log.sqlite");
   ASSERT_TRUE(store);
   auto rows = store->query({});
   ASSERT_TRUE(rows.ok()) << rows.status().message();
-  ASSERT_EQ(rows->size(), 100u);
+  ASSERT_EQ(rows->size(), published.size());
   std::set<std::uint64_t> sequences;
   for (const auto& row : *rows) {
     sequences.insert(row.attitude.sequence);
     EXPECT_NEAR(row.attitude.inclination_deg, 30.0, 2e-6);
     EXPECT_NEAR(row.attitude.azimuth_magnetic_deg, 120.0, 2e-6);
   }
-  EXPECT_EQ(sequences.size(), 100u);
-  ASSERT_TRUE(eventually([&] { return line.frames().size() >= 5; }, 10s));
+  EXPECT_EQ(sequences, published);
   EXPECT_EQ(line.stats().bad_bytes, 0u);
   for (const auto& frame : line.frames()) EXPECT_NEAR(frame.inclination_deg, 30.0, 0.0501);
 }

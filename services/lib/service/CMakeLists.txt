@@ -11,7 +11,7 @@ target_include_directories(mwd_service_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/in
 target_link_libraries(mwd_service_cli PUBLIC mwd::core CLI11::CLI11 PRIVATE mwd_version mwd_warnings)
 
 if(MWD_BUILD_SERVICES)
-  add_library(mwd_service source/service_app.cpp)
+  add_library(mwd_service source/service_app.cpp source/log_repeats.cpp)
   add_library(mwd::service ALIAS mwd_service)
   target_link_libraries(mwd_service PUBLIC mwd::service_cli mwd::runtime spdlog::spdlog yaml-cpp
                                     PRIVATE mwd_warnings)

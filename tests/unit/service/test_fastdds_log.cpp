@@ -38,6 +38,33 @@ TEST(FastDdsLogTest, entries_reach_the_logger_escaped_with_their_level) {
             "warning [mwd-test] fastdds SHM: port in use\n");
 }
 
+TEST(FastDdsLogTest, a_run_of_one_repeated_entry_is_its_first_line_and_a_count) {
+  // GIVEN Fast DDS's log routed into a logger that writes to a string
+  std::ostringstream out;
+  auto sink = std::make_shared<spdlog::sinks::ostream_sink_mt>(out);
+  auto logger = std::make_shared<spdlog::logger>("mwd-test", sink);
+  logger->set_pattern("%l [%n] %v");
+  logger->set_level(spdlog::level::info);
+  route_fastdds_log(logger);
+  // WHEN a secured handshake's warning comes 300 times, then another, then the first 5 times
+  const auto warn = [](const char* message) {
+    fdds::Log::QueueLog(message,
+                        fdds::Log::Context{__FILE__, __LINE__, __func__, "SECURITY_CRYPTO"},
+                        fdds::Log::Kind::Warning);
+  };
+  for (int n = 0; n < 300; ++n) warn("No key material yet");
+  warn("other {} text");
+  for (int n = 0; n < 5; ++n) warn("No key material yet");
+  flush_fastdds_log();
+  // THEN each run is its first line and the count of the rest, the last counted at the flush
+  EXPECT_EQ(out.str(),
+            "warning [mwd-test] fastdds SECURITY_CRYPTO: No key material yet\n"
+            "warning [mwd-test] fastdds SECURITY_CRYPTO: No key material yet (299 more times)\n"
+            "warning [mwd-test] fastdds SECURITY_CRYPTO: other {} text\n"
+            "warning [mwd-test] fastdds SECURITY_CRYPTO: No key material yet\n"
+            "warning [mwd-test] fastdds SECURITY_CRYPTO: No key material yet (4 more times)\n");
+}
+
 TEST(FastDdsLogTest, fast_dds_verbosity_follows_the_logger_level) {
   auto logger = std::make_shared<spdlog::logger>("mwd-test-level");
   logger->set_level(spdlog::level::debug);
