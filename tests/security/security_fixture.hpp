@@ -101,14 +101,14 @@ inline bool copy_pki(const std::string& to) {
 namespace expired {
 
 inline std::string ca_config(const std::string& work) {
-  const std::string config = work + "/past-ca.cnf";
+  std::string config = work + "/past-ca.cnf";
   std::ofstream(config) << "[ca]\ndefault_ca = past\n[past]\ndatabase = " << work
                         << "/index.txt\nnew_certs_dir = " << work << "\nserial = " << work
                         << "/serial\ndefault_md = sha256\npolicy = any\n"
                            "[any]\ncommonName = supplied\norganizationName = optional\n"
                            "[ca_ext]\nbasicConstraints = critical,CA:TRUE\n"
                            "keyUsage = critical,keyCertSign,cRLSign,digitalSignature\n";
-  std::ofstream(work + "/index.txt", std::ios::trunc);
+  const std::ofstream empty_index(work + "/index.txt", std::ios::trunc);
   std::ofstream(work + "/serial", std::ios::trunc) << "01\n";
   return config;
 }
