@@ -23,6 +23,8 @@ class FastDdsLogTest : public ::testing::Test {
     logger_->set_level(spdlog::level::info);
     route_fastdds_log(logger_);
   }
+  // Fast DDS keeps its consumer: it must not write to out_ after the case.
+  void TearDown() override { route_fastdds_log(std::make_shared<spdlog::logger>("mwd-test-off")); }
   std::ostringstream out_;
   std::shared_ptr<spdlog::logger> logger_ = std::make_shared<spdlog::logger>(
       "mwd-test", std::make_shared<spdlog::sinks::ostream_sink_mt>(out_));
