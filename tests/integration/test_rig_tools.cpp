@@ -229,6 +229,10 @@ class RigToolsComeAndGoTest : public RigToolsTest {
     constexpr int kAhead = 20;
     constexpr int kToolsPerPublisher = 100;
     constexpr int kActive = 200;  // a fifth of the instance limit
+    // The solver's release thread also renews its writers and publishes its health: a renewal
+    // holds the health report back up to 15 s (three writers, each up to 2 s for the fresh one
+    // to match, 1 s of hand-over and 2 s for the retired one's acknowledgement).
+    constexpr auto kReleaseWait = std::chrono::seconds(60);
     const auto nothing = [] { return true; };
     std::unique_ptr<transport::Writer<transport::RawSampleMsg>> publisher;
     for (int n = 0; n < count && !HasFatalFailure(); ++n) {
@@ -255,14 +259,14 @@ class RigToolsComeAndGoTest : public RigToolsTest {
       if (n >= kActive) {
         // Released by then: the probe and the tools up to come-(n - kActive).
         const auto released = static_cast<std::uint64_t>(n - kActive) + 2;
-        ASSERT_TRUE(
-            eventually([&] { return health("tools_released").value_or(0) >= released; }, 20s, 20ms))
+        ASSERT_TRUE(eventually([&] { return health("tools_released").value_or(0) >= released; },
+                               kReleaseWait, 20ms))
             << n << solver.err();
       }
       if (n % 1000 == 999) {
         const auto released = static_cast<std::uint64_t>(n) + 2;
-        ASSERT_TRUE(
-            eventually([&] { return health("tools_released").value_or(0) >= released; }, 20s))
+        ASSERT_TRUE(eventually([&] { return health("tools_released").value_or(0) >= released; },
+                               kReleaseWait))
             << solver.err();
         after_thousand(n + 1);
       }
