@@ -41,6 +41,7 @@ add_test(NAME check_core_includes
 set_tests_properties(check_core_includes PROPERTIES LABELS unit)
 
 add_subdirectory(support)
+add_subdirectory(unit/support)
 add_subdirectory(unit/core)
 if(MWD_CORE_ONLY)
   return()

@@ -29,6 +29,7 @@
 #include "mwd/log_store/log_store.hpp"
 #include "mwd/test/process.hpp"
 #include "mwd/test/temp_dir.hpp"
+#include "mwd/test/test_domain.hpp"
 
 namespace mwd::test {
 
@@ -125,8 +126,11 @@ class RigTest : public ::testing::Test {
   void SetUp() override {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
     dir_.emplace("mwd-rig-" + std::string(info->name()));
-    // A domain per test (and per process), so tests run in parallel without crosstalk.
-    domain_id_ = 100 + static_cast<int>(getpid() % 100);
+    // A domain no other test holds while this one runs, so tests run in parallel without
+    // crosstalk.
+    domain_.emplace(100, 199);
+    ASSERT_GE(domain_->id(), 0) << domain_->error();
+    domain_id_ = domain_->id();
   }
   void TearDown() override {
     processes_.clear();              // SIGKILL anything still running
@@ -174,6 +178,7 @@ class RigTest : public ::testing::Test {
   }
 
   std::optional<TempDir> dir_;
+  std::optional<TestDomain> domain_;  // released after every process below (and a subclass's)
   int domain_id_ = 0;
   std::vector<std::unique_ptr<ChildProcess>> processes_;
 };

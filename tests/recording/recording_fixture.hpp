@@ -106,7 +106,9 @@ class RecordingTest : public RigTest {
   void SetUp() override {
     RigTest::SetUp();
     // The replay side's own domain (the rig's is 100..199): 200..229.
-    replay_domain_ = 200 + static_cast<int>(getpid() % 30);
+    replay_lock_.emplace(200, 229);
+    ASSERT_GE(replay_lock_->id(), 0) << replay_lock_->error();
+    replay_domain_ = replay_lock_->id();
   }
 
   std::vector<std::string> bus_on(int domain) const {
@@ -144,6 +146,7 @@ class RecordingTest : public RigTest {
         << recorder.err();
   }
 
+  std::optional<TestDomain> replay_lock_;
   int replay_domain_ = 0;
 };
 

@@ -16,7 +16,10 @@ fail() {
   done
   exit 1
 }
-domain=$((150 + $$ % 50)) # its own domain, beside the other tests
+# shellcheck source=../support/test_domain.sh
+source "$root/tests/support/test_domain.sh"
+take_test_domain 100 199 || fail "every test domain id of 100-199 is held by another test"
+domain=$test_domain # held until this script and the rig it starts end
 status=0
 MWD_DASHBOARD_LISTEN=127.0.0.1:0 bash "$root/deploy/rig.sh" --secure --seconds 10 \
   --work-dir "$work" --bin-dir "$bin" --domain-id "$domain" \
