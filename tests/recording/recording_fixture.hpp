@@ -105,8 +105,9 @@ class RecordingTest : public RigTest {
  protected:
   void SetUp() override {
     RigTest::SetUp();
-    // The replay side's own domain (the rig's is 100..199): 200..229.
-    replay_lock_.emplace(200, 229);
+    // The replay side's own domain: 214..229, apart from the rig's 100..199 and from the
+    // built-in profile's bus test on 213.
+    replay_lock_.emplace(214, 229);
     ASSERT_GE(replay_lock_->id(), 0) << replay_lock_->error();
     replay_domain_ = replay_lock_->id();
   }
