@@ -80,22 +80,14 @@ BENCHMARK_CAPTURE(solve_model, paper, AttitudeModel::kPaper);
 BENCHMARK_CAPTURE(solve_model, paper_corrected, AttitudeModel::kPaperCorrected);
 BENCHMARK_CAPTURE(solve_model, eq3, AttitudeModel::kEq3);
 
-// Each model's rate and its time ratio to the baseline, after the usual console table.
-void print_ratios(const mwd::bench::Rates& rates) {
-  const auto base = rates.find("trig_baseline");
-  const double baseline = base != rates.end() ? base->second : 0.0;
-  std::printf("\n%-32s %16s %22s\n", "benchmark", "solutions/s", "baseline time ratio");
-  for (const auto& [name, rate] : rates) {
-    std::printf("%-32s %16.0f %22.2f\n", name.c_str(), rate, rate > 0 ? baseline / rate : 0.0);
-  }
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  mwd::bench::RateReporter reporter(print_ratios);
+  mwd::bench::RateReporter reporter([](const mwd::bench::Rates& rates) {
+    mwd::bench::print_time_ratios(rates, "trig_baseline", "solutions/s");
+  });
   benchmark::RunSpecifiedBenchmarks(&reporter);
   benchmark::Shutdown();
   return 0;

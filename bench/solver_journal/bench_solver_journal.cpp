@@ -109,16 +109,6 @@ BENCHMARK_CAPTURE(solve_sample, baseline_no_journal, false);
 BENCHMARK_CAPTURE(solve_sample, with_journal, true);
 BENCHMARK(append_only);
 
-// Each case's rate and its time against the baseline's, after the usual console table.
-void print_ratios(const mwd::bench::Rates& rates) {
-  const auto base = rates.find("solve_sample/baseline_no_journal");
-  const double baseline = base != rates.end() ? base->second : 0.0;
-  std::printf("\n%-36s %14s %28s\n", "benchmark", "samples/s", "time / baseline's time");
-  for (const auto& [name, rate] : rates) {
-    std::printf("%-36s %14.0f %28.3f\n", name.c_str(), rate, rate > 0 ? baseline / rate : 0.0);
-  }
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -132,7 +122,9 @@ int main(int argc, char** argv) {
       return 1;
     }
   }
-  mwd::bench::RateReporter reporter(print_ratios);
+  mwd::bench::RateReporter reporter([](const mwd::bench::Rates& rates) {
+    mwd::bench::print_time_ratios(rates, "solve_sample/baseline_no_journal", "samples/s");
+  });
   benchmark::RunSpecifiedBenchmarks(&reporter);
   benchmark::Shutdown();
   return 0;

@@ -4,6 +4,7 @@
 // in the same run is reported as a ratio.
 #include <benchmark/benchmark.h>
 
+#include <cstdio>
 #include <functional>
 #include <map>
 #include <string>
@@ -36,5 +37,16 @@ class RateReporter : public benchmark::ConsoleReporter {
   std::function<void(const Rates&)> print_ratios_;
   Rates rates_;
 };
+
+// The table most benchmarks print: each one's rate (`unit`, e.g. "samples/s") and its time
+// against the baseline's (the baseline's rate over its own; 0 when either is missing).
+inline void print_time_ratios(const Rates& rates, const std::string& baseline, const char* unit) {
+  const auto base = rates.find(baseline);
+  const double baseline_rate = base != rates.end() ? base->second : 0.0;
+  std::printf("\n%-36s %14s %24s\n", "benchmark", unit, "time / baseline's time");
+  for (const auto& [name, rate] : rates) {
+    std::printf("%-36s %14.0f %24.3f\n", name.c_str(), rate, rate > 0 ? baseline_rate / rate : 0.0);
+  }
+}
 
 }  // namespace mwd::bench
