@@ -20,6 +20,11 @@
         <sendBufferSize>4194304</sendBufferSize>
         <receiveBufferSize>4194304</receiveBufferSize>
         <maxInitialPeersRange>8</maxInitialPeersRange>
+        <!-- at most 1200 bytes a datagram (QUIC's choice), below the MTU of any link, tunnels
+             included: the IP layer splits a larger one, and a datagram is lost when any one of
+             its pieces is. At 30 % loss Fast DDS's repairs, many samples a datagram, then never
+             got through, and the gateway lost solutions (docs/RIG.md, "A cut cable, loss"). -->
+        <maxMessageSize>1200</maxMessageSize>
       </transport_descriptor>
     </transport_descriptors>
 

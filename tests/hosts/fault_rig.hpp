@@ -50,6 +50,10 @@ struct FaultRun {
   std::uint64_t logged_before = 100;
   std::function<std::optional<std::chrono::steady_clock::time_point>()> fault;
   bool discovery_servers = false;
+  // The gateway starts only once the acquisition has published every sample, with the fault
+  // already applied (a late or restarted gateway): everything it logs comes from the solver's
+  // kept history, none of it live. `logged_before` is then unused.
+  bool late_gateway = false;
 };
 
 struct FaultResult {
@@ -87,33 +91,43 @@ class FaultRigTest : public HostsRigTest {
     LegacyLine line;
     ASSERT_TRUE(line.ok());
     write_file("scenario.yaml", noise_free_scenario(kOneTool, run.rate_hz));
-    auto& gateway = start_service(
-        "c", "gateway", "mwd-gateway",
-        {"--device", line.device(), "--tool-id", "tool-1", "--log-store", path("log.sqlite")});
+    const auto start_gateway = [&]() -> ChildProcess& {
+      return start_service(
+          "c", "gateway", "mwd-gateway",
+          {"--device", line.device(), "--tool-id", "tool-1", "--log-store", path("log.sqlite")});
+    };
+    ChildProcess* gateway = run.late_gateway ? nullptr : &start_gateway();
     auto& solver = start_service("b", "solver", "mwd-solver",
                                  {"--ref-field-nt", "50000", "--ref-dip-deg", "60"});
     auto& acquisition =
         start_service("a", "acquisition", "mwd-acquisition",
                       {"--scenario", path("scenario.yaml"), "--count", std::to_string(run.samples),
                        "--truth-csv", path("truth.csv"), "--wait-for-readers-s", "30"});
-    ASSERT_TRUE(eventually([&] { return log_count("log.sqlite") >= run.logged_before; }, 60s, 20ms))
-        << acquisition.err() << solver.err() << gateway.err();
-    const auto logged_at_fault = log_count("log.sqlite");
-    const auto healed = run.fault();
-    if (healed) {
-      const auto logged_at_heal = log_count("log.sqlite");
-      ASSERT_TRUE(eventually([&] { return log_count("log.sqlite") > logged_at_heal; }, 90s, 20ms))
-          << "nothing logged after the heal\n"
-          << gateway.err();
-      result.recovery_s =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - *healed).count();
-      std::cout << "fault: " << logged_at_fault << " logged at the fault, " << logged_at_heal
-                << " at the heal; first solution logged " << result.recovery_s
-                << " s after the heal\n";
-      RecordProperty("recovery_s", std::to_string(result.recovery_s));
+    if (gateway != nullptr) {
+      ASSERT_TRUE(
+          eventually([&] { return log_count("log.sqlite") >= run.logged_before; }, 60s, 20ms))
+          << acquisition.err() << solver.err() << gateway->err();
+      const auto logged_at_fault = log_count("log.sqlite");
+      const auto healed = run.fault();
+      if (healed) {
+        const auto logged_at_heal = log_count("log.sqlite");
+        ASSERT_TRUE(eventually([&] { return log_count("log.sqlite") > logged_at_heal; }, 90s, 20ms))
+            << "nothing logged after the heal\n"
+            << gateway->err();
+        result.recovery_s =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - *healed).count();
+        std::cout << "fault: " << logged_at_fault << " logged at the fault, " << logged_at_heal
+                  << " at the heal; first solution logged " << result.recovery_s
+                  << " s after the heal\n";
+        RecordProperty("recovery_s", std::to_string(result.recovery_s));
+      }
     }
     ASSERT_EQ(acquisition.wait_for_exit(std::chrono::seconds(60 + run.samples / 10)), 0)
         << acquisition.err();
+    if (gateway == nullptr) {
+      EXPECT_FALSE(run.fault()) << "a late gateway's fault lasts";
+      gateway = &start_gateway();
+    }
     const auto truth = read_truth(path("truth.csv"));
     ASSERT_EQ(truth.count("tool-1"), 1u);
     for (const auto& [sequence, t] : truth.at("tool-1")) result.truth.insert(sequence);
@@ -135,13 +149,13 @@ class FaultRigTest : public HostsRigTest {
     const auto t_wait = std::chrono::steady_clock::now();
     EXPECT_TRUE(eventually(last_logged, 60s, 200ms))
         << "log holds " << log_count("log.sqlite") << " of " << run.samples << "\n"
-        << gateway.err() << solver.err();
+        << gateway->err() << solver.err();
     std::cout << "after the acquisition's end, the last solution logged in "
               << std::chrono::duration<double>(std::chrono::steady_clock::now() - t_wait).count()
               << " s\n";
     EXPECT_EQ(solver.stop(), 0) << solver.err();
-    EXPECT_EQ(gateway.stop(), 0) << gateway.err();
-    result.gateway_err = gateway.err();
+    EXPECT_EQ(gateway->stop(), 0) << gateway->err();
+    result.gateway_err = gateway->err();
     result.solver_err = solver.err();
 
     auto store = open_log("log.sqlite");
@@ -169,6 +183,10 @@ class FaultRigTest : public HostsRigTest {
     for (const auto& frame : line.frames()) {
       EXPECT_TRUE(frame_matches_truth(frame, truth.at("tool-1")))
           << "frame " << frame.inclination_deg << " matches no true attitude";
+    }
+    // No host received a datagram split in pieces: on a lossy link one lost piece loses them all.
+    for (const char* host : {"a", "b", "c"}) {
+      EXPECT_EQ(hosts().fragments(host), 0) << "IP fragments received on host " << host;
     }
   }
 

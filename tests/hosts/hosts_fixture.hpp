@@ -64,13 +64,12 @@ class Hosts {
   }
   // How many frames the loss rules of `host` dropped so far (-1: unknown).
   long long dropped(const std::string& host) const {
-    const ProcessResult r =
-        run_process({netns_script(), "dropped", std::to_string(getpid()), host});
-    try {
-      return r.exit_code == 0 ? std::stoll(r.out) : -1;
-    } catch (const std::exception&) {
-      return -1;
-    }
+    return count_of({netns_script(), "dropped", std::to_string(getpid()), host});
+  }
+  // How many IP fragments `host` received so far (-1: unknown): a datagram larger than the link's
+  // MTU arrives in pieces, and is lost when any one piece is.
+  long long fragments(const std::string& host) const {
+    return count_of({netns_script(), "fragments", std::to_string(getpid()), host});
   }
   // argv run on `host` (its network namespace, private /dev/shm).
   std::vector<std::string> on(const std::string& host, const std::vector<std::string>& argv) const {
@@ -80,6 +79,16 @@ class Hosts {
   }
 
  private:
+  // The number a netns.sh command prints, or -1.
+  static long long count_of(const std::vector<std::string>& argv) {
+    const ProcessResult r = run_process(argv);
+    try {
+      return r.exit_code == 0 ? std::stoll(r.out) : -1;
+    } catch (const std::exception&) {
+      return -1;
+    }
+  }
+
   std::string error_;
   std::map<std::string, std::pair<std::string, std::string>> hosts_;  // name -> (ns, address)
 };

@@ -22,6 +22,8 @@
 #                                     way, at random (nftables numgen random; 0 removes the rules)
 #   netns.sh dropped OWNER_PID HOST   print how many frames the loss rules dropped so far
 #   netns.sh shaped OWNER_PID HOST    print how many frames the rate limit (shape) dropped so far
+#   netns.sh fragments OWNER_PID HOST print how many IP fragments the host received so far (its
+#                                     /proc/net/snmp ReasmReqds: datagrams a sender had to split)
 #   netns.sh check                    exit 1 with the reason if namespaces cannot be made here
 #
 # Namespaces are named mwdh-OWNER_PID-HOST (the bridge: mwdh-OWNER_PID-br), so parallel runs do
@@ -190,7 +192,17 @@ shaped() {
   echo "$total"
 }
 
-[[ $# -ge 1 ]] || die "usage: netns.sh up|down|reap|exec|link|shape|loss|dropped|shaped|check ... (see the header)"
+fragments() {
+  [[ $# -eq 2 && "$1" =~ ^[0-9]+$ ]] || die "usage: netns.sh fragments OWNER_PID HOST"
+  ip netns exec "$PREFIX-$1-$2" true 2>/dev/null || die "no host '$2' of owner $1"
+  # Two "Ip:" lines, the names and then the values; found by name, not by place.
+  ip netns exec "$PREFIX-$1-$2" awk '
+    $1 == "Ip:" && !names { for (i = 2; i <= NF; i++) if ($i == "ReasmReqds") at = i; names = 1; next }
+    $1 == "Ip:" && names && at { print $at; found = 1 }
+    END { exit !found }' /proc/net/snmp || die "no ReasmReqds in /proc/net/snmp on host '$2'"
+}
+
+[[ $# -ge 1 ]] || die "usage: netns.sh up|down|reap|exec|link|shape|loss|dropped|shaped|fragments|check ... (see the header)"
 command="$1"
 shift
 case "$command" in
@@ -203,6 +215,7 @@ case "$command" in
   loss) loss "$@" ;;
   dropped) dropped "$@" ;;
   shaped) shaped "$@" ;;
+  fragments) fragments "$@" ;;
   check) check ;;
   *) die "unknown command '$command'" ;;
 esac

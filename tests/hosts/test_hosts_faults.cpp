@@ -1,8 +1,9 @@
 // Link faults with the rig over three hosts and exact expectations, one tool: the gateway's host
 // cut for 10 s within the solver's kept history (500 solutions: 20 s at 25 Hz) and beyond it
 // (5 s at 100 Hz), with multicast discovery and with discovery servers; random loss of 5 % and
-// 30 % on the gateway's link; the solver's link limited to 1 Mbit/s at 100 Hz. Each prints how
-// long the first solution took to be logged after the heal (docs/RIG.md).
+// 30 % on the gateway's link, and a gateway started late behind 30 % loss; the solver's link
+// limited to 1 Mbit/s at 100 Hz. Each prints how long the first solution took to be logged after
+// the heal (docs/RIG.md).
 #include "fault_rig.hpp"
 
 namespace mwd::test {
@@ -57,6 +58,17 @@ TEST_F(HostsFaultTest, thirty_percent_random_loss_on_the_gateway_link_loses_noth
   FaultResult r;
   run_faulted(run, r);
   EXPECT_GT(hosts().dropped("c"), 0) << "no frame was dropped: the test proves nothing";
+  expect_everything(r);
+}
+
+TEST_F(HostsFaultTest, a_gateway_started_late_behind_thirty_percent_loss_logs_the_kept_history) {
+  // GIVEN the rig at 50 Hz without its gateway, 400 solutions published (within the 500 kept)
+  // WHEN the gateway starts then, on a link that drops 30 % of the frames each way
+  const FaultRun run{50, 400, 0, lasting([this] { return hosts().loss("c", 30); }), false, true};
+  FaultResult r;
+  run_faulted(run, r);
+  EXPECT_GT(hosts().dropped("c"), 0) << "no frame was dropped: the test proves nothing";
+  // THEN its catch-up from the solver's kept history logs every solution once, no gap
   expect_everything(r);
 }
 

@@ -230,6 +230,8 @@ TEST_F(FastDdsProfilesTest, live_attitudes_are_light_and_the_deep_history_is_apa
     ++udp;
     EXPECT_EQ(transport->sendBufferSize, 4194304U);
     EXPECT_EQ(transport->receiveBufferSize, 4194304U);
+    // No datagram the IP layer must split (a lost piece loses the whole): see the profiles.
+    EXPECT_EQ(transport->maxMessageSize, 1200U);
   }
   EXPECT_EQ(udp, 1);
 }
