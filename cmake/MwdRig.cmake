@@ -119,6 +119,7 @@ mwd_install_files(DESTINATION ${MWD_DATA_DIR}/fastdds
                   FILES ${PROJECT_SOURCE_DIR}/deploy/fastdds/mwd_single_host.xml
                         ${PROJECT_SOURCE_DIR}/deploy/fastdds/mwd_test_loopback.xml
                         ${PROJECT_SOURCE_DIR}/deploy/fastdds/mwd_discovery_server.xml
+                        ${PROJECT_SOURCE_DIR}/deploy/fastdds/mwd_server.xml
                         ${PROJECT_SOURCE_DIR}/deploy/fastdds/mwd_unicast_peers.xml)
 mwd_install_files(DESTINATION ${MWD_DATA_DIR}/can FILES ${PROJECT_SOURCE_DIR}/deploy/can/mwd.dbc)
 mwd_install_files(DESTINATION ${MWD_DATA_DIR}/scenarios

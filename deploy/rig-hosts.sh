@@ -202,7 +202,8 @@ say "discovery: $discovery${profile:+ (profile $profile)}; domain $domain; logs:
 id=0
 for s in "${servers[@]}"; do
   h="${s%:*}"
-  start "$h" "discovery-server-$id" fast-discovery-server -i "$id" -l "${address[$h]}" -p "${s##*:}"
+  start "$h" "discovery-server-$id" fast-discovery-server -x "$ROOT/deploy/fastdds/mwd_server.xml" \
+    -i "$id" -l "${address[$h]}" -p "${s##*:}"
   id=$((id + 1))
 done
 

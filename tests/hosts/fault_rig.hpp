@@ -81,10 +81,8 @@ class FaultRigTest : public HostsRigTest {
       ASSERT_EQ(made.exit_code, 0) << made.err;
       write_file("site.xml", made.out);
       qos_file_ = path("site.xml");
-      auto& server0 =
-          start_on("s0", "server0", {"fast-discovery-server", "-i", "0", "-l", s0, "-p", "11811"});
-      auto& server1 =
-          start_on("s1", "server1", {"fast-discovery-server", "-i", "1", "-l", s1, "-p", "11811"});
+      auto& server0 = start_on("s0", "server0", discovery_server(0, s0));
+      auto& server1 = start_on("s1", "server1", discovery_server(1, s1));
       ASSERT_TRUE(server0.wait_for_output("Server Addresses", 20s)) << server0.err();
       ASSERT_TRUE(server1.wait_for_output("Server Addresses", 20s)) << server1.err();
     }
@@ -185,7 +183,7 @@ class FaultRigTest : public HostsRigTest {
           << "frame " << frame.inclination_deg << " matches no true attitude";
     }
     // No host received a datagram split in pieces: on a lossy link one lost piece loses them all.
-    for (const char* host : {"a", "b", "c"}) {
+    for (const std::string& host : names) {
       EXPECT_EQ(hosts().fragments(host), 0) << "IP fragments received on host " << host;
     }
   }

@@ -19,6 +19,20 @@ inline std::string netns_script() {
   return std::string(MWD_SOURCE_DIR) + "/tests/hosts/netns.sh";
 }
 
+// The command of Fast DDS discovery server `id` listening on `address`:11811, with the rig's server
+// profile (deploy/fastdds/mwd_server.xml), as rig.sh starts it.
+inline std::vector<std::string> discovery_server(int id, const std::string& address) {
+  return {"fast-discovery-server",
+          "-x",
+          std::string(MWD_SOURCE_DIR) + "/deploy/fastdds/mwd_server.xml",
+          "-i",
+          std::to_string(id),
+          "-l",
+          address,
+          "-p",
+          "11811"};
+}
+
 // The hosts of one test process, named mwdh-<pid>-<host>; removed (with anything still running
 // on them) when this goes, and by the next run's `netns.sh reap` if this process is killed.
 class Hosts {

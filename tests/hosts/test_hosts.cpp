@@ -130,10 +130,8 @@ TEST_F(HostsDiscoveryTest, two_redundant_discovery_servers_either_one_is_enough)
   ASSERT_TRUE(make_hosts({"a", "b", "c", "s0", "s1"}, /*multicast=*/false));
   const std::string s0 = hosts().address("s0"), s1 = hosts().address("s1");
   qos_file_ = site_profile({"server", s0 + ":11811", s1 + ":11811"});
-  auto& server0 =
-      start_on("s0", "server0", {"fast-discovery-server", "-i", "0", "-l", s0, "-p", "11811"});
-  auto& server1 =
-      start_on("s1", "server1", {"fast-discovery-server", "-i", "1", "-l", s1, "-p", "11811"});
+  auto& server0 = start_on("s0", "server0", discovery_server(0, s0));
+  auto& server1 = start_on("s1", "server1", discovery_server(1, s1));
   ASSERT_TRUE(server0.wait_for_output("Server Addresses", 20s))
       << "fast-discovery-server (Debian fastdds-tools, deploy/install-deps.sh): " << server0.err();
   ASSERT_TRUE(server1.wait_for_output("Server Addresses", 20s)) << server1.err();

@@ -2,9 +2,11 @@
 // Compiled twice: with MWD_PROFILES_BUILTIN (the profiles built into the library) and without (the
 // test loopback file); each in its own process, because Fast DDS keeps one set of profile names per
 // process.
+#include <cstdint>
 #include <iterator>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastrtps/xmlparser/XMLProfileManager.h>
@@ -12,6 +14,7 @@
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 
 #include "mwd/transport/fastdds_bus.hpp"
+#include "mwd/transport/fastdds_security.hpp"
 #include "mwd/transport/fastdds_topics.hpp"
 
 namespace mwd::transport {
@@ -234,6 +237,33 @@ TEST_F(FastDdsProfilesTest, live_attitudes_are_light_and_the_deep_history_is_apa
     EXPECT_EQ(transport->maxMessageSize, 1200U);
   }
   EXPECT_EQ(udp, 1);
+}
+
+// The UDPv4 datagram sizes of a participant QoS.
+std::vector<std::uint32_t> udp_datagram_sizes(const dds::DomainParticipantQos& qos) {
+  std::vector<std::uint32_t> sizes;
+  for (const auto& descriptor : qos.transport().user_transports) {
+    const auto udp =
+        std::dynamic_pointer_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(descriptor);
+    if (udp) sizes.push_back(udp->maxMessageSize);
+  }
+  return sizes;
+}
+
+TEST_F(FastDdsProfilesTest, a_secured_participant_gets_datagrams_that_hold_a_handshake) {
+  auto* factory = dds::DomainParticipantFactory::get_instance();
+  dds::DomainParticipantQos qos;
+  ASSERT_EQ(factory->get_participant_qos_from_profile("mwd_participant", qos),
+            eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK);
+  EXPECT_EQ(udp_datagram_sizes(qos), std::vector<std::uint32_t>{1200});
+  EXPECT_EQ(allow_handshake_datagrams(qos), 1);
+  EXPECT_EQ(udp_datagram_sizes(qos), std::vector<std::uint32_t>{65500});
+  EXPECT_EQ(allow_handshake_datagrams(qos), 0);  // raised once
+  // The profile itself is unchanged: a plain participant made from it keeps 1200.
+  dds::DomainParticipantQos plain;
+  ASSERT_EQ(factory->get_participant_qos_from_profile("mwd_participant", plain),
+            eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK);
+  EXPECT_EQ(udp_datagram_sizes(plain), std::vector<std::uint32_t>{1200});
 }
 
 TEST_F(FastDdsProfilesTest, participant_uses_only_its_own_transports) {

@@ -3,11 +3,14 @@
 #include <sys/stat.h>
 
 #include <cerrno>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 
 #include "mwd/transport/fastdds_bus.hpp"
@@ -108,7 +111,25 @@ core::Status add_security(const FastDdsBusConfig& config,
   for (auto& [name, value] : properties.value()) {
     qos.properties().properties().emplace_back(name, value);
   }
+  (void)allow_handshake_datagrams(qos);
   return {};
+}
+
+int allow_handshake_datagrams(eprosima::fastdds::dds::DomainParticipantQos& qos) {
+  const std::uint32_t fastdds_default =
+      eprosima::fastdds::rtps::UDPv4TransportDescriptor{}.maxMessageSize;
+  int raised = 0;
+  for (auto& descriptor : qos.transport().user_transports) {
+    const auto udp =
+        std::dynamic_pointer_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(descriptor);
+    if (!udp || udp->maxMessageSize >= fastdds_default) continue;
+    // A copy: the profile's descriptor may be shared with plain participants of this process.
+    auto raised_copy = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(*udp);
+    raised_copy->maxMessageSize = fastdds_default;
+    descriptor = raised_copy;
+    ++raised;
+  }
+  return raised;
 }
 
 std::string security_note(const FastDdsBusConfig& config) {

@@ -31,9 +31,16 @@ core::Result<PropertyList> fastdds_security_properties(const std::string& dir,
                                                        const std::string& identity);
 
 // Adds the security properties of config's security_dir / security_identity to qos (nothing
-// when security_dir is empty); fails as fastdds_security_properties.
+// when security_dir is empty); fails as fastdds_security_properties. A secured participant's
+// UDPv4 transports get Fast DDS's default datagram size back (allow_handshake_datagrams).
 core::Status add_security(const FastDdsBusConfig& config,
                           eprosima::fastdds::dds::DomainParticipantQos& qos);
+
+// Raises every UDPv4 transport of qos that sends smaller datagrams to Fast DDS's default (64 KB):
+// Fast DDS 2.9 sends each authentication handshake message (an identity certificate and signed
+// permissions, about 4 KB) in one datagram and cannot split it ("Cannot serialize
+// ParticipantGenericMessage" under the profiles' 1200 bytes). Returns how many it raised.
+int allow_handshake_datagrams(eprosima::fastdds::dds::DomainParticipantQos& qos);
 
 // For the error of a participant that did not start: names the identity when it is secured
 // ("" when not).
