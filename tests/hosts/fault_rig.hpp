@@ -94,14 +94,15 @@ class FaultRigTest : public HostsRigTest {
           "c", "gateway", "mwd-gateway",
           {"--device", line.device(), "--tool-id", "tool-1", "--log-store", path("log.sqlite")});
     };
-    ChildProcess* gateway = run.late_gateway ? nullptr : &start_gateway();
+    ChildProcess* gateway = nullptr;
+    if (!run.late_gateway) gateway = &start_gateway();
     auto& solver = start_service("b", "solver", "mwd-solver",
                                  {"--ref-field-nt", "50000", "--ref-dip-deg", "60"});
     auto& acquisition =
         start_service("a", "acquisition", "mwd-acquisition",
                       {"--scenario", path("scenario.yaml"), "--count", std::to_string(run.samples),
                        "--truth-csv", path("truth.csv"), "--wait-for-readers-s", "30"});
-    if (gateway != nullptr) {
+    if (!run.late_gateway) {
       ASSERT_TRUE(
           eventually([&] { return log_count("log.sqlite") >= run.logged_before; }, 60s, 20ms))
           << acquisition.err() << solver.err() << gateway->err();
@@ -122,7 +123,7 @@ class FaultRigTest : public HostsRigTest {
     }
     ASSERT_EQ(acquisition.wait_for_exit(std::chrono::seconds(60 + run.samples / 10)), 0)
         << acquisition.err();
-    if (gateway == nullptr) {
+    if (run.late_gateway) {
       EXPECT_FALSE(run.fault()) << "a late gateway's fault lasts";
       gateway = &start_gateway();
     }

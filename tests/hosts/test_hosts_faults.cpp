@@ -64,7 +64,8 @@ TEST_F(HostsFaultTest, thirty_percent_random_loss_on_the_gateway_link_loses_noth
 TEST_F(HostsFaultTest, a_gateway_started_late_behind_thirty_percent_loss_logs_the_kept_history) {
   // GIVEN the rig at 50 Hz without its gateway, 400 solutions published (within the 500 kept)
   // WHEN the gateway starts then, on a link that drops 30 % of the frames each way
-  const FaultRun run{50, 400, 0, lasting([this] { return hosts().loss("c", 30); }), false, true};
+  FaultRun run{50, 400, 0, lasting([this] { return hosts().loss("c", 30); })};
+  run.late_gateway = true;
   FaultResult r;
   run_faulted(run, r);
   EXPECT_GT(hosts().dropped("c"), 0) << "no frame was dropped: the test proves nothing";

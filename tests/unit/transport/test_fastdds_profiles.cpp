@@ -38,6 +38,10 @@ constexpr auto kTransientLocal = dds::TRANSIENT_LOCAL_DURABILITY_QOS;
 // The readers that must lose nothing: a KEEP_LAST reader drops repaired samples when behind.
 constexpr int kKeepAll = 0;
 
+// Every UDPv4 transport's datagram cap (the profiles say why) and Fast DDS's default.
+constexpr std::uint32_t kDatagramCap = 1200;
+constexpr std::uint32_t kFastDdsDefaultDatagram = 65500;
+
 constexpr Expected kExpected[] = {
     {"mwd/raw_sample.writer", true, kReliable, kVolatile, 100},
     {"mwd/raw_sample.reader", false, kReliable, kVolatile, kKeepAll},
@@ -234,7 +238,7 @@ TEST_F(FastDdsProfilesTest, live_attitudes_are_light_and_the_deep_history_is_apa
     EXPECT_EQ(transport->sendBufferSize, 4194304U);
     EXPECT_EQ(transport->receiveBufferSize, 4194304U);
     // No datagram the IP layer must split (a lost piece loses the whole): see the profiles.
-    EXPECT_EQ(transport->maxMessageSize, 1200U);
+    EXPECT_EQ(transport->maxMessageSize, kDatagramCap);
   }
   EXPECT_EQ(udp, 1);
 }
@@ -255,15 +259,15 @@ TEST_F(FastDdsProfilesTest, a_secured_participant_gets_datagrams_that_hold_a_han
   dds::DomainParticipantQos qos;
   ASSERT_EQ(factory->get_participant_qos_from_profile("mwd_participant", qos),
             eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK);
-  EXPECT_EQ(udp_datagram_sizes(qos), std::vector<std::uint32_t>{1200});
+  EXPECT_EQ(udp_datagram_sizes(qos), std::vector<std::uint32_t>{kDatagramCap});
   EXPECT_EQ(allow_handshake_datagrams(qos), 1);
-  EXPECT_EQ(udp_datagram_sizes(qos), std::vector<std::uint32_t>{65500});
+  EXPECT_EQ(udp_datagram_sizes(qos), std::vector<std::uint32_t>{kFastDdsDefaultDatagram});
   EXPECT_EQ(allow_handshake_datagrams(qos), 0);  // raised once
   // The profile itself is unchanged: a plain participant made from it keeps 1200.
   dds::DomainParticipantQos plain;
   ASSERT_EQ(factory->get_participant_qos_from_profile("mwd_participant", plain),
             eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK);
-  EXPECT_EQ(udp_datagram_sizes(plain), std::vector<std::uint32_t>{1200});
+  EXPECT_EQ(udp_datagram_sizes(plain), std::vector<std::uint32_t>{kDatagramCap});
 }
 
 TEST_F(FastDdsProfilesTest, participant_uses_only_its_own_transports) {
