@@ -194,6 +194,9 @@ TEST_F(ChaosTest, sigkill_of_any_service_loses_and_duplicates_nothing) {
   line_.emplace();
   ASSERT_TRUE(line_->ok());
   write_file("scenario.yaml", scenario(tools));
+  // The domain's port files from before: an earlier test that held this domain over shared
+  // memory leaves those of its killed participants until reboot; they are not this rig's.
+  const auto shm_before = shm_port_files_of_domain(domain_id_);
   const std::string started_observer = observer_.start(domain_id_, loopback_qos());
   ASSERT_EQ(started_observer, "");
   for (Service s : {kRigDepth, kGateway, kRecorder, kSolver}) services_[s] = &start_service(s);
@@ -463,7 +466,12 @@ TEST_F(ChaosTest, sigkill_of_any_service_loses_and_duplicates_nothing) {
   // AND no shared-memory file of the rig is left (over UDP none is ever made); over shared
   // memory only the port files of killed participants, which no participant takes again
   // (docs/RIG.md, "A process killed without warning"), and none of their memory segments
-  std::vector<std::string> stale = shm_port_files_of_domain(domain_id_);
+  std::vector<std::string> stale;
+  for (const auto& file : shm_port_files_of_domain(domain_id_)) {
+    if (std::find(shm_before.begin(), shm_before.end(), file) == shm_before.end()) {
+      stale.push_back(file);
+    }
+  }
   for (const auto& file : shm_seen_) {
     if (std::filesystem::exists(file)) stale.push_back(file);
   }
